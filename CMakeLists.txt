@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.20)
+project(meshemd VERSION 0.1.0 DESCRIPTION "Empirical Mode Decomposition of triangle meshes" LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(MESHEMD_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MESHEMD_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(MESHEMD_BUILD_EXAMPLES "Build the examples" ON)
+option(MESHEMD_WITH_CHOLMOD "Use SuiteSparse CHOLMOD (else Eigen SimplicialLDLT)" ON)
+option(MESHEMD_WERROR "Treat warnings as errors" OFF)
+
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMesh REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+if(MESHEMD_WITH_CHOLMOD)
+  find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+  find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+  find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+endif()
+
+add_library(meshemd_warnings INTERFACE)
+target_compile_options(meshemd_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${MESHEMD_WERROR}>:-Werror>)
+
+add_subdirectory(src)
+add_subdirectory(app)
+
+if(MESHEMD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MESHEMD_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(MESHEMD_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+# ---- install + find_package config -------------------------------------------------------
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/meshemd DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS meshemd meshemd_warnings EXPORT meshemdTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS meshemd_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT meshemdTargets NAMESPACE meshemd:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/meshemd)
+configure_package_config_file(cmake/meshemdConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/meshemdConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/meshemd)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/meshemdConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/meshemdConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/meshemdConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/meshemd)

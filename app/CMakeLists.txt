@@ -1,0 +1,10 @@
+add_executable(meshemd_cli
+  main.cpp
+  cli_common.cpp
+  cmd_info.cpp
+  cmd_signal.cpp
+  cmd_reconstruct.cpp
+)
+set_target_properties(meshemd_cli PROPERTIES OUTPUT_NAME meshemd)
+target_link_libraries(meshemd_cli PRIVATE meshemd::meshemd CLI11::CLI11 nlohmann_json::nlohmann_json
+  meshemd_warnings)

@@ -1,0 +1,14 @@
+#pragma once
+// Each subcommand registers itself on the app and returns the function that runs it.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace meshemd::cli {
+
+using Runner = std::function<int()>;
+
+Runner register_info(CLI::App& app);
+Runner register_signal(CLI::App& app);
+Runner register_reconstruct(CLI::App& app);
+
+}  // namespace meshemd::cli

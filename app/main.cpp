@@ -1,0 +1,30 @@
+// meshemd: multiscale analysis and processing of triangle meshes by Empirical Mode
+// Decomposition of the mean-curvature signal (Hu, Wang, Qin 2014).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <map>
+
+#include "commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"meshemd: Empirical Mode Decomposition of triangle meshes (Hu, Wang, Qin 2014)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "meshemd 0.1.0");
+  std::map<std::string, meshemd::cli::Runner> runners;
+  runners["info"] = meshemd::cli::register_info(app);
+  runners["signal"] = meshemd::cli::register_signal(app);
+  runners["reconstruct"] = meshemd::cli::register_reconstruct(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    for (auto* sub : app.get_subcommands()) return runners.at(sub->get_name())();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "meshemd: error: %s\n", e.what());
+    return 1;
+  }
+  return 1;
+}

@@ -1,0 +1,4 @@
+add_executable(meshemd_example_signal 01_signal.cpp)
+target_link_libraries(meshemd_example_signal PRIVATE meshemd::meshemd meshemd_warnings)
+add_executable(meshemd_example_reconstruction 02_reconstruction_identity.cpp)
+target_link_libraries(meshemd_example_reconstruction PRIVATE meshemd::meshemd meshemd_warnings)

@@ -1,0 +1,27 @@
+#pragma once
+/// \file errors.h
+/// The exceptions thrown by the library. The CLI catches them, prints one line and exits non-zero.
+#include <stdexcept>
+#include <string>
+
+namespace meshemd {
+
+/// Input data that the algorithm cannot accept (bad indices, wrong sizes, bad options).
+class InvalidInput : public std::invalid_argument {
+ public:
+  explicit InvalidInput(const std::string& what) : std::invalid_argument(what) {}
+};
+
+/// A file could not be read or written. The message names the file and the problem.
+class IOError : public std::runtime_error {
+ public:
+  explicit IOError(const std::string& what) : std::runtime_error(what) {}
+};
+
+/// A linear solver failed (factorisation not positive definite, non-finite result, ...).
+class SolverError : public std::runtime_error {
+ public:
+  explicit SolverError(const std::string& what) : std::runtime_error(what) {}
+};
+
+}  // namespace meshemd

@@ -1,0 +1,103 @@
+#pragma once
+/// \file reconstruct.h
+/// Surface reconstruction from an edited signal (paper §5, Eq. 16-18; SPEC §5).
+///
+/// Energy (one coordinate column at a time, boundary rows coupled through P_i):
+///   E(V') = sum_i || P_i (L V')_i - P_i d'_i ||^2 + mu^2 sum_{i not in B} ||v'_i - v_i||^2
+///                                                 + nu^2 sum_{i in B} ||v'_i - v_i||^2
+/// with L the cotan Laplacian, P_i the boundary projector of BoundaryRows (default
+/// I - t_i t_i^T, the projected 1-ring of §3, so that the rows reproduce Delta(v_i) of the
+/// signal) and P_i = I at interior vertices.
+/// Normal equations: (L^T Pi L + D) V' = L^T Pi d' + D V, D = diag(mu^2 | nu^2).
+/// M = L^T L + D is factorised once per mesh (CHOLMOD). Without boundary, or with plain rows,
+/// Pi = I and a reconstruction is one 3-column solve plus a refinement step. With projected
+/// boundary rows the system matrix is M - L^T (I - Pi) L, a positive semidefinite low-rank
+/// change of M: solved by conjugate gradients preconditioned with M's factor (on the space of
+/// #V by 3 matrices, so x, y and z stay one multi-column solve), still one factorisation.
+///
+/// Targets d' (SPEC §5):
+///   paper: d'_i = s'_i n_i                       (Eq. 16 as printed)
+///   delta: d'_i = Delta(v_i) + (s'_i - s_i) n_i  (changes only what the edited signal changes;
+///                                                 s' = s gives back the mesh to round-off)
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Sparse>
+
+#include "meshemd/core/mesh.h"
+#include "meshemd/operators/surface_operators.h"
+#include "meshemd/solver/cholesky.h"
+
+namespace meshemd {
+
+enum class ReconstructionTarget { Paper, Delta };
+
+/// "paper" / "delta"; parse throws InvalidInput for anything else.
+ReconstructionTarget parse_reconstruction_target(const std::string& name);
+const char* target_name(ReconstructionTarget target);
+
+struct ReconstructionOptions {
+  double mu = 0.1;                  ///< μ: weight of interior vertex positions (Eq. 16)
+  double nu = 1.0;                  ///< ν: weight of boundary vertex positions (Eq. 18)
+  BoundaryRows boundary_rows = BoundaryRows::NormalPlane;  ///< boundary rows of L (§3)
+  double cg_tolerance = 1e-13;      ///< relative residual of the normal equations
+  int cg_max_iterations = 2000;
+  /// Empty if valid, else what is wrong.
+  std::string validate() const;
+};
+
+struct ReconstructionStats {
+  int cg_iterations = 0;          ///< preconditioned CG steps after the first direct solve
+  double relative_residual = 0;   ///< of the normal equations
+};
+
+/// Precompute once per mesh (factorisation of M = L^T L + D), then reconstruct any number of
+/// signals with solves only.
+class SurfaceReconstructor {
+ public:
+  /// \throw InvalidInput for bad options, SolverError if the factorisation fails.
+  SurfaceReconstructor(const Mesh& mesh, const SurfaceOperators& ops,
+                       const ReconstructionOptions& options = {});
+
+  /// The signal s of the mesh, as the reconstruction sees it (same boundary rows).
+  const Eigen::VectorXd& signal() const { return signal_; }
+
+  /// New positions for the edited signal s_new (#V values).
+  Eigen::MatrixXd reconstruct(const Eigen::VectorXd& s_new, ReconstructionTarget target) const;
+
+  /// New positions for explicit per-vertex Laplacian targets d' (#V by 3).
+  Eigen::MatrixXd solve_targets(const Eigen::MatrixXd& targets) const;
+
+  const ReconstructionOptions& options() const { return options_; }
+  std::int64_t factorizations() const { return solver_.factorizations(); }
+  std::int64_t solves() const { return solver_.solves(); }
+  const ReconstructionStats& last_stats() const { return stats_; }
+
+ private:
+  Eigen::MatrixXd apply_system(const Eigen::MatrixXd& X) const;
+  void project(Eigen::MatrixXd& rows) const;
+
+  ReconstructionOptions options_;
+  Eigen::MatrixXd V_;          // original positions
+  Eigen::MatrixXd N_;          // original normals
+  Eigen::MatrixXd laplacian_;  // Delta(v_i) of the original mesh (projected rows if enabled)
+  Eigen::VectorXd signal_;
+  Eigen::SparseMatrix<double> L_, Lt_;
+  Eigen::VectorXd D_;          // mu^2 / nu^2 per vertex
+  std::vector<int> boundary_;              // boundary vertices whose rows are projected
+  std::vector<Eigen::Matrix3d> projectors_;  // P_i of those vertices
+  CholeskySolver solver_;
+  mutable ReconstructionStats stats_;
+};
+
+/// Distances between corresponding vertices, for reports.
+struct DisplacementStats {
+  double mean = 0, max = 0;                    ///< over all vertices
+  double boundary_mean = 0, boundary_max = 0;  ///< over boundary vertices (0 if none)
+};
+DisplacementStats displacement_stats(const Eigen::MatrixXd& V0, const Eigen::MatrixXd& V1,
+                                     const std::vector<int>& boundary_vertices);
+
+}  // namespace meshemd

@@ -1,0 +1,51 @@
+#pragma once
+/// \file cholesky.h
+/// One sparse Cholesky wrapper for the whole library: SuiteSparse CHOLMOD (supernodal or
+/// simplicial, chosen by CHOLMOD) when built with MESHEMD_WITH_CHOLMOD, else Eigen's
+/// SimplicialLDLT. Symbolic analysis and numeric factorisation are separate, so a system whose
+/// pattern is fixed is analysed once and refactorised only when its values change.
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/Sparse>
+
+namespace meshemd {
+
+class CholeskySolver {
+ public:
+  CholeskySolver();
+  ~CholeskySolver();
+  CholeskySolver(CholeskySolver&&) noexcept;
+  CholeskySolver& operator=(CholeskySolver&&) noexcept;
+  CholeskySolver(const CholeskySolver&) = delete;
+  CholeskySolver& operator=(const CholeskySolver&) = delete;
+
+  /// Symbolic analysis (fill-reducing ordering) of the pattern of the symmetric matrix A
+  /// (lower triangle used).
+  void analyze(const Eigen::SparseMatrix<double>& A);
+  /// Numeric factorisation of A, which must have the pattern given to analyze().
+  /// \throw SolverError if A is not positive definite.
+  void factorize(const Eigen::SparseMatrix<double>& A);
+  /// analyze() + factorize().
+  void compute(const Eigen::SparseMatrix<double>& A);
+  /// Solves A X = B for all columns of B at once. \throw SolverError on failure or non-finite X.
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
+
+  bool factorized() const;
+  int rows() const;
+  std::int64_t analyses() const { return analyses_; }
+  std::int64_t factorizations() const { return factorizations_; }
+  std::int64_t solves() const { return solves_; }
+  /// "cholmod" or "eigen-simplicial-ldlt".
+  static std::string backend();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::int64_t analyses_ = 0, factorizations_ = 0;
+  mutable std::int64_t solves_ = 0;
+};
+
+}  // namespace meshemd

@@ -1,0 +1,35 @@
+add_library(meshemd
+  core/errors.cpp
+  core/mesh.cpp
+  io/mesh_io.cpp
+  io/format_off.cpp
+  io/format_obj.cpp
+  io/format_ply.cpp
+  io/format_stl.cpp
+  io/atomic_file.cpp
+  operators/topology.cpp
+  operators/cotan_laplacian.cpp
+  operators/voronoi_areas.cpp
+  operators/vertex_normals.cpp
+  operators/kring.cpp
+  operators/surface_operators.cpp
+  core/signal.cpp
+  reconstruct/reconstruct.cpp
+  solver/cholesky.cpp
+  generators/generators.cpp
+  generators/subdivision.cpp
+  util/colormap.cpp
+  util/progress.cpp
+)
+add_library(meshemd::meshemd ALIAS meshemd)
+target_include_directories(meshemd PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(meshemd PUBLIC Eigen3::Eigen Threads::Threads
+  PRIVATE OpenMeshCore $<BUILD_INTERFACE:meshemd_warnings>)
+if(MESHEMD_WITH_CHOLMOD)
+  target_compile_definitions(meshemd PRIVATE MESHEMD_WITH_CHOLMOD=1)
+  target_include_directories(meshemd PRIVATE ${CHOLMOD_INCLUDE_DIR})
+  target_link_libraries(meshemd PRIVATE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+endif()
+set_target_properties(meshemd PROPERTIES POSITION_INDEPENDENT_CODE ON)

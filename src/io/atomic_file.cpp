@@ -1,0 +1,41 @@
+#include "meshemd/io/atomic_file.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "meshemd/core/errors.h"
+
+namespace meshemd {
+
+void write_file_atomically(const std::string& path,
+                           const std::function<void(std::ostream&)>& writer) {
+  static std::atomic<int> counter{0};
+  const std::string tmp =
+      path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw IOError(path + ": cannot create file (" + std::strerror(errno) + ")");
+    try {
+      writer(out);
+      out.flush();
+      if (!out) throw IOError(path + ": write failed (disk full or I/O error)");
+    } catch (...) {
+      out.close();
+      std::remove(tmp.c_str());
+      throw;
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw IOError(path + ": cannot rename temporary file into place (" + why + ")");
+  }
+}
+
+}  // namespace meshemd

@@ -1,0 +1,34 @@
+#include "meshemd/operators/kring.h"
+
+#include <algorithm>
+
+namespace meshemd {
+
+KRingCollector::KRingCollector(const MeshTopology& topology)
+    : topo_(topology), stamp_(static_cast<size_t>(topology.num_vertices), 0) {}
+
+const std::vector<int>& KRingCollector::collect(int vertex, int k) {
+  if (++current_ == 0) {  // wrapped around: reset the stamps
+    std::fill(stamp_.begin(), stamp_.end(), 0u);
+    current_ = 1;
+  }
+  ring_.clear();
+  stamp_[static_cast<size_t>(vertex)] = current_;
+  size_t begin = 0;
+  ring_.push_back(vertex);
+  for (int level = 0; level < k; ++level) {
+    const size_t end = ring_.size();
+    for (size_t q = begin; q < end; ++q)
+      for (int w : topo_.neighbors(ring_[q]))
+        if (stamp_[static_cast<size_t>(w)] != current_) {
+          stamp_[static_cast<size_t>(w)] = current_;
+          ring_.push_back(w);
+        }
+    if (ring_.size() == end) break;
+    begin = end;
+  }
+  ring_.erase(ring_.begin());
+  return ring_;
+}
+
+}  // namespace meshemd

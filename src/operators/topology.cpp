@@ -1,0 +1,168 @@
+#include "meshemd/operators/topology.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <numeric>
+
+namespace meshemd {
+namespace {
+
+struct HalfEdge {
+  std::uint64_t key;  // (min << 32) | max
+  int from, to;
+};
+
+}  // namespace
+
+MeshTopology build_topology(const Mesh& mesh) {
+  MeshTopology t;
+  const int n = mesh.num_vertices(), nf = mesh.num_faces();
+  t.num_vertices = n;
+  t.num_faces = nf;
+
+  // Vertex-face incidence.
+  t.vf_offsets.assign(static_cast<size_t>(n) + 1, 0);
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) ++t.vf_offsets[static_cast<size_t>(mesh.F(f, k)) + 1];
+  std::partial_sum(t.vf_offsets.begin(), t.vf_offsets.end(), t.vf_offsets.begin());
+  t.vf.resize(static_cast<size_t>(3) * static_cast<size_t>(nf));
+  {
+    std::vector<int> fill(t.vf_offsets.begin(), t.vf_offsets.end() - 1);
+    for (int f = 0; f < nf; ++f)
+      for (int k = 0; k < 3; ++k) t.vf[static_cast<size_t>(fill[static_cast<size_t>(mesh.F(f, k))]++)] = f;
+  }
+
+  // Half-edges sorted by undirected key: classify edges.
+  std::vector<HalfEdge> he;
+  he.reserve(static_cast<size_t>(3) * static_cast<size_t>(nf));
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = mesh.F(f, k), b = mesh.F(f, (k + 1) % 3);
+      const std::uint64_t lo = static_cast<std::uint32_t>(std::min(a, b)),
+                          hi = static_cast<std::uint32_t>(std::max(a, b));
+      he.push_back({(lo << 32) | hi, a, b});
+    }
+  std::sort(he.begin(), he.end(), [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
+
+  t.is_boundary.assign(static_cast<size_t>(n), 0);
+  t.boundary_prev.assign(static_cast<size_t>(n), -1);
+  t.boundary_next.assign(static_cast<size_t>(n), -1);
+  std::vector<std::pair<int, int>> boundary_he;  // directed as in its face
+  std::vector<std::pair<int, int>> edges;
+  for (size_t i = 0; i < he.size();) {
+    size_t j = i;
+    while (j < he.size() && he[j].key == he[i].key) ++j;
+    const size_t m = j - i;
+    edges.push_back({he[i].from, he[i].to});
+    if (m == 1) {
+      ++t.num_boundary_edges;
+      boundary_he.push_back({he[i].from, he[i].to});
+      t.is_boundary[static_cast<size_t>(he[i].from)] = 1;
+      t.is_boundary[static_cast<size_t>(he[i].to)] = 1;
+    } else if (m == 2) {
+      if (he[i].from == he[i + 1].from) ++t.num_inconsistent_edges;
+    } else {
+      ++t.num_nonmanifold_edges;
+    }
+    i = j;
+  }
+  t.num_edges = static_cast<int>(edges.size());
+
+  // Vertex-vertex adjacency (CSR, sorted).
+  t.vv_offsets.assign(static_cast<size_t>(n) + 1, 0);
+  for (auto [a, b] : edges) {
+    ++t.vv_offsets[static_cast<size_t>(a) + 1];
+    ++t.vv_offsets[static_cast<size_t>(b) + 1];
+  }
+  std::partial_sum(t.vv_offsets.begin(), t.vv_offsets.end(), t.vv_offsets.begin());
+  t.vv.resize(2 * edges.size());
+  {
+    std::vector<int> fill(t.vv_offsets.begin(), t.vv_offsets.end() - 1);
+    for (auto [a, b] : edges) {
+      t.vv[static_cast<size_t>(fill[static_cast<size_t>(a)]++)] = b;
+      t.vv[static_cast<size_t>(fill[static_cast<size_t>(b)]++)] = a;
+    }
+    for (int i = 0; i < n; ++i)
+      std::sort(t.vv.begin() + t.vv_offsets[static_cast<size_t>(i)],
+                t.vv.begin() + t.vv_offsets[static_cast<size_t>(i) + 1]);
+  }
+  for (int i = 0; i < n; ++i)
+    if (t.vf_offsets[static_cast<size_t>(i) + 1] == t.vf_offsets[static_cast<size_t>(i)]) ++t.num_isolated_vertices;
+
+  // Boundary loops: follow boundary half-edges from -> to. At a vertex where several loops
+  // touch (non-manifold boundary vertex) any unused outgoing boundary half-edge is taken.
+  {
+    std::sort(boundary_he.begin(), boundary_he.end());
+    std::vector<char> used(boundary_he.size(), 0);
+    auto first_out = [&](int v) {
+      return std::lower_bound(boundary_he.begin(), boundary_he.end(), std::make_pair(v, -1)) -
+             boundary_he.begin();
+    };
+    for (size_t s = 0; s < boundary_he.size(); ++s) {
+      if (used[s]) continue;
+      std::vector<int> loop;
+      size_t cur = s;
+      while (true) {
+        used[cur] = 1;
+        const auto [a, b] = boundary_he[cur];
+        loop.push_back(a);
+        if (t.boundary_next[static_cast<size_t>(a)] < 0) t.boundary_next[static_cast<size_t>(a)] = b;
+        if (t.boundary_prev[static_cast<size_t>(b)] < 0) t.boundary_prev[static_cast<size_t>(b)] = a;
+        long nxt = -1;
+        for (auto k = first_out(b); k < static_cast<long>(boundary_he.size()) &&
+                                    boundary_he[static_cast<size_t>(k)].first == b; ++k)
+          if (!used[static_cast<size_t>(k)]) {
+            nxt = k;
+            break;
+          }
+        if (nxt < 0) break;
+        cur = static_cast<size_t>(nxt);
+      }
+      t.boundary_loops.push_back(std::move(loop));
+    }
+  }
+
+  // Connected components (BFS over vv).
+  t.component.assign(static_cast<size_t>(n), -1);
+  std::vector<int> stack;
+  for (int s = 0; s < n; ++s) {
+    if (t.component[static_cast<size_t>(s)] >= 0) continue;
+    const int c = t.num_components++;
+    t.component[static_cast<size_t>(s)] = c;
+    stack.push_back(s);
+    while (!stack.empty()) {
+      const int v = stack.back();
+      stack.pop_back();
+      for (int w : t.neighbors(v))
+        if (t.component[static_cast<size_t>(w)] < 0) {
+          t.component[static_cast<size_t>(w)] = c;
+          stack.push_back(w);
+        }
+    }
+  }
+  return t;
+}
+
+int genus(const MeshTopology& t) {
+  const int nc = t.num_components;
+  std::vector<long long> V(static_cast<size_t>(nc), 0), E(static_cast<size_t>(nc), 0),
+      F(static_cast<size_t>(nc), 0), B(static_cast<size_t>(nc), 0);
+  for (int i = 0; i < t.num_vertices; ++i) {
+    const auto c = static_cast<size_t>(t.component[static_cast<size_t>(i)]);
+    ++V[c];
+    for (int j : t.neighbors(i))
+      if (j > i) ++E[c];
+    F[c] += static_cast<long long>(t.faces_of(i).size());  // each face counted 3 times
+  }
+  for (const auto& loop : t.boundary_loops)
+    if (!loop.empty()) ++B[static_cast<size_t>(t.component[static_cast<size_t>(loop.front())])];
+  long long g = 0;
+  for (size_t c = 0; c < static_cast<size_t>(nc); ++c) {
+    if (F[c] == 0) continue;
+    const long long chi = V[c] - E[c] + F[c] / 3;
+    g += (2 - chi - B[c]) / 2;
+  }
+  return static_cast<int>(g);
+}
+
+}  // namespace meshemd

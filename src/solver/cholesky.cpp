@@ -1,0 +1,77 @@
+#include "meshemd/solver/cholesky.h"
+
+#include "meshemd/core/errors.h"
+
+#ifdef MESHEMD_WITH_CHOLMOD
+#include <Eigen/CholmodSupport>
+#else
+#include <Eigen/SparseCholesky>
+#endif
+
+namespace meshemd {
+
+struct CholeskySolver::Impl {
+#ifdef MESHEMD_WITH_CHOLMOD
+  Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Lower> solver;
+#else
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> solver;
+#endif
+  bool analyzed = false;
+  bool factorized = false;
+  int n = 0;
+};
+
+CholeskySolver::CholeskySolver() : impl_(std::make_unique<Impl>()) {}
+CholeskySolver::~CholeskySolver() = default;
+CholeskySolver::CholeskySolver(CholeskySolver&&) noexcept = default;
+CholeskySolver& CholeskySolver::operator=(CholeskySolver&&) noexcept = default;
+
+std::string CholeskySolver::backend() {
+#ifdef MESHEMD_WITH_CHOLMOD
+  return "cholmod";
+#else
+  return "eigen-simplicial-ldlt";
+#endif
+}
+
+void CholeskySolver::analyze(const Eigen::SparseMatrix<double>& A) {
+  if (A.rows() != A.cols()) throw SolverError("Cholesky: matrix is not square");
+  impl_->solver.analyzePattern(A);
+  if (impl_->solver.info() != Eigen::Success) throw SolverError("Cholesky: symbolic analysis failed");
+  impl_->analyzed = true;
+  impl_->factorized = false;
+  impl_->n = static_cast<int>(A.rows());
+  ++analyses_;
+}
+
+void CholeskySolver::factorize(const Eigen::SparseMatrix<double>& A) {
+  if (!impl_->analyzed || A.rows() != impl_->n)
+    throw SolverError("Cholesky: factorize() without a matching analyze()");
+  impl_->solver.factorize(A);
+  ++factorizations_;
+  if (impl_->solver.info() != Eigen::Success) {
+    impl_->factorized = false;
+    throw SolverError("Cholesky: the matrix is not positive definite (numerical factorisation failed)");
+  }
+  impl_->factorized = true;
+}
+
+void CholeskySolver::compute(const Eigen::SparseMatrix<double>& A) {
+  analyze(A);
+  factorize(A);
+}
+
+Eigen::MatrixXd CholeskySolver::solve(const Eigen::MatrixXd& B) const {
+  if (!impl_->factorized) throw SolverError("Cholesky: solve() before a successful factorize()");
+  if (B.rows() != impl_->n) throw SolverError("Cholesky: right-hand side has the wrong size");
+  Eigen::MatrixXd X = impl_->solver.solve(B);
+  ++solves_;
+  if (impl_->solver.info() != Eigen::Success) throw SolverError("Cholesky: solve failed");
+  if (!X.allFinite()) throw SolverError("Cholesky: solution is not finite");
+  return X;
+}
+
+bool CholeskySolver::factorized() const { return impl_->factorized; }
+int CholeskySolver::rows() const { return impl_->n; }
+
+}  // namespace meshemd
