@@ -16,7 +16,7 @@ Runner register_info(CLI::App& app) {
   };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = app.add_subcommand("info", "Counts, topology, size and problems of a mesh");
-  cmd->add_option("input", o->input, "Mesh file (.off .obj .ply .stl)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("input", o->input, "Mesh file (.off .obj .ply .stl)")->required();
   add_common_options(cmd, o->common, false);
   return [o]() {
     StageTimer timer = make_timer(o->common);

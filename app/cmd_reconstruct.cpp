@@ -19,9 +19,9 @@ Runner register_reconstruct(CLI::App& app) {
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = app.add_subcommand(
       "reconstruct", "Rebuild a surface from a per-vertex signal (Eq. 16-18)");
-  cmd->add_option("input", o->input, "The mesh whose surface is rebuilt")->required()->check(CLI::ExistingFile);
+  cmd->add_option("input", o->input, "The mesh whose surface is rebuilt")->required();
   cmd->add_option("fields", o->fields, "PLY with the per-vertex signal (same vertex count)")
-      ->required()->check(CLI::ExistingFile);
+      ->required();
   cmd->add_option("--field", o->field, "Name of the vertex property holding the signal")->capture_default_str();
   cmd->add_option("-o,--output", o->output, "Output mesh (.off .obj .ply .stl)")->required();
   cmd->add_option("--target", o->target,

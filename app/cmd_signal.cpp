@@ -16,7 +16,7 @@ Runner register_signal(CLI::App& app) {
   };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = app.add_subcommand("signal", "Compute the mean-curvature signal s = Δv·n (Eq. 4)");
-  cmd->add_option("input", o->input, "Input mesh")->required()->check(CLI::ExistingFile);
+  cmd->add_option("input", o->input, "Input mesh")->required();
   cmd->add_option("-o,--output", o->output, "Output .ply with vertex property 'signal'")->required();
   cmd->add_option("--boundary-rows", o->boundary_rows,
                   "Boundary Laplacian rows: normal-plane (1-ring projected on the boundary's "

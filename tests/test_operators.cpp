@@ -1,1 +1,173 @@
+// Geometry operators against independent computations and exact facts.
 #include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_helpers.h"
+
+using namespace meshemd;
+
+TEST(Cotan, MatchesAngleFormulaSymmetricRowsSumToZero) {
+  const Mesh m = test::jitter(icosphere(2), 0.03, 3);
+  const Eigen::MatrixXd L = Eigen::MatrixXd(cotan_laplacian(m));
+  // Independent: angles by acos, cot = 1 / tan.
+  Eigen::MatrixXd ref = Eigen::MatrixXd::Zero(m.num_vertices(), m.num_vertices());
+  for (int f = 0; f < m.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int o = m.F(f, k), i = m.F(f, (k + 1) % 3), j = m.F(f, (k + 2) % 3);
+      const Eigen::Vector3d a = (m.V.row(i) - m.V.row(o)).normalized(),
+                            b = (m.V.row(j) - m.V.row(o)).normalized();
+      const double w = 1.0 / std::tan(std::acos(a.dot(b)));
+      ref(i, j) += w;
+      ref(j, i) += w;
+      ref(i, i) -= w;
+      ref(j, j) -= w;
+    }
+  EXPECT_LT((L - ref).cwiseAbs().maxCoeff(), 1e-10 * ref.cwiseAbs().maxCoeff());
+  EXPECT_LT((L - L.transpose()).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LT((L * Eigen::VectorXd::Ones(m.num_vertices())).cwiseAbs().maxCoeff(), 1e-12);
+  // Negative semidefinite on this (Delaunay-like) mesh: x^T L x <= 0.
+  const Eigen::VectorXd x = Eigen::VectorXd::Random(m.num_vertices());
+  EXPECT_LE(x.dot(L * x), 0.0);
+}
+
+TEST(Cotan, DegenerateTrianglesGiveFiniteOperators) {
+  // A fan with a zero-area triangle (collinear) and a needle sliver.
+  Mesh m;
+  m.V.resize(6, 3);
+  m.V << 0, 0, 0, 1, 0, 0, 2, 0, 0, 1, 1, 0, 1, 1e-13, 0, 0, -1, 0;
+  m.F.resize(4, 3);
+  m.F << 0, 1, 3, 1, 2, 3, 0, 2, 4, 0, 5, 1;  // face 2 is collinear (0, 2 and 4 nearly)
+  m.F.row(2) << 0, 1, 2;                       // exactly collinear: zero area
+  const SurfaceOperators ops = build_surface_operators(m);
+  EXPECT_TRUE(Eigen::MatrixXd(ops.L).allFinite());
+  EXPECT_TRUE(ops.areas.allFinite());
+  EXPECT_TRUE(ops.normals.allFinite());
+  EXPECT_EQ(ops.degenerate_triangles, 1);
+  EXPECT_TRUE(mean_curvature_signal(ops, m.V).allFinite());
+  // The needle: a vertex 1e-13 away from an edge makes a huge cotangent; it is clamped.
+  Mesh needle = m;
+  needle.F.row(2) << 0, 4, 1;
+  const Eigen::SparseMatrix<double> L = cotan_laplacian(needle);
+  EXPECT_TRUE(Eigen::MatrixXd(L).allFinite());
+  EXPECT_LE(Eigen::MatrixXd(L).cwiseAbs().maxCoeff(), 4 * CotanOptions{}.max_cot);
+}
+
+TEST(VoronoiAreas, SumToSurfaceAreaIncludingObtuseTriangles) {
+  for (const Mesh& m : {icosphere(3), test::jitter(grid(12, 9, 2.0, 1.0), 0.06, 5, true),
+                        test::load("fandisk.off")}) {
+    double total = 0;
+    for (int f = 0; f < m.num_faces(); ++f) {
+      const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+      total += 0.5 * (b - a).cross(c - a).norm();
+    }
+    const Eigen::VectorXd A = voronoi_areas(m);
+    EXPECT_NEAR(A.sum(), total, 1e-12 * total);
+    EXPECT_GT(A.minCoeff(), 0.0);
+  }
+}
+
+TEST(VoronoiAreas, RegularGridHasCellAreas) {
+  // Right triangles: the mixed area of an interior vertex of a unit-spacing grid is 1.
+  const Mesh m = grid(6, 6, 6.0, 6.0);
+  const Eigen::VectorXd A = voronoi_areas(m);
+  EXPECT_NEAR(A[3 * 7 + 3], 1.0, 1e-14);
+}
+
+TEST(Normals, PointOutwardOnSpheres) {
+  const Mesh m = icosphere(3, 2.0);
+  const Eigen::MatrixXd N = vertex_normals(m);
+  for (int i = 0; i < m.num_vertices(); ++i) {
+    EXPECT_NEAR(N.row(i).norm(), 1.0, 1e-14);
+    EXPECT_GT(N.row(i).dot(m.V.row(i).normalized()), 0.999);
+  }
+}
+
+TEST(Topology, BoundaryLoopsComponentsGenus) {
+  const Mesh d = disk(5, 24);
+  const MeshTopology td = build_topology(d);
+  ASSERT_EQ(td.boundary_loops.size(), 1u);
+  EXPECT_EQ(td.boundary_loops[0].size(), 24u);
+  EXPECT_EQ(genus(td), 0);
+  for (int v : td.boundary_loops[0]) EXPECT_NEAR(d.V.row(v).norm(), 1.0, 1e-12);
+
+  const MeshTopology tt = build_topology(torus(20, 12));
+  EXPECT_EQ(tt.boundary_loops.size(), 0u);
+  EXPECT_EQ(genus(tt), 1);
+  EXPECT_EQ(tt.num_components, 1);
+  EXPECT_EQ(tt.num_nonmanifold_edges, 0);
+  EXPECT_EQ(tt.num_inconsistent_edges, 0);
+
+  // Two spheres in one mesh: two components, genus 0 each.
+  const Mesh a = icosphere(1);
+  Mesh two;
+  two.V.resize(2 * a.V.rows(), 3);
+  two.V << a.V, (a.V.array() + 5.0).matrix();
+  two.F.resize(2 * a.F.rows(), 3);
+  two.F << a.F, (a.F.array() + static_cast<int>(a.V.rows())).matrix();
+  const MeshTopology t2 = build_topology(two);
+  EXPECT_EQ(t2.num_components, 2);
+  EXPECT_EQ(genus(t2), 0);
+
+  EXPECT_EQ(genus(build_topology(test::load("double-torus-example.off"))), 2);
+  const MeshTopology lion = build_topology(test::load("lion.off"));
+  EXPECT_EQ(lion.boundary_loops.size(), 5u);
+
+  // A flipped face is counted as inconsistently oriented (3 edges).
+  Mesh flipped = icosphere(1);
+  std::swap(flipped.F(0, 1), flipped.F(0, 2));
+  EXPECT_EQ(build_topology(flipped).num_inconsistent_edges, 3);
+}
+
+TEST(KRing, SizesOnRegularMeshAndWholeComponent) {
+  const Mesh m = icosphere(3);  // valence 6 except the 12 original vertices (valence 5)
+  const MeshTopology t = build_topology(m);
+  KRingCollector kr(t);
+  int v6 = -1;
+  for (int i = 0; i < m.num_vertices(); ++i)
+    if (t.neighbors(i).size() == 6) {
+      // far from the valence-5 vertices: all 2-ring neighbours are valence 6
+      bool regular = true;
+      for (int j : kr.collect(i, 3))
+        if (t.neighbors(j).size() != 6) regular = false;
+      if (regular) {
+        v6 = i;
+        break;
+      }
+    }
+  ASSERT_GE(v6, 0);
+  EXPECT_EQ(kr.collect(v6, 1).size(), 6u);
+  EXPECT_EQ(kr.collect(v6, 2).size(), 18u);
+  EXPECT_EQ(kr.collect(v6, 3).size(), 36u);
+  EXPECT_EQ(kr.collect(0, 1000).size(), static_cast<size_t>(m.num_vertices() - 1));
+}
+
+TEST(Subdivision, VertexCountsAndShape) {
+  const Mesh oct = midpoint_subdivide(octahedron(), 5);
+  EXPECT_EQ(oct.num_vertices(), 4098);  // the paper's Fig. 4 model
+  EXPECT_EQ(oct.num_faces(), 8192);
+  const Mesh ico = icosphere(2);
+  const Mesh loop = loop_subdivide(ico, 1);
+  const MeshTopology t = build_topology(loop);
+  EXPECT_EQ(loop.num_vertices(), ico.num_vertices() + build_topology(ico).num_edges);
+  EXPECT_EQ(genus(t), 0);
+  EXPECT_EQ(t.num_boundary_edges, 0);
+  // Loop subdivision shrinks a sphere slightly but keeps it round.
+  const Eigen::VectorXd r = loop.V.rowwise().norm();
+  EXPECT_LT(r.maxCoeff() - r.minCoeff(), 0.02);
+  EXPECT_LT(r.maxCoeff(), 1.0);
+  // Open meshes keep one boundary loop.
+  EXPECT_EQ(build_topology(loop_subdivide(disk(3, 12), 2)).boundary_loops.size(), 1u);
+}
+
+TEST(Mesh, MeanEdgeLengthAndValidation) {
+  const Mesh g = grid(4, 4, 4.0, 4.0);
+  // 40 axis edges of length 1, 16 diagonals of length sqrt 2.
+  EXPECT_NEAR(mean_edge_length(g), (40 + 16 * std::sqrt(2.0)) / 56, 1e-14);
+  Mesh bad = g;
+  bad.F(0, 0) = 99;
+  EXPECT_THROW(validate_mesh(bad), InvalidInput);
+  bad = g;
+  bad.V(0, 0) = std::nan("");
+  EXPECT_THROW(build_surface_operators(bad), InvalidInput);
+}

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# The main job on the embedded default mesh: fandisk from CGAL's data set (installed by
+# scripts/setup.sh). Usage: main_job.sh MESHEMD_BINARY DATA_DIR OUT_DIR
+# Grows with the project into decompose -> filter -> denoise.
+set -euo pipefail
+bin=$1 data=$2 out=$3
+mesh="$data/fandisk.off"
+mkdir -p "$out"
+"$bin" info "$mesh"
+"$bin" signal "$mesh" -o "$out/fandisk_signal.ply" --json > "$out/signal.json"
+# Rebuild the surface from the signal (s' = s): the delta target gives the mesh back.
+"$bin" reconstruct "$mesh" "$out/fandisk_signal.ply" --field signal -o "$out/fandisk_rebuilt.off" \
+  --target delta --json > "$out/reconstruct_delta.json"
+"$bin" reconstruct "$mesh" "$out/fandisk_signal.ply" --field signal -o "$out/fandisk_rebuilt_paper.off" \
+  --target paper --json > "$out/reconstruct_paper.json"
+echo "main job: outputs in $out:"
+ls -l "$out"

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs what meshemd needs from Debian's packages (only what is missing) and unpacks the
+# test meshes of CGAL's data set (package libcgal-demo) into data/cgal/meshes.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+packages=(g++ cmake ninja-build pkg-config
+          libeigen3-dev libsuitesparse-dev libopenblas-dev libopenmesh-dev
+          libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev libcgal-demo)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  sudo_cmd=""
+  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+  $sudo_cmd apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+if [ ! -f "$root/data/cgal/meshes/fandisk.off" ]; then
+  tarball=$(dpkg -L libcgal-demo | grep '/data.tar.gz$' | head -n 1)
+  [ -n "$tarball" ] || { echo "setup: libcgal-demo has no data.tar.gz" >&2; exit 1; }
+  mkdir -p "$root/data/cgal"
+  tar xzf "$tarball" -C "$root/data/cgal" --strip-components=1 data/meshes
+  echo "setup: CGAL meshes in data/cgal/meshes ($(ls "$root/data/cgal/meshes" | wc -l) files)"
+fi

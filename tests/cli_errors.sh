@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Bad input: one-line error naming the file, non-zero exit, nothing written, input untouched.
+set -uo pipefail
+out=$1
+rm -rf "$out"; mkdir -p "$out"
+passed=0 failed=0
+check() {  # check NAME EXPECTED_SUBSTRING -- command...
+  local name=$1 want=$2; shift 3
+  local err rc
+  err=$("$@" 2>&1 >/dev/null); rc=$?
+  if [ $rc -ne 0 ] && [ "$(printf '%s\n' "$err" | wc -l)" -eq 1 ] && [[ "$err" == *"$want"* ]]; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1)); echo "FAIL $name: rc=$rc err=<$err>"
+  fi
+}
+printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 9\n' > "$out/bad_index.off"
+printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n' > "$out/short.off"
+printf 'this is not a mesh\n' > "$out/garbage.ply"
+printf 'OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0.5\n3 0 1 2\n3 1 3 2\n' > "$out/ok.off"
+cp "$out/ok.off" "$out/ok_copy.off"
+check missing "nope.off" -- "$MESHEMD" info "$out/nope.off"
+check bad_index "bad_index.off" -- "$MESHEMD" signal "$out/bad_index.off" -o "$out/x1.ply"
+check short "short.off" -- "$MESHEMD" signal "$out/short.off" -o "$out/x2.ply"
+check garbage "garbage.ply" -- "$MESHEMD" info "$out/garbage.ply"
+check overwrite "refusing to overwrite" -- "$MESHEMD" reconstruct "$out/ok.off" "$out/ok.off" -o "$out/ok.off"
+check not_ply "must be .ply" -- "$MESHEMD" signal "$out/ok.off" -o "$out/x3.off"
+check no_folder "does not exist" -- "$MESHEMD" signal "$out/ok.off" -o "$out/no/such/x4.ply"
+"$MESHEMD" signal "$out/ok.off" -o "$out/ok_signal.ply" -q
+check no_field "no vertex field named 'curv'" -- "$MESHEMD" reconstruct "$out/ok.off" "$out/ok_signal.ply" --field curv -o "$out/x5.off"
+check bad_mu "mu must be" -- "$MESHEMD" reconstruct "$out/ok.off" "$out/ok_signal.ply" --mu -2 -o "$out/x6.off"
+check bad_ext "unknown mesh format" -- "$MESHEMD" signal "$out/ok.off" -o "$out/x7.xyz"
+for x in x1.ply x2.ply x3.off x5.off x6.off x7.xyz; do
+  if [ -e "$out/$x" ]; then failed=$((failed + 1)); echo "FAIL: $x was written"; else passed=$((passed + 1)); fi
+done
+if ls "$out" | grep -q '\.tmp\.'; then failed=$((failed + 1)); echo "FAIL: temporary left"; else passed=$((passed + 1)); fi
+if cmp -s "$out/ok.off" "$out/ok_copy.off"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: input modified"; fi
+echo "cli_errors: $passed passed, $failed failed"
+[ $failed -eq 0 ]

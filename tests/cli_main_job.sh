@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Runs the README's main job (scripts/main_job.sh) and checks its outputs.
+set -euo pipefail
+data=$1 out=$2
+here=$(cd "$(dirname "$0")" && pwd)
+rm -rf "$out"
+bash "$here/../scripts/main_job.sh" "$MESHEMD" "$data" "$out"
+fail() { echo "FAIL: $*"; exit 1; }
+for f in fandisk_signal.ply fandisk_rebuilt.off fandisk_rebuilt_paper.off signal.json reconstruct_delta.json; do
+  [ -s "$out/$f" ] || fail "missing output $f"
+done
+grep -q '"command": "signal"' "$out/signal.json" || fail "signal report lacks command"
+grep -q '"vertices": 6475' "$out/signal.json" || fail "signal report lacks vertex count"
+grep -q 'property double signal' "$out/fandisk_signal.ply" || fail "PLY lacks the signal property"
+grep -q 'property uchar red' "$out/fandisk_signal.ply" || fail "PLY lacks colours"
+# The delta target reproduces the mesh: mean displacement below 1e-9 mean edge lengths.
+mean=$(sed -n '/displacement_mean_edge_lengths/,/}/s/.*"mean": \([-0-9.e+]*\).*/\1/p' "$out/reconstruct_delta.json")
+awk -v m="$mean" 'BEGIN { exit !(m + 0 < 1e-9) }' || fail "delta identity error $mean"
+# A report is valid JSON with timings.
+grep -q '"timings_s"' "$out/reconstruct_delta.json" || fail "no timings"
+# Round trip: the rebuilt mesh reads back with the same counts.
+"$MESHEMD" info "$out/fandisk_rebuilt.off" --json | grep -q '"vertices": 6475' || fail "rebuilt mesh unreadable"
+echo "cli_main_job: 1 passed, 0 failed"
