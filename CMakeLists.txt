@@ -51,7 +51,7 @@ endif()
 # ---- install + find_package config -------------------------------------------------------
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/meshemd DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS meshemd meshemd_warnings EXPORT meshemdTargets
+install(TARGETS meshemd EXPORT meshemdTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -7,4 +7,4 @@ add_executable(meshemd_cli
 )
 set_target_properties(meshemd_cli PROPERTIES OUTPUT_NAME meshemd)
 target_link_libraries(meshemd_cli PRIVATE meshemd::meshemd CLI11::CLI11 nlohmann_json::nlohmann_json
-  meshemd_warnings)
+  $<BUILD_INTERFACE:meshemd_warnings>)

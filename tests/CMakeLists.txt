@@ -22,3 +22,12 @@ add_test(NAME cli_main_job
 add_test(NAME cli_errors
   COMMAND ${CMAKE_COMMAND} -E env MESHEMD=$<TARGET_FILE:meshemd_cli>
           bash ${PROJECT_SOURCE_DIR}/tests/cli_errors.sh ${CMAKE_CURRENT_BINARY_DIR}/tmp/clierr)
+
+# Install into a scratch prefix and build a downstream project against it (find_package).
+add_test(NAME install_and_find_package
+  COMMAND bash -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/tmp/prefix' '${CMAKE_CURRENT_BINARY_DIR}/tmp/consumer' && \
+    '${CMAKE_COMMAND}' --install '${PROJECT_BINARY_DIR}' --prefix '${CMAKE_CURRENT_BINARY_DIR}/tmp/prefix' >/dev/null && \
+    '${CMAKE_COMMAND}' -S '${PROJECT_SOURCE_DIR}/tests/consumer' -B '${CMAKE_CURRENT_BINARY_DIR}/tmp/consumer' \
+      -DCMAKE_PREFIX_PATH='${CMAKE_CURRENT_BINARY_DIR}/tmp/prefix' -DCMAKE_BUILD_TYPE=Release >/dev/null && \
+    '${CMAKE_COMMAND}' --build '${CMAKE_CURRENT_BINARY_DIR}/tmp/consumer' >/dev/null && \
+    '${CMAKE_CURRENT_BINARY_DIR}/tmp/consumer/consumer'")
