@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "meshemd/core/errors.h"
+#include "meshemd/operators/surface_operators.h"
 
 namespace meshemd::cli {
 
@@ -59,6 +60,67 @@ void check_output(const std::string& output, const std::vector<std::string>& inp
 
 StageTimer make_timer(const CommonOptions& common) {
   return StageTimer(!common.quiet && stderr_is_terminal());
+}
+
+}  // namespace meshemd::cli
+
+namespace meshemd::cli {
+
+void add_emd_options(CLI::App* cmd, EmdOptions& emd) {
+  cmd->add_option("--levels", emd.levels, "Number of IMFs to extract")->capture_default_str();
+  cmd->add_option("--sd", emd.sd_threshold, "SD: sifting stops when SD falls below this")->capture_default_str();
+  cmd->add_option("--max-sift", emd.max_sift, "Cap on sifting iterations per IMF")->capture_default_str();
+}
+
+ReconstructionTarget ReconstructionFlags::parsed_target() const {
+  return parse_reconstruction_target(target);
+}
+
+ReconstructionOptions ReconstructionFlags::parsed_options() const {
+  ReconstructionOptions o = options;
+  o.boundary_rows = parse_boundary_rows(boundary_rows);
+  if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
+  return o;
+}
+
+nlohmann::json ReconstructionFlags::json() const {
+  return {{"target", target}, {"mu", options.mu}, {"nu", options.nu}, {"boundary_rows", boundary_rows}};
+}
+
+void add_reconstruction_options(CLI::App* cmd, ReconstructionFlags& f) {
+  cmd->add_option("--target", f.target,
+                  "Laplacian target: delta = Δv + (s'-s)n (exact for s'=s), paper = s'n (Eq. 16)")
+      ->check(CLI::IsMember({"paper", "delta"}))->capture_default_str();
+  cmd->add_option("--mu", f.options.mu, "μ: weight of interior vertex positions")->capture_default_str();
+  cmd->add_option("--nu", f.options.nu, "ν: weight of boundary vertex positions")->capture_default_str();
+  cmd->add_option("--boundary-rows", f.boundary_rows,
+                  "Boundary Laplacian rows: normal-plane (§3), normal-line, plain")
+      ->check(CLI::IsMember({"plain", "normal-plane", "normal-line"}))->capture_default_str();
+}
+
+nlohmann::json decomposition_json(const Decomposition& d) {
+  nlohmann::json imfs = nlohmann::json::array();
+  for (size_t k = 0; k < d.stats.size(); ++k) {
+    const ImfStats& s = d.stats[k];
+    imfs.push_back({{"imf", k + 1},
+                    {"sifting_iterations", s.sifting_iterations},
+                    {"final_sd", s.final_sd},
+                    {"maxima", s.maxima},
+                    {"minima", s.minima},
+                    {"energy", s.energy}});
+  }
+  return {{"method", d.method}, {"levels", d.imfs.size()}, {"stop_reason", d.stop_reason}, {"imfs", imfs}};
+}
+
+EmdProgress emd_progress(const StageTimer& timer, const std::string& label) {
+  if (!timer.showing()) return {};
+  return [&timer, label](int k, int j, double sd) {
+    timer.note(label + "IMF " + std::to_string(k) + ", sifting " + std::to_string(j) + ", SD " + std::to_string(sd));
+  };
+}
+
+std::string stem_of(const std::string& path) {
+  return std::filesystem::path(path).stem().string();
 }
 
 }  // namespace meshemd::cli

@@ -31,3 +31,30 @@ void check_output(const std::string& output, const std::vector<std::string>& inp
 StageTimer make_timer(const CommonOptions& common);
 
 }  // namespace meshemd::cli
+
+#include "meshemd/emd/emd.h"
+#include "meshemd/reconstruct/reconstruct.h"
+
+namespace meshemd::cli {
+
+// EMD flags: --levels, --sd, --max-sift.
+void add_emd_options(CLI::App* cmd, EmdOptions& emd);
+
+// Reconstruction flags: --target, --mu, --nu, --boundary-rows.
+struct ReconstructionFlags {
+  std::string target = "delta";
+  std::string boundary_rows = "normal-plane";
+  ReconstructionOptions options;
+  ReconstructionTarget parsed_target() const;
+  ReconstructionOptions parsed_options() const;
+  nlohmann::json json() const;
+};
+void add_reconstruction_options(CLI::App* cmd, ReconstructionFlags& flags);
+
+nlohmann::json decomposition_json(const Decomposition& d);
+EmdProgress emd_progress(const StageTimer& timer, const std::string& label = "");
+
+// "dir/name.ext" -> "name"
+std::string stem_of(const std::string& path);
+
+}  // namespace meshemd::cli

@@ -10,5 +10,8 @@ using Runner = std::function<int()>;
 Runner register_info(CLI::App& app);
 Runner register_signal(CLI::App& app);
 Runner register_reconstruct(CLI::App& app);
+Runner register_decompose(CLI::App& app);
+Runner register_filter(CLI::App& app);
+Runner register_transfer(CLI::App& app);
 
 }  // namespace meshemd::cli

@@ -15,6 +15,9 @@ int main(int argc, char** argv) {
   runners["info"] = meshemd::cli::register_info(app);
   runners["signal"] = meshemd::cli::register_signal(app);
   runners["reconstruct"] = meshemd::cli::register_reconstruct(app);
+  runners["decompose"] = meshemd::cli::register_decompose(app);
+  runners["filter"] = meshemd::cli::register_filter(app);
+  runners["transfer"] = meshemd::cli::register_transfer(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -13,6 +13,12 @@ add_library(meshemd
   operators/vertex_normals.cpp
   operators/kring.cpp
   operators/surface_operators.cpp
+  operators/edge_distance.cpp
+  emd/extrema.cpp
+  emd/envelope.cpp
+  emd/emd.cpp
+  emd/coordinates.cpp
+  filter/filter.cpp
   core/signal.cpp
   reconstruct/reconstruct.cpp
   solver/cholesky.cpp

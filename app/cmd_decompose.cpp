@@ -1,0 +1,116 @@
+// meshemd decompose IN -o OUT.ply --method emd|coords: EMD of the signal (Algorithm 1), or of
+// the coordinates (the baseline of ref. [34]); with --meshes DIR, the meshes of Fig. 3.
+#include <filesystem>
+#include <memory>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "meshemd/core/errors.h"
+#include "meshemd/core/signal.h"
+#include "meshemd/emd/coordinates.h"
+#include "meshemd/filter/filter.h"
+
+namespace meshemd::cli {
+
+Runner register_decompose(CLI::App& app) {
+  struct Opts {
+    std::string input, output, method = "emd", meshes;
+    EmdOptions emd;
+    ReconstructionFlags rec;
+    CommonOptions common;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* cmd = app.add_subcommand("decompose", "Decompose the signal into IMFs + residue (Algorithm 1)");
+  cmd->add_option("input", o->input, "Input mesh")->required();
+  cmd->add_option("-o,--output", o->output, "Output .ply with fields signal, imf1..K, residue")->required();
+  cmd->add_option("--method", o->method, "emd: EMD of the signal s; coords: EMD of x, y, z (ref. [34])")
+      ->check(CLI::IsMember({"emd", "coords"}))->capture_default_str();
+  cmd->add_option("--meshes", o->meshes,
+                  "Folder for the meshes of each IMF plus the residue, and of the residue (Fig. 3)");
+  add_emd_options(cmd, o->emd);
+  add_reconstruction_options(cmd, o->rec);
+  add_common_options(cmd, o->common, true);
+  return [o]() {
+    check_output(o->output, {o->input}, true);
+    if (!o->meshes.empty() && !std::filesystem::is_directory(o->meshes))
+      throw IOError(o->meshes + ": folder does not exist");
+    if (const std::string why = o->emd.validate(); !why.empty()) throw InvalidInput(why);
+    const ReconstructionOptions ro = o->rec.parsed_options();
+    const ReconstructionTarget target = o->rec.parsed_target();
+    StageTimer timer = make_timer(o->common);
+    timer.start("read");
+    const MeshFile file = read_mesh(o->input);
+    const Mesh& mesh = file.mesh;
+    timer.start("operators");
+    const SurfaceOperators ops = build_surface_operators(mesh);
+    SignalOptions so;
+    so.boundary_rows = ro.boundary_rows;
+    WriteOptions wo;
+    wo.binary = !o->common.ascii;
+    nlohmann::json r = start_report("decompose", o->input, file);
+    r["output"] = o->output;
+    r["parameters"] = {{"method", o->method}, {"levels", o->emd.levels}, {"sd", o->emd.sd_threshold},
+                       {"max_sift", o->emd.max_sift}, {"reconstruction", o->rec.json()}};
+    const std::string stem = stem_of(o->input);
+    if (o->method == "emd") {
+      timer.start("signal");
+      const Eigen::VectorXd s = mean_curvature_signal(ops, mesh.V, so);
+      timer.start("emd");
+      const Decomposition d = emd(ops, s, o->emd, emd_progress(timer));
+      timer.start("write");
+      wo.fields = {{"signal", s}};
+      for (size_t k = 0; k < d.imfs.size(); ++k) wo.fields.push_back({"imf" + std::to_string(k + 1), d.imfs[k]});
+      wo.fields.push_back({"residue", d.residue});
+      wo.color_field = "signal";
+      write_mesh(o->output, mesh, wo);
+      if (!o->meshes.empty()) {
+        timer.start("reconstruct");
+        const SurfaceReconstructor rec(mesh, ops, ro);
+        auto write_signal_mesh = [&](const Eigen::VectorXd& sig, const std::string& name) {
+          WriteOptions mw = wo;
+          mw.fields = {{"signal", sig}};
+          mw.color_field = "signal";
+          write_mesh(o->meshes + "/" + stem + "_" + name + ".ply", Mesh{rec.reconstruct(sig, target), mesh.F}, mw);
+        };
+        for (size_t k = 0; k < d.imfs.size(); ++k)
+          write_signal_mesh(d.imfs[k] + d.residue, "imf" + std::to_string(k + 1));
+        write_signal_mesh(d.residue, "residue");
+      }
+      r["decomposition"] = decomposition_json(d);
+    } else {
+      timer.start("emd");
+      const CoordinateDecomposition d = emd_coordinates(ops, mesh.V, o->emd, emd_progress(timer));
+      timer.start("write");
+      const char* axis = "xyz";
+      wo.fields.clear();
+      for (int c = 0; c < 3; ++c) {
+        const Decomposition& a = d.axis[static_cast<size_t>(c)];
+        for (size_t k = 0; k < a.imfs.size(); ++k)
+          wo.fields.push_back({std::string(1, axis[c]) + "_imf" + std::to_string(k + 1), a.imfs[k]});
+        wo.fields.push_back({std::string(1, axis[c]) + "_residue", a.residue});
+      }
+      write_mesh(o->output, mesh, wo);
+      if (!o->meshes.empty()) {
+        const int K = d.levels();
+        WriteOptions mw;
+        mw.binary = wo.binary;
+        const Eigen::MatrixXd R = coordinate_residue(d, K);
+        for (int k = 1; k <= K; ++k) {
+          Eigen::MatrixXd V = R;
+          for (int c = 0; c < 3; ++c) V.col(c) += d.axis[static_cast<size_t>(c)].imfs[static_cast<size_t>(k - 1)];
+          write_mesh(o->meshes + "/" + stem + "_coords_imf" + std::to_string(k) + ".ply", Mesh{V, mesh.F}, mw);
+        }
+        write_mesh(o->meshes + "/" + stem + "_coords_residue.ply", Mesh{R, mesh.F}, mw);
+      }
+      r["decomposition"] = {{"x", decomposition_json(d.axis[0])},
+                            {"y", decomposition_json(d.axis[1])},
+                            {"z", decomposition_json(d.axis[2])}};
+    }
+    timer.stop();
+    add_timings(r, timer);
+    if (o->common.json) emit(r);
+    return 0;
+  };
+}
+
+}  // namespace meshemd::cli

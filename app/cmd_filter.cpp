@@ -1,0 +1,179 @@
+// meshemd filter IN -o OUT --gains 1,2.5,1 | --preset NAME: filter design (Eq. 19), globally or
+// in a region (Fig. 10). One decomposition and one factorisation serve all requested filters.
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "meshemd/core/errors.h"
+#include "meshemd/core/signal.h"
+#include "meshemd/emd/coordinates.h"
+#include "meshemd/filter/filter.h"
+
+namespace meshemd::cli {
+namespace {
+
+std::vector<int> read_vertex_list(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw IOError(path + ": cannot open vertex list");
+  std::vector<int> v;
+  std::string line;
+  int lineno = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (const size_t h = line.find('#'); h != std::string::npos) line.resize(h);
+    std::istringstream ss(line);
+    std::string tok;
+    while (ss >> tok) {
+      size_t used = 0;
+      long long x = -1;
+      try {
+        x = std::stoll(tok, &used);
+      } catch (...) {
+        used = 0;
+      }
+      if (used != tok.size() || x < 0 || x > 2147483647LL)
+        throw IOError(path + ":" + std::to_string(lineno) + ": '" + tok + "' is not a vertex index");
+      v.push_back(static_cast<int>(x));
+    }
+  }
+  return v;
+}
+
+}  // namespace
+
+Runner register_filter(CLI::App& app) {
+  struct Opts {
+    std::string input, output, method = "emd";
+    std::vector<std::string> gains, presets;
+    std::string outside_gains, outside_preset;
+    std::string region_vertices, region_field;
+    std::vector<double> region_sphere;
+    double blend_width = 5.0;
+    EmdOptions emd;
+    ReconstructionFlags rec;
+    CommonOptions common;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* cmd = app.add_subcommand("filter", "Scale IMFs by gains and rebuild the surface (Eq. 19)");
+  cmd->add_option("input", o->input, "Input mesh")->required();
+  cmd->add_option("-o,--output", o->output,
+                  "Output mesh; with several filters, OUT's stem gets _1, _2, ... in the order given")->required();
+  cmd->add_option("--method", o->method, "emd: filter the signal; coords: filter x, y, z (ref. [34])")
+      ->check(CLI::IsMember({"emd", "coords"}))->capture_default_str();
+  cmd->add_option("--gains", o->gains, "Gains of IMF 1..K, e.g. 1,2.5,1 (repeatable)");
+  cmd->add_option("--preset", o->presets, "low-pass, high-enhancement, band-stop, band-enhancement (repeatable)");
+  cmd->add_option("--region-vertices", o->region_vertices, "File of vertex indices: the region filtered by --gains/--preset");
+  cmd->add_option("--region-sphere", o->region_sphere, "Region: ball cx,cy,cz,r")->delimiter(',')->expected(4);
+  cmd->add_option("--region-field", o->region_field, "Region weights in [0,1] from a PLY field: FILE.ply:NAME");
+  cmd->add_option("--outside-gains", o->outside_gains, "Gains outside the region (default all 1)");
+  cmd->add_option("--outside-preset", o->outside_preset, "Preset outside the region");
+  cmd->add_option("--blend-width", o->blend_width, "Width of the smooth blend at the region's edge, in mean edge lengths")
+      ->capture_default_str();
+  add_emd_options(cmd, o->emd);
+  add_reconstruction_options(cmd, o->rec);
+  add_common_options(cmd, o->common, true);
+  return [o]() {
+    // Filters requested, validated before any work.
+    std::vector<std::pair<std::string, std::vector<double>>> filters;
+    for (const auto& g : o->gains) filters.push_back({g, parse_gains(g)});
+    for (const auto& p : o->presets) filters.push_back({p, preset_gains(p, o->emd.levels)});
+    if (filters.empty()) throw InvalidInput("give at least one --gains or --preset");
+    std::vector<double> outside(static_cast<size_t>(o->emd.levels), 1.0);
+    if (!o->outside_gains.empty()) outside = parse_gains(o->outside_gains);
+    if (!o->outside_preset.empty()) outside = preset_gains(o->outside_preset, o->emd.levels);
+    const int regions = (!o->region_vertices.empty()) + (!o->region_sphere.empty()) + (!o->region_field.empty());
+    if (regions > 1) throw InvalidInput("give at most one of --region-vertices, --region-sphere, --region-field");
+    if (const std::string why = o->emd.validate(); !why.empty()) throw InvalidInput(why);
+    const ReconstructionOptions ro = o->rec.parsed_options();
+    const ReconstructionTarget target = o->rec.parsed_target();
+    std::vector<std::string> outputs;
+    if (filters.size() == 1) {
+      outputs.push_back(o->output);
+    } else {
+      const std::filesystem::path p(o->output);
+      for (size_t i = 0; i < filters.size(); ++i)
+        outputs.push_back((p.parent_path() / (p.stem().string() + "_" + std::to_string(i + 1) + p.extension().string())).string());
+    }
+    for (const auto& out : outputs) check_output(out, {o->input});
+
+    StageTimer timer = make_timer(o->common);
+    timer.start("read");
+    const MeshFile file = read_mesh(o->input);
+    const Mesh& mesh = file.mesh;
+    timer.start("operators");
+    const SurfaceOperators ops = build_surface_operators(mesh);
+    Eigen::VectorXd weights;
+    if (regions == 1) {
+      const double width = o->blend_width * ops.mean_edge_length;
+      if (!o->region_vertices.empty()) {
+        weights = region_weights_vertices(mesh, ops.topology, read_vertex_list(o->region_vertices), width);
+      } else if (!o->region_sphere.empty()) {
+        weights = region_weights_sphere(mesh, Eigen::Vector3d(o->region_sphere[0], o->region_sphere[1], o->region_sphere[2]),
+                                        o->region_sphere[3], width);
+      } else {
+        const size_t colon = o->region_field.rfind(':');
+        if (colon == std::string::npos) throw InvalidInput("--region-field expects FILE.ply:NAME");
+        const MeshFile wf = read_mesh(o->region_field.substr(0, colon));
+        if (wf.mesh.num_vertices() != mesh.num_vertices())
+          throw InvalidInput(o->region_field.substr(0, colon) + ": vertex count differs from " + o->input);
+        weights = wf.field(o->region_field.substr(colon + 1)).values.cwiseMax(0.0).cwiseMin(1.0);
+      }
+    }
+    WriteOptions wo;
+    wo.binary = !o->common.ascii;
+    nlohmann::json r = start_report("filter", o->input, file);
+    nlohmann::json results = nlohmann::json::array();
+    if (o->method == "emd") {
+      SignalOptions so;
+      so.boundary_rows = ro.boundary_rows;
+      timer.start("signal");
+      const Eigen::VectorXd s = mean_curvature_signal(ops, mesh.V, so);
+      timer.start("emd");
+      Decomposition d = emd(ops, s, o->emd, emd_progress(timer));
+      r["decomposition"] = decomposition_json(d);
+      timer.start("factorize");
+      const SurfaceFilter filter(mesh, ops, std::move(d), ro);
+      for (size_t i = 0; i < filters.size(); ++i) {
+        timer.start("filter_" + std::to_string(i + 1));
+        const Eigen::VectorXd s2 = regions ? apply_gains(filter.decomposition(), blend_gains(weights, filters[i].second, outside))
+                                           : apply_gains(filter.decomposition(), filters[i].second);
+        const Mesh out{filter.reconstructor().reconstruct(s2, target), mesh.F};
+        if (format_from_path(outputs[i]) == MeshFormat::PLY) {
+          wo.fields = {{"signal", s2}};
+          wo.color_field = "signal";
+        }
+        write_mesh(outputs[i], out, wo);
+        const DisplacementStats ds = displacement_stats(mesh.V, out.V, ops.boundary_vertices);
+        results.push_back({{"filter", filters[i].first}, {"gains", filters[i].second}, {"output", outputs[i]},
+                           {"mean_displacement_edges", ds.mean / ops.mean_edge_length},
+                           {"cg_iterations", filter.reconstructor().last_stats().cg_iterations}});
+      }
+    } else {
+      timer.start("emd");
+      const CoordinateDecomposition d = emd_coordinates(ops, mesh.V, o->emd, emd_progress(timer));
+      for (size_t i = 0; i < filters.size(); ++i) {
+        timer.start("filter_" + std::to_string(i + 1));
+        const Mesh out{regions ? apply_gains(d, blend_gains(weights, filters[i].second, outside))
+                               : apply_gains(d, filters[i].second), mesh.F};
+        write_mesh(outputs[i], out, wo);
+        const DisplacementStats ds = displacement_stats(mesh.V, out.V, ops.boundary_vertices);
+        results.push_back({{"filter", filters[i].first}, {"gains", filters[i].second}, {"output", outputs[i]},
+                           {"mean_displacement_edges", ds.mean / ops.mean_edge_length}});
+      }
+    }
+    timer.stop();
+    r["parameters"] = {{"method", o->method}, {"levels", o->emd.levels}, {"sd", o->emd.sd_threshold},
+                       {"max_sift", o->emd.max_sift}, {"reconstruction", o->rec.json()},
+                       {"region", regions ? (o->region_vertices.empty() ? (o->region_sphere.empty() ? "field" : "sphere") : "vertices") : "none"},
+                       {"outside_gains", outside}, {"blend_width_edges", o->blend_width}};
+    r["filters"] = results;
+    add_timings(r, timer);
+    if (o->common.json) emit(r);
+    return 0;
+  };
+}
+
+}  // namespace meshemd::cli

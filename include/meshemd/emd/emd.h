@@ -1,0 +1,52 @@
+#pragma once
+/// \file emd.h
+/// Empirical Mode Decomposition of a per-vertex function (paper §4.1, Algorithm 1; SPEC §3),
+/// after Wang et al. 2012 (the paper's ref. [34]): g = sum_k f_k + r_N.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "meshemd/operators/surface_operators.h"
+
+namespace meshemd {
+
+struct EmdOptions {
+  int levels = 3;             ///< N: number of IMFs to extract (default 3, paper §6.4)
+  double sd_threshold = 0.1;  ///< SD: sifting stops when SD < threshold (§4.1.3)
+  int max_sift = 10;          ///< cap on sifting iterations per IMF
+  bool parallel_envelopes = true;  ///< upper and lower envelopes in two threads
+  /// Empty if valid, else what is wrong.
+  std::string validate() const;
+};
+
+struct ImfStats {
+  int sifting_iterations = 0;  ///< envelope pairs computed for this IMF
+  double final_sd = 0;         ///< SD = sum (h_j - h_{j-1})^2 / sum h_{j-1}^2 at the last step
+  int maxima = 0, minima = 0;  ///< 1-ring extrema of the IMF itself
+  int input_maxima = 0, input_minima = 0;  ///< of the residue it was sifted from
+  double energy = 0;           ///< sum_i f_k(v_i)^2
+};
+
+/// One decomposition: detail functions (IMFs for EMD, detail levels D_k for FPMD) + residue.
+struct Decomposition {
+  std::string method;                 ///< "emd" or "fpmd"
+  Eigen::VectorXd input;              ///< g
+  std::vector<Eigen::VectorXd> imfs;  ///< f_1 (finest) .. f_K
+  Eigen::VectorXd residue;            ///< r_K = g - sum f_k
+  std::vector<ImfStats> stats;        ///< one per IMF
+  std::string stop_reason;            ///< why extraction stopped
+};
+
+/// Called after each sifting iteration: (imf index from 1, iteration from 1, SD).
+using EmdProgress = std::function<void(int, int, double)>;
+
+/// Algorithm 1. Stops at options.levels IMFs, or earlier when the residue is monotonic on the
+/// surface (only its global maximum and minimum per component remain). The residue is
+/// computed as g minus the sum of the IMFs, so the sum is exact up to one rounding per term.
+/// \throw InvalidInput for bad options or a g of the wrong size / non-finite.
+Decomposition emd(const SurfaceOperators& ops, const Eigen::VectorXd& g,
+                  const EmdOptions& options = {}, const EmdProgress& progress = {});
+
+}  // namespace meshemd

@@ -1,0 +1,26 @@
+#pragma once
+/// \file extrema.h
+/// Local extrema of a per-vertex function (paper §4.1.1 and §4.2.1.2).
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "meshemd/operators/topology.h"
+
+namespace meshemd {
+
+struct Extrema {
+  std::vector<int> maxima;  ///< ascending vertex indices
+  std::vector<int> minima;
+};
+
+/// 1-ring extrema: v_i is a maximum if g_i >= g_j for every 1-ring neighbour j, a minimum if
+/// g_i <= g_j (§4.1.1). Vertices without neighbours are neither. Ties count, so on a plateau
+/// every vertex is both.
+Extrema find_extrema(const MeshTopology& topology, const Eigen::VectorXd& g);
+
+/// Number of maxima and minima that are not the global ones of their component: 0 means the
+/// function is "monotonic" on the surface (only one maximum and one minimum per component).
+int count_interior_extrema(const MeshTopology& topology, const Extrema& extrema);
+
+}  // namespace meshemd

@@ -1,0 +1,33 @@
+#include "meshemd/emd/extrema.h"
+
+#include <algorithm>
+
+namespace meshemd {
+
+Extrema find_extrema(const MeshTopology& t, const Eigen::VectorXd& g) {
+  Extrema e;
+  for (int i = 0; i < t.num_vertices; ++i) {
+    const auto nb = t.neighbors(i);
+    if (nb.empty()) continue;
+    bool is_max = true, is_min = true;
+    for (int j : nb) {
+      if (g[j] > g[i]) is_max = false;
+      if (g[j] < g[i]) is_min = false;
+      if (!is_max && !is_min) break;
+    }
+    if (is_max) e.maxima.push_back(i);
+    if (is_min) e.minima.push_back(i);
+  }
+  return e;
+}
+
+int count_interior_extrema(const MeshTopology& t, const Extrema& e) {
+  std::vector<int> maxc(static_cast<size_t>(t.num_components), 0), minc(static_cast<size_t>(t.num_components), 0);
+  for (int v : e.maxima) ++maxc[static_cast<size_t>(t.component[static_cast<size_t>(v)])];
+  for (int v : e.minima) ++minc[static_cast<size_t>(t.component[static_cast<size_t>(v)])];
+  int extra = 0;
+  for (size_t c = 0; c < maxc.size(); ++c) extra += std::max(0, maxc[c] - 1) + std::max(0, minc[c] - 1);
+  return extra;
+}
+
+}  // namespace meshemd
