@@ -138,7 +138,7 @@ Runner register_filter(CLI::App& app) {
       const SurfaceFilter filter(mesh, ops, std::move(d), ro);
       for (size_t i = 0; i < filters.size(); ++i) {
         timer.start("filter_" + std::to_string(i + 1));
-        const Eigen::VectorXd s2 = regions ? apply_gains(filter.decomposition(), blend_gains(weights, filters[i].second, outside))
+        const Eigen::VectorXd s2 = regions ? apply_local_gains(filter.decomposition(), blend_gains(weights, filters[i].second, outside))
                                            : apply_gains(filter.decomposition(), filters[i].second);
         const Mesh out{filter.reconstructor().reconstruct(s2, target), mesh.F};
         if (format_from_path(outputs[i]) == MeshFormat::PLY) {
@@ -156,7 +156,7 @@ Runner register_filter(CLI::App& app) {
       const CoordinateDecomposition d = emd_coordinates(ops, mesh.V, o->emd, emd_progress(timer));
       for (size_t i = 0; i < filters.size(); ++i) {
         timer.start("filter_" + std::to_string(i + 1));
-        const Mesh out{regions ? apply_gains(d, blend_gains(weights, filters[i].second, outside))
+        const Mesh out{regions ? apply_local_gains(d, blend_gains(weights, filters[i].second, outside))
                                : apply_gains(d, filters[i].second), mesh.F};
         write_mesh(outputs[i], out, wo);
         const DisplacementStats ds = displacement_stats(mesh.V, out.V, ops.boundary_vertices);

@@ -13,5 +13,11 @@ mkdir -p "$out"
   --target delta --json > "$out/reconstruct_delta.json"
 "$bin" reconstruct "$mesh" "$out/fandisk_signal.ply" --field signal -o "$out/fandisk_rebuilt_paper.off" \
   --target paper --json > "$out/reconstruct_paper.json"
+# EMD of the signal into 3 IMFs + residue, with the meshes of each IMF + residue (Fig. 3).
+mkdir -p "$out/fandisk_levels"
+"$bin" decompose "$mesh" -o "$out/fandisk_emd.ply" --meshes "$out/fandisk_levels" --json > "$out/decompose.json"
+# Filters from one decomposition and one factorisation: band enhancement and low-pass.
+"$bin" filter "$mesh" -o "$out/fandisk_filtered.ply" --preset band-enhancement --preset low-pass \
+  --json > "$out/filter.json"
 echo "main job: outputs in $out:"
 ls -l "$out"

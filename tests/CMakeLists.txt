@@ -5,6 +5,8 @@ add_executable(meshemd_tests
   test_operators.cpp
   test_signal.cpp
   test_reconstruct.cpp
+  test_emd.cpp
+  test_filter.cpp
   test_helpers.cpp
 )
 target_link_libraries(meshemd_tests PRIVATE meshemd::meshemd GTest::gtest GTest::gtest_main meshemd_warnings)

@@ -30,7 +30,18 @@ check no_folder "does not exist" -- "$MESHEMD" signal "$out/ok.off" -o "$out/no/
 check no_field "no vertex field named 'curv'" -- "$MESHEMD" reconstruct "$out/ok.off" "$out/ok_signal.ply" --field curv -o "$out/x5.off"
 check bad_mu "mu must be" -- "$MESHEMD" reconstruct "$out/ok.off" "$out/ok_signal.ply" --mu -2 -o "$out/x6.off"
 check bad_ext "unknown mesh format" -- "$MESHEMD" signal "$out/ok.off" -o "$out/x7.xyz"
-for x in x1.ply x2.ply x3.off x5.off x6.off x7.xyz; do
+# EMD commands.
+printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' > "$out/tri.off"
+check transfer_conn "same connectivity" -- "$MESHEMD" transfer "$out/ok.off" "$out/tri.off" -o "$out/x8.off"
+printf 'OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0.5\n3 0 1 2\n3 1 2 3\n' > "$out/ok_flip.off"
+check transfer_faces "face list differs" -- "$MESHEMD" transfer "$out/ok.off" "$out/ok_flip.off" -o "$out/x9.off"
+check bad_gains "bad gain" -- "$MESHEMD" filter "$out/ok.off" -o "$out/x10.off" --gains 1,a,1
+check bad_preset "unknown filter preset" -- "$MESHEMD" filter "$out/ok.off" -o "$out/x11.off" --preset loud
+check no_filter "at least one" -- "$MESHEMD" filter "$out/ok.off" -o "$out/x12.off"
+check bad_levels "levels must be" -- "$MESHEMD" decompose "$out/ok.off" -o "$out/x13.ply" --levels 0
+printf '0 1\n99\n' > "$out/region.txt"
+check bad_region "out of range" -- "$MESHEMD" filter "$out/ok.off" -o "$out/x14.off" --gains 1,2,1 --region-vertices "$out/region.txt"
+for x in x1.ply x2.ply x3.off x5.off x6.off x7.xyz x8.off x9.off x10.off x11.off x12.off x13.ply x14.off; do
   if [ -e "$out/$x" ]; then failed=$((failed + 1)); echo "FAIL: $x was written"; else passed=$((passed + 1)); fi
 done
 if ls "$out" | grep -q '\.tmp\.'; then failed=$((failed + 1)); echo "FAIL: temporary left"; else passed=$((passed + 1)); fi

@@ -20,4 +20,13 @@ awk -v m="$mean" 'BEGIN { exit !(m + 0 < 1e-9) }' || fail "delta identity error 
 grep -q '"timings_s"' "$out/reconstruct_delta.json" || fail "no timings"
 # Round trip: the rebuilt mesh reads back with the same counts.
 "$MESHEMD" info "$out/fandisk_rebuilt.off" --json | grep -q '"vertices": 6475' || fail "rebuilt mesh unreadable"
+# Decomposition: fields and Fig. 3 meshes; filters: one output per preset.
+for f in imf1 imf2 imf3 residue; do
+  grep -q "property double $f" "$out/fandisk_emd.ply" || fail "decomposition lacks $f"
+done
+for f in fandisk_imf1 fandisk_imf2 fandisk_imf3 fandisk_residue; do
+  [ -s "$out/fandisk_levels/$f.ply" ] || fail "missing level mesh $f"
+done
+[ -s "$out/fandisk_filtered_1.ply" ] && [ -s "$out/fandisk_filtered_2.ply" ] || fail "missing filter outputs"
+grep -q '"sifting_iterations"' "$out/decompose.json" || fail "decompose report lacks IMF statistics"
 echo "cli_main_job: 1 passed, 0 failed"

@@ -23,9 +23,9 @@ Eigen::MatrixXd apply_gains(const CoordinateDecomposition& d, const std::vector<
   return V;
 }
 
-Eigen::MatrixXd apply_gains(const CoordinateDecomposition& d, const Eigen::MatrixXd& G) {
+Eigen::MatrixXd apply_local_gains(const CoordinateDecomposition& d, const Eigen::MatrixXd& G) {
   Eigen::MatrixXd V(d.axis[0].input.size(), 3);
-  for (int c = 0; c < 3; ++c) V.col(c) = apply_gains(d.axis[static_cast<size_t>(c)], G);
+  for (int c = 0; c < 3; ++c) V.col(c) = apply_local_gains(d.axis[static_cast<size_t>(c)], G);
   return V;
 }
 

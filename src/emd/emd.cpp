@@ -12,6 +12,7 @@ namespace meshemd {
 std::string EmdOptions::validate() const {
   if (levels < 1) return "levels must be at least 1";
   if (!(sd_threshold > 0) || !std::isfinite(sd_threshold)) return "sd threshold must be positive";
+  if (!(tie_tolerance >= 0) || !std::isfinite(tie_tolerance)) return "tie tolerance must be >= 0";
   if (max_sift < 1) return "max-sift must be at least 1";
   return {};
 }
@@ -50,9 +51,10 @@ Decomposition emd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const E
   d.method = "emd";
   d.input = g;
   ThinPlateInterpolator upper(ops), lower(ops);
+  const double tol = options.tie_tolerance * (g.size() ? g.cwiseAbs().maxCoeff() : 0.0);
   Eigen::VectorXd r = g;
   for (int k = 1; k <= options.levels; ++k) {
-    const Extrema er = find_extrema(t, r);
+    const Extrema er = find_extrema(t, r, tol);
     if (count_interior_extrema(t, er) == 0) {
       d.stop_reason = "residue is monotonic after " + std::to_string(k - 1) + " IMFs";
       break;
@@ -62,7 +64,7 @@ Decomposition emd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const E
     st.input_minima = static_cast<int>(er.minima.size());
     Eigen::VectorXd h = r;
     for (int j = 1; j <= options.max_sift; ++j) {
-      const Extrema e = j == 1 ? er : find_extrema(t, h);
+      const Extrema e = j == 1 ? er : find_extrema(t, h, tol);
       if (count_interior_extrema(t, e) == 0) break;  // h is already monotonic: nothing to sift
       const std::vector<char> cmax = mask_of(e.maxima, n), cmin = mask_of(e.minima, n);
       const std::vector<double> fmax = component_extreme(t, h, true), fmin = component_extreme(t, h, false);
@@ -84,7 +86,7 @@ Decomposition emd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const E
       if (progress) progress(k, j, sd);
       if (sd < options.sd_threshold) break;
     }
-    const Extrema eh = find_extrema(t, h);
+    const Extrema eh = find_extrema(t, h, tol);
     st.maxima = static_cast<int>(eh.maxima.size());
     st.minima = static_cast<int>(eh.minima.size());
     st.energy = h.squaredNorm();

@@ -4,15 +4,15 @@
 
 namespace meshemd {
 
-Extrema find_extrema(const MeshTopology& t, const Eigen::VectorXd& g) {
+Extrema find_extrema(const MeshTopology& t, const Eigen::VectorXd& g, double tol) {
   Extrema e;
   for (int i = 0; i < t.num_vertices; ++i) {
     const auto nb = t.neighbors(i);
     if (nb.empty()) continue;
     bool is_max = true, is_min = true;
     for (int j : nb) {
-      if (g[j] > g[i]) is_max = false;
-      if (g[j] < g[i]) is_min = false;
+      if (g[j] > g[i] + tol) is_max = false;
+      if (g[j] < g[i] - tol) is_min = false;
       if (!is_max && !is_min) break;
     }
     if (is_max) e.maxima.push_back(i);

@@ -57,7 +57,7 @@ Eigen::VectorXd apply_gains(const Decomposition& d, const std::vector<double>& g
   return s;
 }
 
-Eigen::VectorXd apply_gains(const Decomposition& d, const Eigen::MatrixXd& G) {
+Eigen::VectorXd apply_local_gains(const Decomposition& d, const Eigen::MatrixXd& G) {
   if (G.rows() != d.residue.size()) throw InvalidInput("per-vertex gains need one row per vertex");
   Eigen::VectorXd s = d.residue;
   for (size_t i = 0; i < d.imfs.size(); ++i) {
@@ -121,8 +121,8 @@ Eigen::MatrixXd SurfaceFilter::apply(const std::vector<double>& gains, Reconstru
   return reconstructor_.reconstruct(apply_gains(decomposition_, gains), target);
 }
 
-Eigen::MatrixXd SurfaceFilter::apply(const Eigen::MatrixXd& G, ReconstructionTarget target) const {
-  return reconstructor_.reconstruct(apply_gains(decomposition_, G), target);
+Eigen::MatrixXd SurfaceFilter::apply_local(const Eigen::MatrixXd& G, ReconstructionTarget target) const {
+  return reconstructor_.reconstruct(apply_local_gains(decomposition_, G), target);
 }
 
 }  // namespace meshemd

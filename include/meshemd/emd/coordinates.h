@@ -24,7 +24,7 @@ CoordinateDecomposition emd_coordinates(const SurfaceOperators& ops, const Eigen
 /// Positions sum_i gains[i] f_i + r per coordinate (Eq. 19 on x, y, z).
 Eigen::MatrixXd apply_gains(const CoordinateDecomposition& d, const std::vector<double>& gains);
 /// Per-vertex gains (#V by K), for local filtering.
-Eigen::MatrixXd apply_gains(const CoordinateDecomposition& d, const Eigen::MatrixXd& per_vertex_gains);
+Eigen::MatrixXd apply_local_gains(const CoordinateDecomposition& d, const Eigen::MatrixXd& per_vertex_gains);
 
 /// The positions of residue r_k (k = 0: the input; clipped to the IMFs present).
 Eigen::MatrixXd coordinate_residue(const CoordinateDecomposition& d, int k);

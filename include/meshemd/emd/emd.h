@@ -17,6 +17,9 @@ struct EmdOptions {
   double sd_threshold = 0.1;  ///< SD: sifting stops when SD < threshold (§4.1.3)
   int max_sift = 10;          ///< cap on sifting iterations per IMF
   bool parallel_envelopes = true;  ///< upper and lower envelopes in two threads
+  /// Values closer than tie_tolerance * max|g| count as equal when extrema are located
+  /// (find_extrema), which makes the decomposition independent of round-off on flat regions.
+  double tie_tolerance = 1e-9;
   /// Empty if valid, else what is wrong.
   std::string validate() const;
 };

@@ -16,8 +16,10 @@ struct Extrema {
 
 /// 1-ring extrema: v_i is a maximum if g_i >= g_j for every 1-ring neighbour j, a minimum if
 /// g_i <= g_j (§4.1.1). Vertices without neighbours are neither. Ties count, so on a plateau
-/// every vertex is both.
-Extrema find_extrema(const MeshTopology& topology, const Eigen::VectorXd& g);
+/// every vertex is both. Values closer than `tolerance` count as equal (ties), so that
+/// round-off on flat regions (where s is 0 up to 1e-17) cannot decide which vertices are
+/// extrema: without it, a rotated copy of a CAD model gets different extrema.
+Extrema find_extrema(const MeshTopology& topology, const Eigen::VectorXd& g, double tolerance = 0.0);
 
 /// Number of maxima and minima that are not the global ones of their component: 0 means the
 /// function is "monotonic" on the surface (only one maximum and one minimum per component).

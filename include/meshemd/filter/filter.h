@@ -33,7 +33,7 @@ std::vector<double> parse_gains(const std::string& text);
 Eigen::VectorXd apply_gains(const Decomposition& d, const std::vector<double>& gains);
 
 /// Local filtering: per-vertex gains, #V by (number of gains); column i multiplies f_{i+1}.
-Eigen::VectorXd apply_gains(const Decomposition& d, const Eigen::MatrixXd& per_vertex_gains);
+Eigen::VectorXd apply_local_gains(const Decomposition& d, const Eigen::MatrixXd& per_vertex_gains);
 
 /// Per-vertex gains blending two gain tuples: w_i inside + (1 - w_i) outside.
 Eigen::MatrixXd blend_gains(const Eigen::VectorXd& weights, const std::vector<double>& inside,
@@ -56,7 +56,7 @@ class SurfaceFilter {
   SurfaceFilter(const Mesh& mesh, const SurfaceOperators& ops, Decomposition decomposition,
                 const ReconstructionOptions& options = {});
   Eigen::MatrixXd apply(const std::vector<double>& gains, ReconstructionTarget target) const;
-  Eigen::MatrixXd apply(const Eigen::MatrixXd& per_vertex_gains, ReconstructionTarget target) const;
+  Eigen::MatrixXd apply_local(const Eigen::MatrixXd& per_vertex_gains, ReconstructionTarget target) const;
   const Decomposition& decomposition() const { return decomposition_; }
   const SurfaceReconstructor& reconstructor() const { return reconstructor_; }
 

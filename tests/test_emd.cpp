@@ -1,0 +1,150 @@
+// EMD on surfaces (Algorithm 1, SPEC §3): exact sums, envelopes against an independent dense
+// solve, scale separation on a strip, coarsening of the IMFs on real meshes.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "test_helpers.h"
+
+using namespace meshemd;
+
+namespace {
+
+double correlation(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  const Eigen::VectorXd x = a.array() - a.mean(), y = b.array() - b.mean();
+  return x.dot(y) / std::sqrt(x.squaredNorm() * y.squaredNorm());
+}
+
+}  // namespace
+
+TEST(Emd, ImfsPlusResidueSumToTheInput) {
+  for (const char* name : {"lion.off", "fandisk.off"}) {
+    const Mesh m = test::load(name);
+    const SurfaceOperators ops = build_surface_operators(m);
+    const Eigen::VectorXd s = mean_curvature_signal(ops, m.V);
+    const Decomposition d = emd(ops, s);
+    ASSERT_EQ(d.imfs.size(), 3u) << d.stop_reason;
+    Eigen::VectorXd sum = d.residue;
+    for (const auto& f : d.imfs) sum += f;
+    EXPECT_LT((sum - s).norm() / s.norm(), 1e-12) << name;
+    for (const auto& st : d.stats) {
+      EXPECT_GE(st.sifting_iterations, 1);
+      EXPECT_LE(st.sifting_iterations, EmdOptions{}.max_sift);
+      EXPECT_GT(st.energy, 0.0);
+    }
+  }
+}
+
+TEST(Envelope, InterpolatesAndMinimisesThinPlateEnergy) {
+  // Small open mesh: compare with a dense KKT solve (Lagrange multipliers, no elimination)
+  // of  min Phi^T Q Phi  s.t.  Phi_C = g_C, with Q = L^T M^{-1} L assembled densely.
+  const Mesh m = test::jitter(hemisphere(6, 16), 0.02, 8);
+  const SurfaceOperators ops = build_surface_operators(m);
+  const int n = m.num_vertices();
+  const Eigen::VectorXd g = mean_curvature_signal(ops, m.V) + 0.1 * m.V.col(0);
+  const Extrema e = find_extrema(ops.topology, g);
+  ASSERT_GE(e.maxima.size(), 2u);
+  std::vector<char> mask(static_cast<size_t>(n), 0);
+  for (int v : e.maxima) mask[static_cast<size_t>(v)] = 1;
+  ThinPlateInterpolator tp(ops);
+  const Eigen::VectorXd phi = tp.interpolate(g, mask, {g.maxCoeff()});
+  for (int v : e.maxima) EXPECT_EQ(phi[v], g[v]);
+
+  const Eigen::MatrixXd L = Eigen::MatrixXd(ops.L);
+  const Eigen::MatrixXd Q = L.transpose() * ops.areas.cwiseInverse().asDiagonal() * L;
+  const int c = static_cast<int>(e.maxima.size());
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + c, n + c);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n + c);
+  K.topLeftCorner(n, n) = 2 * Q;
+  for (int k = 0; k < c; ++k) {
+    K(n + k, e.maxima[static_cast<size_t>(k)]) = 1;
+    K(e.maxima[static_cast<size_t>(k)], n + k) = 1;
+    rhs[n + k] = g[e.maxima[static_cast<size_t>(k)]];
+  }
+  const Eigen::VectorXd x = K.fullPivLu().solve(rhs);
+  EXPECT_LT((x.head(n) - phi).cwiseAbs().maxCoeff(), 1e-9 * g.cwiseAbs().maxCoeff());
+  // And any admissible perturbation (zero on C) raises the energy.
+  Eigen::VectorXd dphi = Eigen::VectorXd::Random(n) * 1e-3;
+  for (int v : e.maxima) dphi[v] = 0;
+  EXPECT_GT((phi + dphi).dot(Q * (phi + dphi)), phi.dot(Q * phi));
+}
+
+TEST(Envelope, ComponentWithoutConstraintsGetsItsFallback) {
+  const Mesh a = icosphere(1);
+  Mesh two;
+  two.V.resize(2 * a.V.rows(), 3);
+  two.V << a.V, (a.V.array() + 5.0).matrix();
+  two.F.resize(2 * a.F.rows(), 3);
+  two.F << a.F, (a.F.array() + static_cast<int>(a.V.rows())).matrix();
+  const SurfaceOperators ops = build_surface_operators(two);
+  const Eigen::VectorXd g = two.V.col(2);
+  std::vector<char> mask(static_cast<size_t>(two.num_vertices()), 0);
+  mask[0] = 1;  // only the first sphere is constrained
+  ThinPlateInterpolator tp(ops);
+  const Eigen::VectorXd phi = tp.interpolate(g, mask, {0.0, 7.5});
+  EXPECT_TRUE(phi.allFinite());
+  for (Eigen::Index i = a.V.rows(); i < two.V.rows(); ++i) EXPECT_EQ(phi[i], 7.5);
+  for (Eigen::Index i = 0; i < a.V.rows(); ++i) EXPECT_NEAR(phi[i], g[0], 1e-9);  // one constraint: constant
+}
+
+TEST(Emd, SeparatesTwoTonesOnAStrip) {
+  // A long thin strip with g = fast + slow along its length, frequencies 8:1.
+  const double length = 40.0;
+  const Mesh m = grid(800, 4, length, 0.2);
+  const SurfaceOperators ops = build_surface_operators(m);
+  const Eigen::ArrayXd x = m.V.col(0).array() * (2 * std::numbers::pi / length);
+  const Eigen::VectorXd fast = (16.0 * x).sin().matrix(), slow = (2.0 * x).sin().matrix();
+  const Eigen::VectorXd g = fast + slow;
+  const Decomposition d = emd(ops, g);
+  ASSERT_GE(d.imfs.size(), 1u);
+  const double c_fast = correlation(d.imfs[0], fast);
+  const double c_slow = correlation(g - d.imfs[0], slow);
+  std::printf("  strip: corr(IMF1, fast) = %.4f, corr(residue + later IMFs, slow) = %.4f\n", c_fast, c_slow);
+  EXPECT_GT(c_fast, 0.9);
+  EXPECT_GT(c_slow, 0.9);
+}
+
+TEST(Emd, ExtremaBecomeFewerFromImfOneToThree) {
+  for (const char* name : {"lion.off", "armadillo.off", "fandisk.off"}) {
+    const Mesh m = test::load(name);
+    const SurfaceOperators ops = build_surface_operators(m);
+    const Decomposition d = emd(ops, mean_curvature_signal(ops, m.V));
+    ASSERT_EQ(d.imfs.size(), 3u) << name << ": " << d.stop_reason;
+    int counts[3];
+    for (int k = 0; k < 3; ++k) {
+      const Extrema e = find_extrema(ops.topology, d.imfs[static_cast<size_t>(k)]);
+      counts[k] = static_cast<int>(e.maxima.size() + e.minima.size());
+    }
+    std::printf("  %-14s extrema of IMF 1..3: %d %d %d\n", name, counts[0], counts[1], counts[2]);
+    EXPECT_GT(counts[0], counts[1]) << name;
+    EXPECT_GT(counts[1], counts[2]) << name;
+  }
+}
+
+TEST(Emd, StopsOnMonotonicResidueAndValidatesInput) {
+  // A height function on a sphere has one maximum and one minimum: nothing to sift.
+  const Mesh m = icosphere(3);
+  const SurfaceOperators ops = build_surface_operators(m);
+  const Decomposition d = emd(ops, m.V.col(2));
+  EXPECT_EQ(d.imfs.size(), 0u);
+  EXPECT_NE(d.stop_reason.find("monotonic"), std::string::npos);
+  EXPECT_EQ((d.residue - m.V.col(2)).norm(), 0.0);
+  EmdOptions bad;
+  bad.levels = 0;
+  EXPECT_THROW(emd(ops, m.V.col(2), bad), InvalidInput);
+  EXPECT_THROW(emd(ops, Eigen::VectorXd::Zero(3)), InvalidInput);
+}
+
+TEST(Emd, ParallelAndSerialEnvelopesAgree) {
+  const Mesh m = test::load("fandisk.off");
+  const SurfaceOperators ops = build_surface_operators(m);
+  const Eigen::VectorXd s = mean_curvature_signal(ops, m.V);
+  EmdOptions serial;
+  serial.parallel_envelopes = false;
+  const Decomposition a = emd(ops, s), b = emd(ops, s, serial);
+  ASSERT_EQ(a.imfs.size(), b.imfs.size());
+  for (size_t k = 0; k < a.imfs.size(); ++k) EXPECT_EQ((a.imfs[k] - b.imfs[k]).norm(), 0.0);
+}
