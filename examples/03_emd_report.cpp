@@ -26,15 +26,9 @@ std::string base(const std::string& p) { return p.substr(p.find_last_of('/') + 1
 // vertices (every neighbour equal within 1e-9 max|f|, e.g. the flat faces of CAD models where
 // an IMF is 0) are not counted as extrema here.
 double extremum_spacing(const Mesh& m, const MeshTopology& t, const Eigen::VectorXd& f) {
-  const Extrema e = find_extrema(t, f);
-  const double tol = 1e-9 * f.cwiseAbs().maxCoeff();
-  std::vector<int> src;
-  for (const auto* list : {&e.maxima, &e.minima})
-    for (int v : *list) {
-      bool plateau = true;
-      for (int w : t.neighbors(v)) plateau = plateau && std::abs(f[w] - f[v]) <= tol;
-      if (!plateau) src.push_back(v);
-    }
+  const Extrema e = find_strict_extrema(t, f, 1e-9 * f.cwiseAbs().maxCoeff());
+  std::vector<int> src = e.maxima;
+  src.insert(src.end(), e.minima.begin(), e.minima.end());
   std::sort(src.begin(), src.end());
   src.erase(std::unique(src.begin(), src.end()), src.end());
   if (src.size() < 2) return std::numeric_limits<double>::quiet_NaN();
@@ -139,7 +133,7 @@ int main(int argc, char** argv) {
         for (int a = 0; a < 3; ++a) {
           const Eigen::VectorXd& f = c.axis[static_cast<size_t>(a)].imfs[static_cast<size_t>(k)];
           s += extremum_spacing(m, ops.topology, f) / h / 3;
-          const Extrema e = find_extrema(ops.topology, f);
+          const Extrema e = find_strict_extrema(ops.topology, f, 1e-9 * f.cwiseAbs().maxCoeff());
           cext[k] += static_cast<int>(e.maxima.size() + e.minima.size());
         }
         co[k] = s;

@@ -19,6 +19,11 @@ add_library(meshemd
   emd/emd.cpp
   emd/coordinates.cpp
   filter/filter.cpp
+  denoise/features.cpp
+  denoise/fpmd.cpp
+  denoise/denoise.cpp
+  metrics/noise.cpp
+  metrics/compare.cpp
   core/signal.cpp
   reconstruct/reconstruct.cpp
   solver/cholesky.cpp

@@ -111,11 +111,13 @@ TEST(Emd, ExtremaBecomeFewerFromImfOneToThree) {
   for (const char* name : {"lion.off", "armadillo.off", "fandisk.off"}) {
     const Mesh m = test::load(name);
     const SurfaceOperators ops = build_surface_operators(m);
-    const Decomposition d = emd(ops, mean_curvature_signal(ops, m.V));
+    const Eigen::VectorXd s = mean_curvature_signal(ops, m.V);
+    const Decomposition d = emd(ops, s);
     ASSERT_EQ(d.imfs.size(), 3u) << name << ": " << d.stop_reason;
     int counts[3];
     for (int k = 0; k < 3; ++k) {
-      const Extrema e = find_extrema(ops.topology, d.imfs[static_cast<size_t>(k)]);
+      // Plateau vertices (fandisk's flat faces, where the IMFs are 0) are not oscillations.
+      const Extrema e = find_strict_extrema(ops.topology, d.imfs[static_cast<size_t>(k)], 1e-9 * s.cwiseAbs().maxCoeff());
       counts[k] = static_cast<int>(e.maxima.size() + e.minima.size());
     }
     std::printf("  %-14s extrema of IMF 1..3: %d %d %d\n", name, counts[0], counts[1], counts[2]);

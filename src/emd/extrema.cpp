@@ -1,6 +1,7 @@
 #include "meshemd/emd/extrema.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace meshemd {
 
@@ -18,6 +19,18 @@ Extrema find_extrema(const MeshTopology& t, const Eigen::VectorXd& g, double tol
     if (is_max) e.maxima.push_back(i);
     if (is_min) e.minima.push_back(i);
   }
+  return e;
+}
+
+Extrema find_strict_extrema(const MeshTopology& t, const Eigen::VectorXd& g, double tol) {
+  Extrema e = find_extrema(t, g, tol);
+  auto not_plateau = [&](int v) {
+    for (int w : t.neighbors(v))
+      if (std::abs(g[w] - g[v]) > tol) return true;
+    return false;
+  };
+  for (auto* list : {&e.maxima, &e.minima})
+    list->erase(std::remove_if(list->begin(), list->end(), [&](int v) { return !not_plateau(v); }), list->end());
   return e;
 }
 

@@ -1,15 +1,17 @@
 #pragma once
 /// \file envelope.h
-/// Thin-plate (biharmonic) interpolation through constrained vertices, the envelopes of EMD on
-/// surfaces (paper §4.1.2, Eq. 6-8; SPEC §3).
+/// Envelopes of EMD and FPMD: quadratic energies minimised with some vertices fixed.
 ///
-/// Energy: Phi^T Q Phi with Q = L^T M^{-1} L (L the cotan Laplacian, M the mixed Voronoi mass
-/// matrix): the discrete integral of (Delta_M Phi)^2, the symmetric form of "L^2" in Eq. 8.
-/// Constraints Phi_C = values_C are imposed by direct elimination: Q_FF Phi_F = -Q_FC g_C.
-/// The eliminated system is kept on the fixed pattern of Q (the constrained rows and columns
-/// keep only their diagonal, Q_cc Phi_c = Q_cc g_c; their other entries become explicit
-/// zeros), so its symbolic analysis is done once per mesh and each new constraint set costs
-/// one numeric factorisation. A component without any constraint gets the constant `fallback`.
+/// ConstrainedQuadraticSolver minimises x^T A x - 2 b^T x subject to x_C = g_C by direct
+/// elimination: A_FF x_F = b_F - A_FC g_C. The eliminated system is kept on the fixed pattern
+/// of A (the fixed rows and columns keep only their diagonal, A_cc x_c = A_cc g_c; their other
+/// entries become explicit zeros), so the symbolic analysis is done once per pattern and each
+/// new constraint set, or new values of A on the same pattern, costs one numeric
+/// factorisation.
+///
+/// ThinPlateInterpolator (paper §4.1.2, Eq. 6-8; SPEC §3): A = Q = L^T M^{-1} L (L the cotan
+/// Laplacian, M the mixed Voronoi mass matrix), the discrete integral of (Delta_M Phi)^2 and
+/// the symmetric form of "L^2" in Eq. 8; b = 0.
 #include <cstdint>
 #include <vector>
 
@@ -21,27 +23,50 @@
 
 namespace meshemd {
 
+class ConstrainedQuadraticSolver {
+ public:
+  /// A: symmetric, compressed, with every diagonal entry stored.
+  explicit ConstrainedQuadraticSolver(const Eigen::SparseMatrix<double>& A);
+  /// New values of A. If the pattern differs from the analysed one, it is analysed again.
+  void set_matrix(const Eigen::SparseMatrix<double>& A);
+  /// \throw SolverError if the eliminated matrix is not positive definite.
+  Eigen::VectorXd solve(const Eigen::VectorXd& b, const std::vector<char>& fixed, const Eigen::VectorXd& values);
+  const Eigen::SparseMatrix<double>& matrix() const { return A_; }
+  std::int64_t factorizations() const { return solver_.factorizations(); }
+  std::int64_t analyses() const { return solver_.analyses(); }
+
+ private:
+  Eigen::SparseMatrix<double> A_, work_;
+  Eigen::VectorXd diag_;
+  CholeskySolver solver_;
+};
+
+/// Fixes every vertex of a component that has no fixed vertex (and, if `anchored` is given, no
+/// anchored vertex either) to fallback[component]: the envelope of a component without
+/// extrema is a constant.
+void pin_free_components(const MeshTopology& topology, std::vector<char>& fixed, Eigen::VectorXd& values,
+                         const std::vector<double>& fallback, const std::vector<char>* anchored = nullptr);
+
+/// Stores every diagonal entry of a square sparse matrix (adding explicit zeros), compressed.
+Eigen::SparseMatrix<double> with_full_diagonal(const Eigen::SparseMatrix<double>& A);
+
 class ThinPlateInterpolator {
  public:
   explicit ThinPlateInterpolator(const SurfaceOperators& ops);
 
   /// Phi minimising the thin-plate energy with Phi_i = values_i where constrained[i] != 0.
   /// Components with no constrained vertex are set to fallback[component].
-  /// \throw SolverError if the factorisation fails.
   Eigen::VectorXd interpolate(const Eigen::VectorXd& values, const std::vector<char>& constrained,
                               const std::vector<double>& fallback);
 
   /// The energy matrix Q (#V by #V, symmetric positive semidefinite).
-  const Eigen::SparseMatrix<double>& energy_matrix() const { return Q_; }
+  const Eigen::SparseMatrix<double>& energy_matrix() const { return solver_.matrix(); }
   std::int64_t factorizations() const { return solver_.factorizations(); }
   std::int64_t analyses() const { return solver_.analyses(); }
 
  private:
   const MeshTopology* topology_;
-  Eigen::SparseMatrix<double> Q_;  // full symmetric storage, compressed
-  Eigen::SparseMatrix<double> work_;
-  Eigen::VectorXd diag_;
-  CholeskySolver solver_;
+  ConstrainedQuadraticSolver solver_;
 };
 
 }  // namespace meshemd

@@ -21,6 +21,10 @@ struct Extrema {
 /// extrema: without it, a rotated copy of a CAD model gets different extrema.
 Extrema find_extrema(const MeshTopology& topology, const Eigen::VectorXd& g, double tolerance = 0.0);
 
+/// Extrema that are not plateau vertices: at least one neighbour differs by more than
+/// `tolerance`. Counts "real" oscillations where a function is flat (0 on CAD faces).
+Extrema find_strict_extrema(const MeshTopology& topology, const Eigen::VectorXd& g, double tolerance);
+
 /// Number of maxima and minima that are not the global ones of their component: 0 means the
 /// function is "monotonic" on the surface (only one maximum and one minimum per component).
 int count_interior_extrema(const MeshTopology& topology, const Extrema& extrema);

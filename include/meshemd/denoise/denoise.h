@@ -1,0 +1,64 @@
+#pragma once
+/// \file denoise.h
+/// Feature-preserving smoothing and denoising (paper §6.3; SPEC §7) and the two baselines the
+/// paper compares against (SPEC §8).
+#include <string>
+#include <vector>
+
+#include "meshemd/core/mesh.h"
+#include "meshemd/denoise/features.h"
+#include "meshemd/denoise/fpmd.h"
+#include "meshemd/reconstruct/reconstruct.h"
+
+namespace meshemd {
+
+/// Where the feature vertices come from.
+enum class FeatureSource { Auto, None, Given };
+
+struct DenoiseOptions {
+  FpmdOptions fpmd;                     ///< levels 3, t 0.8, τ 0.6 (0.3 for CAD), λ 0.1
+  ReconstructionOptions reconstruction; ///< μ 0.1, ν 1
+  ReconstructionTarget target = ReconstructionTarget::Paper;
+  FeatureSource features = FeatureSource::Auto;
+  FeatureOptions feature_options;
+  /// Feature-aware normal update before reconstruction (our reading of the garbled Eq. 22):
+  /// n'_i = normalize(sum_{j in {i} u N(i)} A_j n_j), over feature neighbours only when v_i
+  /// is a feature vertex, with n_j the vertex normals of the filtered face normals.
+  bool update_normals = true;
+  int passes = 1;                       ///< FPMD + reconstruction repeated on the result
+  std::string validate() const;
+};
+
+struct DenoiseResult {
+  Mesh mesh;
+  std::vector<int> features;      ///< the feature vertices used
+  Decomposition decomposition;    ///< of the last pass
+};
+
+/// FPMD of the signal, reconstruction from the residue r_N. `given_features` is used when
+/// options.features == Given.
+DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& options,
+                           const std::vector<int>& given_features = {});
+
+/// Bilateral mesh denoising (Fleishman, Drori, Cohen-Or 2003): each vertex moves along its
+/// normal by the bilateral average of its neighbours' heights over the tangent plane;
+/// neighbours within 2 sigma_c. sigma_c, sigma_s in units of the mean edge length rho.
+struct BilateralOptions {
+  double sigma_c = 0.4;   ///< spatial width / rho
+  double sigma_s = 0.05;  ///< range (height) width / rho
+  int iterations = 3;
+};
+Mesh denoise_bilateral(const Mesh& noisy, const BilateralOptions& options = {});
+
+/// Global Laplacian smoothing with feature vertices as positional constraints (Nealen et al.
+/// 2006, Liu et al. 2007): minimise ||L_u V'||^2 + sum_i w_i^2 ||v'_i - v_i||^2 with L_u the
+/// uniform (umbrella) Laplacian, w = feature_weight on feature vertices and position_weight
+/// elsewhere.
+struct LaplacianFeatureOptions {
+  double feature_weight = 10.0;
+  double position_weight = 0.1;
+};
+Mesh denoise_laplacian_features(const Mesh& noisy, const std::vector<int>& features,
+                                const LaplacianFeatureOptions& options = {});
+
+}  // namespace meshemd

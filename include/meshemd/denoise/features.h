@@ -1,0 +1,58 @@
+#pragma once
+/// \file features.h
+/// Sharp-feature vertices (paper §4.2.1.1, ref. [37]; SPEC §6).
+///
+/// `Voting` is our reading of "feature detection of triangular meshes via neighbour
+/// supporting" (Wang et al. 2012):
+///  1. face normals are first filtered edge-preservingly (a few iterations of bilateral
+///     normal filtering: neighbours across a sharp edge have very different normals and get
+///     almost no weight), so that noise does not look like an edge;
+///  2. each vertex gets the normal voting tensor T_i = sum_f A_f n_f n_f^T over its incident
+///     faces, normalised to unit trace, with eigenvalues l1 >= l2 >= l3: l2 measures how much
+///     the normals around v_i split into two families (flat: l2 ~ 0; edge between planes whose
+///     normals make an angle theta: l2 = (1 - cos theta) / 2);
+///  3. vertices with l2 above the value of a `dihedral_degrees` edge are candidates;
+///  4. neighbour supporting: a candidate is kept only if at least `min_support` of its 1-ring
+///     neighbours are candidates too (isolated noise responses disappear), and a
+///     non-candidate with two non-adjacent candidate neighbours is added (gaps close).
+/// `Dihedral` marks both end points of every edge whose face normals differ by more than
+/// `dihedral_degrees` (the ground truth on clean models).
+#include <string>
+#include <vector>
+
+#include "meshemd/core/mesh.h"
+#include "meshemd/operators/topology.h"
+
+namespace meshemd {
+
+enum class FeatureMethod { Voting, Dihedral };
+FeatureMethod parse_feature_method(const std::string& name);
+
+struct FeatureOptions {
+  FeatureMethod method = FeatureMethod::Voting;
+  double dihedral_degrees = 30.0;  ///< edge angle (between face normals) that counts as sharp
+  int normal_iterations = 3;       ///< bilateral normal filtering passes (Voting)
+  double normal_sigma = 0.35;      ///< range width of the normal filter, |n_f - n_g| units
+  int min_support = 2;             ///< candidate neighbours needed to keep a candidate
+  std::string validate() const;
+};
+
+/// Feature vertex indices, ascending.
+std::vector<int> detect_features(const Mesh& mesh, const MeshTopology& topology,
+                                 const FeatureOptions& options = {});
+
+/// Vertices incident to an edge with dihedral angle above `degrees`.
+std::vector<int> dihedral_features(const Mesh& mesh, const MeshTopology& topology, double degrees,
+                                   const Eigen::MatrixXd* face_normals = nullptr);
+
+/// Face normals after `iterations` passes of bilateral normal filtering over face neighbours
+/// sharing a vertex (spatial weight by face distance / mean edge length, range weight
+/// exp(-|n_f - n_g|^2 / (2 sigma^2)), area-weighted).
+Eigen::MatrixXd filtered_face_normals(const Mesh& mesh, const MeshTopology& topology, int iterations,
+                                      double sigma);
+
+/// Reads / writes a vertex index list (one per line, '#' comments).
+std::vector<int> read_vertex_list(const std::string& path);
+void write_vertex_list(const std::string& path, const std::vector<int>& vertices);
+
+}  // namespace meshemd

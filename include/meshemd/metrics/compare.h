@@ -1,0 +1,44 @@
+#pragma once
+/// \file compare.h
+/// Quality of a result against a ground truth (SPEC §9).
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "meshemd/core/mesh.h"
+
+namespace meshemd {
+
+/// Distances from points to a triangle surface, through an AABB tree (CGAL) built once.
+class SurfaceDistance {
+ public:
+  explicit SurfaceDistance(const Mesh& reference);
+  ~SurfaceDistance();
+  SurfaceDistance(const SurfaceDistance&) = delete;
+  SurfaceDistance& operator=(const SurfaceDistance&) = delete;
+  /// Unsigned distance of each row of P to the reference surface.
+  Eigen::VectorXd distances(const Eigen::MatrixXd& P) const;
+
+ private:
+  struct Impl;
+  Impl* impl_;
+};
+
+struct QualityMetrics {
+  double ea_degrees = 0;    ///< Ea: mean angle between corresponding face normals
+  double ev = 0;            ///< Ev: mean distance of result vertices to the reference / diag
+  double max_distance = 0;  ///< max distance of result vertices to the reference / diag
+  double flipped_faces = 0; ///< share of faces whose normal turned by more than 90 degrees
+  double diagonal = 0;      ///< bounding-box diagonal of the reference
+};
+
+/// \pre result and reference have the same faces (checked: InvalidInput otherwise).
+QualityMetrics compare_meshes(const Mesh& result, const Mesh& reference);
+
+struct FeatureScores {
+  double precision = 0, recall = 0;
+  int true_positives = 0, detected = 0, reference = 0;
+};
+FeatureScores compare_features(const std::vector<int>& detected, const std::vector<int>& reference);
+
+}  // namespace meshemd

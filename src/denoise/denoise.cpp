@@ -1,0 +1,172 @@
+#include "meshemd/denoise/denoise.h"
+
+#include <cmath>
+
+#include "meshemd/core/errors.h"
+#include "meshemd/core/signal.h"
+#include "meshemd/operators/surface_operators.h"
+#include "meshemd/operators/vertex_normals.h"
+#include "meshemd/solver/cholesky.h"
+
+namespace meshemd {
+
+std::string DenoiseOptions::validate() const {
+  if (std::string w = fpmd.validate(); !w.empty()) return w;
+  if (std::string w = reconstruction.validate(); !w.empty()) return w;
+  if (std::string w = feature_options.validate(); !w.empty()) return w;
+  if (passes < 1) return "passes must be at least 1";
+  return {};
+}
+
+namespace {
+
+// Vertex normals from face normals N (area-weighted), then the feature-aware 1-ring average.
+Eigen::MatrixXd updated_normals(const Mesh& m, const MeshTopology& t, const Eigen::MatrixXd& N,
+                                const std::vector<char>& is_feature) {
+  const int n = m.num_vertices();
+  Eigen::MatrixXd vn = Eigen::MatrixXd::Zero(n, 3);
+  Eigen::VectorXd area = Eigen::VectorXd::Zero(n);
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+    const double A = 0.5 * (b - a).cross(c - a).norm();
+    for (int k = 0; k < 3; ++k) {
+      vn.row(m.F(f, k)) += A * N.row(f);
+      area[m.F(f, k)] += A / 3;
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    const double l = vn.row(i).norm();
+    if (l > 0) vn.row(i) /= l;
+  }
+  Eigen::MatrixXd out(n, 3);
+  for (int i = 0; i < n; ++i) {
+    Eigen::RowVector3d s = area[i] * vn.row(i);
+    const bool fi = is_feature[static_cast<size_t>(i)];
+    for (int j : t.neighbors(i))
+      if (!fi || is_feature[static_cast<size_t>(j)]) s += area[j] * vn.row(j);
+    const double l = s.norm();
+    out.row(i) = l > 0 ? Eigen::RowVector3d(s / l) : vn.row(i);
+  }
+  return out;
+}
+
+}  // namespace
+
+DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std::vector<int>& given) {
+  if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
+  validate_mesh(noisy);
+  DenoiseResult res;
+  res.mesh = noisy;
+  {
+    const MeshTopology t = build_topology(noisy);
+    if (o.features == FeatureSource::Auto) res.features = detect_features(noisy, t, o.feature_options);
+    else if (o.features == FeatureSource::Given) res.features = given;
+  }
+  std::vector<char> is_feature(static_cast<size_t>(noisy.num_vertices()), 0);
+  for (int v : res.features) {
+    if (v < 0 || v >= noisy.num_vertices()) throw InvalidInput("feature vertex " + std::to_string(v) + " is out of range");
+    is_feature[static_cast<size_t>(v)] = 1;
+  }
+  for (int pass = 0; pass < o.passes; ++pass) {
+    const SurfaceOperators ops = build_surface_operators(res.mesh);
+    SignalOptions so;
+    so.boundary_rows = o.reconstruction.boundary_rows;
+    const Eigen::VectorXd s = mean_curvature_signal(ops, res.mesh.V, so);
+    res.decomposition = fpmd(ops, s, res.features, o.fpmd);
+    const SurfaceReconstructor rec(res.mesh, ops, o.reconstruction);
+    const Eigen::VectorXd& r = res.decomposition.residue;
+    Eigen::MatrixXd targets;
+    if (o.target == ReconstructionTarget::Delta) {
+      targets = laplacian_vectors(ops, res.mesh.V, o.reconstruction.boundary_rows) +
+                (ops.normals.array().colwise() * (r - s).array()).matrix();
+      if (o.update_normals) {
+        const Eigen::MatrixXd N = updated_normals(
+            res.mesh, ops.topology,
+            filtered_face_normals(res.mesh, ops.topology, o.feature_options.normal_iterations, o.feature_options.normal_sigma),
+            is_feature);
+        targets = N.array().colwise() * r.array();
+      }
+    } else {
+      const Eigen::MatrixXd N =
+          o.update_normals
+              ? updated_normals(res.mesh, ops.topology,
+                                filtered_face_normals(res.mesh, ops.topology, o.feature_options.normal_iterations,
+                                                      o.feature_options.normal_sigma),
+                                is_feature)
+              : ops.normals;
+      targets = N.array().colwise() * r.array();
+    }
+    res.mesh.V = rec.solve_targets(targets);
+  }
+  return res;
+}
+
+Mesh denoise_bilateral(const Mesh& noisy, const BilateralOptions& o) {
+  validate_mesh(noisy);
+  if (!(o.sigma_c > 0) || !(o.sigma_s > 0) || o.iterations < 0)
+    throw InvalidInput("bilateral: sigma_c, sigma_s must be positive and iterations >= 0");
+  const MeshTopology t = build_topology(noisy);
+  const double rho = mean_edge_length(noisy);
+  const double sc = o.sigma_c * rho, ss = o.sigma_s * rho, radius = 2 * sc;
+  Mesh m = noisy;
+  std::vector<int> stamp(static_cast<size_t>(m.num_vertices()), -1), queue;
+  for (int it = 0; it < o.iterations; ++it) {
+    const Eigen::MatrixXd N = vertex_normals(m);
+    Eigen::MatrixXd V = m.V;
+    for (int i = 0; i < m.num_vertices(); ++i) {
+      // Neighbours within the radius, reached through vertices within the radius.
+      double sum = 0, norm = 0;
+      queue.assign(1, i);
+      stamp[static_cast<size_t>(i)] = i + it * m.num_vertices();
+      for (size_t q = 0; q < queue.size(); ++q)
+        for (int j : t.neighbors(queue[q])) {
+          int& st = stamp[static_cast<size_t>(j)];
+          if (st == i + it * m.num_vertices()) continue;
+          st = i + it * m.num_vertices();
+          const Eigen::RowVector3d d = m.V.row(j) - m.V.row(i);
+          const double tdist = d.norm();
+          if (tdist > radius) continue;
+          queue.push_back(j);
+          const double h = N.row(i).dot(d);
+          const double w = std::exp(-tdist * tdist / (2 * sc * sc)) * std::exp(-h * h / (2 * ss * ss));
+          sum += w * h;
+          norm += w;
+        }
+      if (norm > 0) V.row(i) += (sum / norm) * N.row(i);
+    }
+    m.V = V;
+  }
+  return m;
+}
+
+Mesh denoise_laplacian_features(const Mesh& noisy, const std::vector<int>& features,
+                                const LaplacianFeatureOptions& o) {
+  validate_mesh(noisy);
+  if (!(o.feature_weight > 0) || !(o.position_weight > 0)) throw InvalidInput("laplacian: weights must be positive");
+  const MeshTopology t = build_topology(noisy);
+  const int n = noisy.num_vertices();
+  std::vector<Eigen::Triplet<double>> trip;
+  for (int i = 0; i < n; ++i) {
+    const auto nb = t.neighbors(i);
+    trip.emplace_back(i, i, 1.0);
+    for (int j : nb) trip.emplace_back(i, j, -1.0 / static_cast<double>(nb.size()));
+  }
+  Eigen::SparseMatrix<double> L(n, n);
+  L.setFromTriplets(trip.begin(), trip.end());
+  Eigen::VectorXd w2 = Eigen::VectorXd::Constant(n, o.position_weight * o.position_weight);
+  for (int v : features) {
+    if (v < 0 || v >= n) throw InvalidInput("feature vertex " + std::to_string(v) + " is out of range");
+    w2[v] = o.feature_weight * o.feature_weight;
+  }
+  Eigen::SparseMatrix<double> D(n, n);
+  D.setIdentity();
+  D.diagonal() = w2;
+  const Eigen::SparseMatrix<double> A = Eigen::SparseMatrix<double>(L.transpose()) * L + D;
+  CholeskySolver solver;
+  solver.compute(A);
+  Mesh m = noisy;
+  m.V = solver.solve(w2.asDiagonal() * noisy.V);
+  return m;
+}
+
+}  // namespace meshemd

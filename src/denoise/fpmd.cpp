@@ -1,0 +1,164 @@
+#include "meshemd/denoise/fpmd.h"
+
+#include <cmath>
+#include <future>
+#include <limits>
+#include <memory>
+
+#include "meshemd/core/errors.h"
+#include "meshemd/emd/envelope.h"
+#include "meshemd/emd/extrema.h"
+#include "meshemd/operators/kring.h"
+
+namespace meshemd {
+
+std::string FpmdOptions::validate() const {
+  if (levels < 1) return "levels must be at least 1";
+  if (!(t > 0 && t <= 1)) return "t must be in (0, 1]";
+  if (!(tau > 0) || !std::isfinite(tau)) return "tau must be positive";
+  if (!(lambda >= 0) || !std::isfinite(lambda)) return "lambda must be >= 0";
+  if (!(weight_floor > 0 && weight_floor <= 1)) return "weight floor must be in (0, 1]";
+  if (!(tie_tolerance >= 0)) return "tie tolerance must be >= 0";
+  return {};
+}
+
+Extrema kring_extrema(const MeshTopology& t, const Eigen::VectorXd& g, int k, double frac, double tol) {
+  Extrema e;
+  KRingCollector kr(t);
+  for (int i = 0; i < t.num_vertices; ++i) {
+    const std::vector<int>& ring = kr.collect(i, k);
+    if (ring.empty()) continue;
+    int ge = 0, le = 0;
+    for (int j : ring) {
+      if (g[i] >= g[j] - tol) ++ge;
+      if (g[i] <= g[j] + tol) ++le;
+    }
+    const double need = frac * static_cast<double>(ring.size());
+    if (ge >= need) e.maxima.push_back(i);
+    if (le >= need) e.minima.push_back(i);
+  }
+  return e;
+}
+
+Eigen::SparseMatrix<double> edge_aware_laplacian(const SurfaceOperators& ops, const Eigen::VectorXd& g,
+                                                 const std::vector<char>& is_feature, const FpmdOptions& o) {
+  const MeshTopology& t = ops.topology;
+  const int n = t.num_vertices;
+  const double scale = g.size() ? g.cwiseAbs().maxCoeff() : 0.0;
+  const double tiny = std::max(1e-12 * scale, 1e-300);
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(t.vv.size() + static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const auto nb = t.neighbors(i);
+    // sigma_i: standard deviation of g over {i} and its 1-ring.
+    double mean = g[i];
+    for (int j : nb) mean += g[j];
+    mean /= static_cast<double>(nb.size() + 1);
+    double var = (g[i] - mean) * (g[i] - mean);
+    for (int j : nb) var += (g[j] - mean) * (g[j] - mean);
+    var = std::max(var / static_cast<double>(nb.size() + 1), tiny * tiny);
+    const bool fi = is_feature[static_cast<size_t>(i)];
+    double sum = 0;
+    for (int j : nb) {
+      double w = 0;
+      if (!fi || is_feature[static_cast<size_t>(j)]) {
+        const double d = g[i] - g[j];
+        w = std::max(std::exp(-d * d / (2 * o.tau * var)), o.weight_floor);
+      }
+      trip.emplace_back(i, j, -w);  // explicit zeros keep the pattern fixed
+      sum += w;
+    }
+    trip.emplace_back(i, i, sum);
+  }
+  Eigen::SparseMatrix<double> L(n, n);
+  L.setFromTriplets(trip.begin(), trip.end());
+  L.makeCompressed();
+  return L;
+}
+
+Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const std::vector<int>& features,
+                   const FpmdOptions& o, const FpmdProgress& progress) {
+  if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
+  const MeshTopology& t = ops.topology;
+  const int n = t.num_vertices;
+  if (g.size() != n) throw InvalidInput("fpmd: the function needs one value per vertex");
+  if (!g.allFinite()) throw InvalidInput("fpmd: the function contains NaN or Inf");
+  std::vector<char> is_feature(static_cast<size_t>(n), 0);
+  for (int v : features) {
+    if (v < 0 || v >= n) throw InvalidInput("feature vertex " + std::to_string(v) + " is out of range");
+    is_feature[static_cast<size_t>(v)] = 1;
+  }
+  const double tol = o.tie_tolerance * (n ? g.cwiseAbs().maxCoeff() : 0.0);
+  Decomposition d;
+  d.method = "fpmd";
+  d.input = g;
+  Eigen::VectorXd r = g;
+  std::unique_ptr<ConstrainedQuadraticSolver> upper, lower;
+  for (int k = 1; k <= o.levels; ++k) {
+    Extrema e = kring_extrema(t, r, k, o.t, tol);
+    auto drop_features = [&](std::vector<int>& v) {
+      v.erase(std::remove_if(v.begin(), v.end(), [&](int i) { return is_feature[static_cast<size_t>(i)] != 0; }), v.end());
+    };
+    drop_features(e.maxima);
+    drop_features(e.minima);
+    const Eigen::SparseMatrix<double> L = edge_aware_laplacian(ops, r, is_feature, o);
+    Eigen::SparseMatrix<double> A = L.transpose() * L;
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
+    Eigen::VectorXd dg = Eigen::VectorXd::Zero(n);
+    for (int v : features) {
+      dg[v] = o.lambda * o.lambda;
+      b[v] = o.lambda * o.lambda * r[v];
+    }
+    A += Eigen::SparseMatrix<double>(dg.asDiagonal());
+    if (!upper) {
+      upper = std::make_unique<ConstrainedQuadraticSolver>(A);
+      lower = std::make_unique<ConstrainedQuadraticSolver>(A);
+    } else {
+      upper->set_matrix(A);
+      lower->set_matrix(A);
+    }
+    std::vector<char> cmax(static_cast<size_t>(n), 0), cmin(static_cast<size_t>(n), 0);
+    for (int v : e.maxima) cmax[static_cast<size_t>(v)] = 1;
+    for (int v : e.minima) cmin[static_cast<size_t>(v)] = 1;
+    // Components with neither extrema nor features: constant envelopes (their max / min).
+    std::vector<double> fmax(static_cast<size_t>(t.num_components), -std::numeric_limits<double>::infinity()),
+        fmin(static_cast<size_t>(t.num_components), std::numeric_limits<double>::infinity());
+    for (int i = 0; i < n; ++i) {
+      const auto c = static_cast<size_t>(t.component[static_cast<size_t>(i)]);
+      fmax[c] = std::max(fmax[c], r[i]);
+      fmin[c] = std::min(fmin[c], r[i]);
+    }
+    Eigen::VectorXd vmax = r, vmin = r;
+    pin_free_components(t, cmax, vmax, fmax, &is_feature);
+    pin_free_components(t, cmin, vmin, fmin, &is_feature);
+    Eigen::VectorXd U, D;
+    if (o.parallel_envelopes) {
+      auto fut = std::async(std::launch::async, [&] { return lower->solve(b, cmin, vmin); });
+      U = upper->solve(b, cmax, vmax);
+      D = fut.get();
+    } else {
+      U = upper->solve(b, cmax, vmax);
+      D = lower->solve(b, cmin, vmin);
+    }
+    const Eigen::VectorXd m = 0.5 * (U + D);
+    const Eigen::VectorXd detail = r - m;
+    ImfStats st;
+    st.sifting_iterations = 1;
+    st.input_maxima = static_cast<int>(e.maxima.size());
+    st.input_minima = static_cast<int>(e.minima.size());
+    const Extrema ed = find_extrema(t, detail, tol);
+    st.maxima = static_cast<int>(ed.maxima.size());
+    st.minima = static_cast<int>(ed.minima.size());
+    st.energy = detail.squaredNorm();
+    d.imfs.push_back(detail);
+    d.stats.push_back(st);
+    if (progress) progress(k, st.input_maxima, st.input_minima);
+    r = m;
+  }
+  d.stop_reason = "extracted the requested " + std::to_string(o.levels) + " levels";
+  d.residue = g;
+  for (const auto& f : d.imfs) d.residue -= f;
+  return d;
+}
+
+}  // namespace meshemd
