@@ -9,41 +9,11 @@
 #include "commands.h"
 #include "meshemd/core/errors.h"
 #include "meshemd/core/signal.h"
+#include "meshemd/denoise/features.h"
 #include "meshemd/emd/coordinates.h"
 #include "meshemd/filter/filter.h"
 
 namespace meshemd::cli {
-namespace {
-
-std::vector<int> read_vertex_list(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw IOError(path + ": cannot open vertex list");
-  std::vector<int> v;
-  std::string line;
-  int lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (const size_t h = line.find('#'); h != std::string::npos) line.resize(h);
-    std::istringstream ss(line);
-    std::string tok;
-    while (ss >> tok) {
-      size_t used = 0;
-      long long x = -1;
-      try {
-        x = std::stoll(tok, &used);
-      } catch (...) {
-        used = 0;
-      }
-      if (used != tok.size() || x < 0 || x > 2147483647LL)
-        throw IOError(path + ":" + std::to_string(lineno) + ": '" + tok + "' is not a vertex index");
-      v.push_back(static_cast<int>(x));
-    }
-  }
-  return v;
-}
-
-}  // namespace
-
 Runner register_filter(CLI::App& app) {
   struct Opts {
     std::string input, output, method = "emd";

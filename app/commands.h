@@ -13,5 +13,9 @@ Runner register_reconstruct(CLI::App& app);
 Runner register_decompose(CLI::App& app);
 Runner register_filter(CLI::App& app);
 Runner register_transfer(CLI::App& app);
+Runner register_features(CLI::App& app);
+Runner register_noise(CLI::App& app);
+Runner register_compare(CLI::App& app);
+Runner register_denoise(CLI::App& app);
 
 }  // namespace meshemd::cli

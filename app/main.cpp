@@ -18,6 +18,10 @@ int main(int argc, char** argv) {
   runners["decompose"] = meshemd::cli::register_decompose(app);
   runners["filter"] = meshemd::cli::register_filter(app);
   runners["transfer"] = meshemd::cli::register_transfer(app);
+  runners["features"] = meshemd::cli::register_features(app);
+  runners["denoise"] = meshemd::cli::register_denoise(app);
+  runners["noise"] = meshemd::cli::register_noise(app);
+  runners["compare"] = meshemd::cli::register_compare(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

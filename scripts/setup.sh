@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Installs what meshemd needs from Debian's packages (only what is missing) and unpacks the
-# test meshes of CGAL's data set (package libcgal-demo) into data/cgal/meshes.
+# test meshes of CGAL's data set (package libcgal-dev libcgal-demo) into data/cgal/meshes.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 packages=(g++ cmake ninja-build pkg-config
           libeigen3-dev libsuitesparse-dev libopenblas-dev libopenmesh-dev
-          libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev libstb-dev libcgal-demo)
+          libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev libstb-dev libcgal-dev libcgal-demo)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

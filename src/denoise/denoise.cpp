@@ -125,8 +125,9 @@ Mesh denoise_bilateral(const Mesh& noisy, const BilateralOptions& o) {
           st = i + it * m.num_vertices();
           const Eigen::RowVector3d d = m.V.row(j) - m.V.row(i);
           const double tdist = d.norm();
-          if (tdist > radius) continue;
-          queue.push_back(j);
+          const bool one_ring = q == 0;  // the whole 1-ring always counts
+          if (tdist > radius && !one_ring) continue;
+          if (tdist <= radius) queue.push_back(j);
           const double h = N.row(i).dot(d);
           const double w = std::exp(-tdist * tdist / (2 * sc * sc)) * std::exp(-h * h / (2 * ss * ss));
           sum += w * h;

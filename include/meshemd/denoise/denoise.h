@@ -15,9 +15,20 @@ namespace meshemd {
 /// Where the feature vertices come from.
 enum class FeatureSource { Auto, None, Given };
 
+/// Defaults differ from the paper's where measurement says so (docs/denoise.md; fandisk,
+/// K = 0.1): τ = 0.3 (the paper's CAD value), t = 0.6, λ = 1 (soft feature constraints that
+/// hold: residue correlation with the clean signal 0.92 instead of 0.81), weight floor 0.03,
+/// and μ = 1 (with μ = 0.1 low-frequency errors of the residue move the whole surface).
 struct DenoiseOptions {
-  FpmdOptions fpmd;                     ///< levels 3, t 0.8, τ 0.6 (0.3 for CAD), λ 0.1
-  ReconstructionOptions reconstruction; ///< μ 0.1, ν 1
+  DenoiseOptions() {
+    fpmd.tau = 0.3;
+    fpmd.t = 0.6;
+    fpmd.lambda = 1.0;
+    fpmd.weight_floor = 0.03;
+    reconstruction.mu = 1.0;
+  }
+  FpmdOptions fpmd;                     ///< levels 3, t 0.6, τ 0.3, λ 1 (see above)
+  ReconstructionOptions reconstruction; ///< μ 1, ν 1
   ReconstructionTarget target = ReconstructionTarget::Paper;
   FeatureSource features = FeatureSource::Auto;
   FeatureOptions feature_options;
@@ -42,7 +53,7 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& options,
 
 /// Bilateral mesh denoising (Fleishman, Drori, Cohen-Or 2003): each vertex moves along its
 /// normal by the bilateral average of its neighbours' heights over the tangent plane;
-/// neighbours within 2 sigma_c. sigma_c, sigma_s in units of the mean edge length rho.
+/// neighbours: the 1-ring plus every vertex within 2 sigma_c reached through such vertices. sigma_c, sigma_s in units of the mean edge length rho.
 struct BilateralOptions {
   double sigma_c = 0.4;   ///< spatial width / rho
   double sigma_s = 0.05;  ///< range (height) width / rho

@@ -31,7 +31,7 @@ FeatureMethod parse_feature_method(const std::string& name);
 struct FeatureOptions {
   FeatureMethod method = FeatureMethod::Voting;
   double dihedral_degrees = 30.0;  ///< edge angle (between face normals) that counts as sharp
-  int normal_iterations = 3;       ///< bilateral normal filtering passes (Voting)
+  int normal_iterations = 10;      ///< bilateral normal filtering passes (Voting)
   double normal_sigma = 0.35;      ///< range width of the normal filter, |n_f - n_g| units
   int min_support = 2;             ///< candidate neighbours needed to keep a candidate
   std::string validate() const;

@@ -33,7 +33,9 @@ struct FpmdOptions {
   double t = 0.8;             ///< t: extremum fraction of the k-ring (§4.2.1.2)
   double tau = 0.6;           ///< τ: feature enforcement of the edge-aware weights (0.3 for CAD)
   double lambda = 0.1;        ///< λ: weight of the feature soft constraints (Eq. 12)
-  double weight_floor = 1e-3; ///< lower bound of the Eq. 13 weights
+  /// Lower bound of the Eq. 13 weights. 1e-3 let envelopes explode on noisy fandisk with
+  /// τ = 0.3 (residue 34x the clean signal's maximum); 1e-2 does not.
+  double weight_floor = 1e-2;
   double tie_tolerance = 1e-9;
   bool parallel_envelopes = true;
   std::string validate() const;

@@ -1,0 +1,231 @@
+// meshemd features / noise / compare / denoise: sharp features, synthetic noise, quality
+// metrics and feature-preserving denoising (paper §4.2.1.1, §6.3; SPEC §6-§10).
+#include <memory>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "meshemd/core/errors.h"
+#include "meshemd/denoise/denoise.h"
+#include "meshemd/metrics/compare.h"
+#include "meshemd/metrics/noise.h"
+
+namespace meshemd::cli {
+
+Runner register_features(CLI::App& app) {
+  struct Opts {
+    std::string input, output, method = "voting";
+    FeatureOptions f;
+    CommonOptions common;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* cmd = app.add_subcommand("features", "Detect sharp-feature vertices (normal voting + neighbour supporting)");
+  cmd->add_option("input", o->input, "Input mesh")->required();
+  cmd->add_option("-o,--output", o->output, "FEATURES.txt (vertex indices) or X.ply (0/1 field 'feature')")->required();
+  cmd->add_option("--method", o->method, "voting or dihedral")->check(CLI::IsMember({"voting", "dihedral"}))->capture_default_str();
+  cmd->add_option("--angle", o->f.dihedral_degrees, "Edge angle (degrees between face normals) that counts as sharp")->capture_default_str();
+  cmd->add_option("--normal-iterations", o->f.normal_iterations, "Bilateral normal filtering passes (voting)")->capture_default_str();
+  cmd->add_option("--min-support", o->f.min_support, "Candidate neighbours needed to keep a candidate")->capture_default_str();
+  add_common_options(cmd, o->common, true);
+  return [o]() {
+    const bool ply = o->output.size() > 4 && o->output.substr(o->output.size() - 4) == ".ply";
+    if (ply) check_output(o->output, {o->input});
+    o->f.method = parse_feature_method(o->method);
+    if (const std::string why = o->f.validate(); !why.empty()) throw InvalidInput(why);
+    StageTimer timer = make_timer(o->common);
+    timer.start("read");
+    const MeshFile file = read_mesh(o->input);
+    timer.start("features");
+    const MeshTopology t = build_topology(file.mesh);
+    const std::vector<int> feat = detect_features(file.mesh, t, o->f);
+    timer.start("write");
+    if (ply) {
+      Eigen::VectorXd mark = Eigen::VectorXd::Zero(file.mesh.num_vertices());
+      for (int v : feat) mark[v] = 1;
+      WriteOptions wo;
+      wo.binary = !o->common.ascii;
+      wo.fields = {{"feature", mark}};
+      wo.color_field = "feature";
+      write_mesh(o->output, file.mesh, wo);
+    } else {
+      write_vertex_list(o->output, feat);
+    }
+    timer.stop();
+    nlohmann::json r = start_report("features", o->input, file);
+    r["output"] = o->output;
+    r["parameters"] = {{"method", o->method}, {"angle", o->f.dihedral_degrees},
+                       {"normal_iterations", o->f.normal_iterations}, {"min_support", o->f.min_support}};
+    r["feature_vertices"] = feat.size();
+    add_timings(r, timer);
+    if (o->common.json) emit(r);
+    return 0;
+  };
+}
+
+Runner register_noise(CLI::App& app) {
+  struct Opts {
+    std::string input, output;
+    NoiseOptions n;
+    CommonOptions common;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* cmd = app.add_subcommand("noise", "Add Gaussian noise of sigma = K x mean edge length");
+  cmd->add_option("input", o->input, "Input mesh")->required();
+  cmd->add_option("-o,--output", o->output, "Output mesh")->required();
+  cmd->add_option("--sigma", o->n.sigma, "K: noise standard deviation in mean edge lengths")->required();
+  cmd->add_option("--seed", o->n.seed, "Random seed")->capture_default_str();
+  cmd->add_flag("--along-normal", o->n.along_normal, "Displace along vertex normals instead of isotropically");
+  add_common_options(cmd, o->common, true);
+  return [o]() {
+    check_output(o->output, {o->input});
+    StageTimer timer = make_timer(o->common);
+    timer.start("read");
+    const MeshFile file = read_mesh(o->input);
+    timer.start("noise");
+    const Mesh noisy = add_gaussian_noise(file.mesh, o->n);
+    timer.start("write");
+    WriteOptions wo;
+    wo.binary = !o->common.ascii;
+    write_mesh(o->output, noisy, wo);
+    timer.stop();
+    nlohmann::json r = start_report("noise", o->input, file);
+    r["output"] = o->output;
+    r["parameters"] = {{"sigma", o->n.sigma}, {"seed", o->n.seed}, {"along_normal", o->n.along_normal},
+                       {"mean_edge_length", mean_edge_length(file.mesh)}};
+    add_timings(r, timer);
+    if (o->common.json) emit(r);
+    return 0;
+  };
+}
+
+Runner register_compare(CLI::App& app) {
+  struct Opts {
+    std::string result, reference, features_result, features_reference;
+    CommonOptions common;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* cmd = app.add_subcommand("compare", "Ea, Ev and max distance of RESULT against REFERENCE");
+  cmd->add_option("result", o->result, "Result mesh")->required();
+  cmd->add_option("reference", o->reference, "Ground truth with the same connectivity")->required();
+  cmd->add_option("--features", o->features_result, "Detected feature vertices (list) for precision/recall");
+  cmd->add_option("--reference-features", o->features_reference, "Reference feature vertices (list)");
+  add_common_options(cmd, o->common, false);
+  return [o]() {
+    StageTimer timer = make_timer(o->common);
+    timer.start("read");
+    const MeshFile a = read_mesh(o->result);
+    const MeshFile b = read_mesh(o->reference);
+    if (a.mesh.num_vertices() != b.mesh.num_vertices() || a.mesh.F != b.mesh.F)
+      throw InvalidInput(o->result + ": connectivity differs from " + o->reference);
+    timer.start("compare");
+    const QualityMetrics q = compare_meshes(a.mesh, b.mesh);
+    nlohmann::json r = start_report("compare", o->result, a);
+    r["reference"] = o->reference;
+    r["ea_degrees"] = q.ea_degrees;
+    r["ev"] = q.ev;
+    r["max_distance"] = q.max_distance;
+    r["flipped_faces"] = q.flipped_faces;
+    r["reference_diagonal"] = q.diagonal;
+    if (!o->features_result.empty() || !o->features_reference.empty()) {
+      if (o->features_result.empty() || o->features_reference.empty())
+        throw InvalidInput("give both --features and --reference-features");
+      const FeatureScores fs = compare_features(read_vertex_list(o->features_result), read_vertex_list(o->features_reference));
+      r["features"] = {{"precision", fs.precision}, {"recall", fs.recall}, {"detected", fs.detected},
+                       {"reference", fs.reference}, {"true_positives", fs.true_positives}};
+    }
+    timer.stop();
+    add_timings(r, timer);
+    if (o->common.json) {
+      emit(r);
+    } else {
+      std::printf("Ea %.4f deg  Ev %.4e  max %.4e  flipped %.4f\n", q.ea_degrees, q.ev, q.max_distance, q.flipped_faces);
+      if (r.contains("features"))
+        std::printf("features: precision %.3f recall %.3f\n", r["features"]["precision"].get<double>(),
+                    r["features"]["recall"].get<double>());
+    }
+    return 0;
+  };
+}
+
+Runner register_denoise(CLI::App& app) {
+  struct Opts {
+    std::string input, output, method = "fpmd", features = "auto", target = "paper";
+    DenoiseOptions d;
+    BilateralOptions b;
+    LaplacianFeatureOptions lf;
+    bool no_normal_update = false;
+    CommonOptions common;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* cmd = app.add_subcommand("denoise", "Feature-preserving denoising: FPMD residue (§6.3) or a baseline");
+  cmd->add_option("input", o->input, "Noisy mesh")->required();
+  cmd->add_option("-o,--output", o->output, "Output mesh")->required();
+  cmd->add_option("--method", o->method, "fpmd, bilateral or laplacian-features")
+      ->check(CLI::IsMember({"fpmd", "bilateral", "laplacian-features"}))->capture_default_str();
+  cmd->add_option("--features", o->features, "auto (detect), none, or a vertex-list FILE")->capture_default_str();
+  cmd->add_option("--levels", o->d.fpmd.levels, "FPMD levels N")->capture_default_str();
+  cmd->add_option("--t", o->d.fpmd.t, "t: extremum fraction of the k-ring")->capture_default_str();
+  cmd->add_option("--tau", o->d.fpmd.tau, "τ: feature enforcement of the weights (0.3 for CAD)")->capture_default_str();
+  cmd->add_option("--lambda", o->d.fpmd.lambda, "λ: weight of the feature soft constraints")->capture_default_str();
+  cmd->add_option("--mu", o->d.reconstruction.mu, "μ: weight of vertex positions in the reconstruction")->capture_default_str();
+  cmd->add_option("--nu", o->d.reconstruction.nu, "ν: weight of boundary positions")->capture_default_str();
+  cmd->add_option("--passes", o->d.passes, "FPMD + reconstruction passes")->capture_default_str();
+  cmd->add_option("--target", o->target, "Reconstruction target: paper (s'n', default) or delta")
+      ->check(CLI::IsMember({"paper", "delta"}))->capture_default_str();
+  cmd->add_flag("--no-normal-update", o->no_normal_update, "Reconstruct with the noisy normals");
+  cmd->add_option("--sigma-c", o->b.sigma_c, "bilateral: spatial sigma / mean edge length")->capture_default_str();
+  cmd->add_option("--sigma-s", o->b.sigma_s, "bilateral: range sigma / mean edge length")->capture_default_str();
+  cmd->add_option("--iterations", o->b.iterations, "bilateral: iterations")->capture_default_str();
+  cmd->add_option("--feature-weight", o->lf.feature_weight, "laplacian-features: weight of feature positions")->capture_default_str();
+  add_common_options(cmd, o->common, true);
+  return [o]() {
+    check_output(o->output, {o->input});
+    o->d.update_normals = !o->no_normal_update;
+    o->d.target = parse_reconstruction_target(o->target);
+    if (const std::string why = o->d.validate(); !why.empty()) throw InvalidInput(why);
+    StageTimer timer = make_timer(o->common);
+    timer.start("read");
+    const MeshFile file = read_mesh(o->input);
+    std::vector<int> given;
+    if (o->features == "auto") o->d.features = FeatureSource::Auto;
+    else if (o->features == "none") o->d.features = FeatureSource::None;
+    else {
+      o->d.features = FeatureSource::Given;
+      given = read_vertex_list(o->features);
+    }
+    nlohmann::json r = start_report("denoise", o->input, file);
+    Mesh out;
+    timer.start("denoise");
+    if (o->method == "fpmd") {
+      const DenoiseResult res = denoise_fpmd(file.mesh, o->d, given);
+      out = res.mesh;
+      r["feature_vertices"] = res.features.size();
+      r["decomposition"] = decomposition_json(res.decomposition);
+      r["parameters"] = {{"method", "fpmd"}, {"levels", o->d.fpmd.levels}, {"t", o->d.fpmd.t}, {"tau", o->d.fpmd.tau},
+                         {"lambda", o->d.fpmd.lambda}, {"mu", o->d.reconstruction.mu}, {"nu", o->d.reconstruction.nu},
+                         {"passes", o->d.passes}, {"target", o->target}, {"normal_update", o->d.update_normals},
+                         {"features", o->features}};
+    } else if (o->method == "bilateral") {
+      out = denoise_bilateral(file.mesh, o->b);
+      r["parameters"] = {{"method", "bilateral"}, {"sigma_c", o->b.sigma_c}, {"sigma_s", o->b.sigma_s},
+                         {"iterations", o->b.iterations}};
+    } else {
+      const MeshTopology t = build_topology(file.mesh);
+      if (o->d.features == FeatureSource::Auto) given = detect_features(file.mesh, t, o->d.feature_options);
+      out = denoise_laplacian_features(file.mesh, given, o->lf);
+      r["feature_vertices"] = given.size();
+      r["parameters"] = {{"method", "laplacian-features"}, {"feature_weight", o->lf.feature_weight},
+                         {"position_weight", o->lf.position_weight}, {"features", o->features}};
+    }
+    timer.start("write");
+    WriteOptions wo;
+    wo.binary = !o->common.ascii;
+    write_mesh(o->output, out, wo);
+    timer.stop();
+    r["output"] = o->output;
+    add_timings(r, timer);
+    if (o->common.json) emit(r);
+    return 0;
+  };
+}
+
+}  // namespace meshemd::cli

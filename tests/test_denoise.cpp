@@ -1,0 +1,168 @@
+// FPMD (Algorithm 2), sharp features and denoising (SPEC §4, §6, §7).
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cstdio>
+
+#include "meshemd/denoise/denoise.h"
+#include "meshemd/metrics/compare.h"
+#include "meshemd/metrics/noise.h"
+#include "test_helpers.h"
+
+using namespace meshemd;
+
+namespace {
+
+Mesh subdivided_octahedron() { return midpoint_subdivide(octahedron(), 5); }
+Mesh subdivided_cube() { return midpoint_subdivide(test::load("cube.off"), 5); }
+
+}  // namespace
+
+TEST(Fpmd, LevelsPlusResidueSumToTheInput) {
+  const Mesh clean = test::load("fandisk.off");
+  NoiseOptions no;
+  no.sigma = 0.1;
+  const Mesh m = add_gaussian_noise(clean, no);
+  const SurfaceOperators ops = build_surface_operators(m);
+  const Eigen::VectorXd s = mean_curvature_signal(ops, m.V);
+  const std::vector<int> feat = detect_features(m, ops.topology);
+  const Decomposition d = fpmd(ops, s, feat);
+  ASSERT_EQ(d.imfs.size(), 3u);
+  Eigen::VectorXd sum = d.residue;
+  for (const auto& f : d.imfs) sum += f;
+  EXPECT_LT((sum - s).norm() / s.norm(), 1e-12);
+  EXPECT_TRUE(d.residue.allFinite());
+}
+
+TEST(Fpmd, WithoutFeaturesAndLargeTauTheEnvelopeIsTheUniformLeastSquaresInterpolant) {
+  const Mesh m = test::jitter(hemisphere(6, 16), 0.02, 3);
+  const SurfaceOperators ops = build_surface_operators(m);
+  const int n = m.num_vertices();
+  const Eigen::VectorXd g = mean_curvature_signal(ops, m.V) + 0.05 * m.V.col(1);
+  FpmdOptions o;
+  o.levels = 1;
+  o.tau = 1e12;
+  const Decomposition d = fpmd(ops, g, {}, o);
+  const Eigen::VectorXd mean = g - d.imfs[0];
+  // Independent: uniform Laplacian (w = 1) from the topology, dense elimination per envelope.
+  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j : ops.topology.neighbors(i)) {
+      L(i, j) = -1;
+      L(i, i) += 1;
+    }
+  const Eigen::MatrixXd A = L.transpose() * L;
+  const Extrema e = kring_extrema(ops.topology, g, 1, o.t, o.tie_tolerance * g.cwiseAbs().maxCoeff());
+  auto envelope = [&](const std::vector<int>& C) {
+    std::vector<char> fixed(static_cast<size_t>(n), 0);
+    for (int v : C) fixed[static_cast<size_t>(v)] = 1;
+    std::vector<int> F;
+    for (int i = 0; i < n; ++i)
+      if (!fixed[static_cast<size_t>(i)]) F.push_back(i);
+    Eigen::MatrixXd AFF(F.size(), F.size());
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(F.size()));
+    for (size_t a = 0; a < F.size(); ++a) {
+      for (size_t b = 0; b < F.size(); ++b) AFF(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = A(F[a], F[b]);
+      for (int c : C) rhs[static_cast<Eigen::Index>(a)] -= A(F[a], c) * g[c];
+    }
+    const Eigen::VectorXd xf = AFF.ldlt().solve(rhs);
+    Eigen::VectorXd x = g;
+    for (size_t a = 0; a < F.size(); ++a) x[F[a]] = xf[static_cast<Eigen::Index>(a)];
+    return x;
+  };
+  const Eigen::VectorXd expected = 0.5 * (envelope(e.maxima) + envelope(e.minima));
+  EXPECT_LT((mean - expected).cwiseAbs().maxCoeff(), 1e-8 * g.cwiseAbs().maxCoeff());
+}
+
+TEST(Fpmd, FeatureResidueFollowsTheSignalMoreAsLambdaGrows) {
+  const Mesh clean = subdivided_octahedron();
+  NoiseOptions no;
+  no.sigma = 0.05;
+  const Mesh m = add_gaussian_noise(clean, no);
+  const SurfaceOperators ops = build_surface_operators(m);
+  const Eigen::VectorXd s = mean_curvature_signal(ops, m.V);
+  const std::vector<int> feat = dihedral_features(clean, build_topology(clean), 30.0);
+  double prev = 1e300;
+  for (double lambda : {0.01, 0.1, 1.0, 10.0}) {
+    FpmdOptions o;
+    o.lambda = lambda;
+    o.levels = 1;
+    const Decomposition d = fpmd(ops, s, feat, o);
+    double dev = 0;
+    for (int v : feat) dev += std::abs(d.residue[v] - s[v]);
+    dev /= static_cast<double>(feat.size());
+    std::printf("  lambda %-5g mean |r - g| on features %.4g (|g| %.4g)\n", lambda, dev, s.cwiseAbs().mean());
+    EXPECT_LT(dev, prev);
+    prev = dev;
+  }
+}
+
+TEST(Fpmd, NoiseSpikeCannotDecoupleAVertex) {
+  // One vertex with a huge spike: its edge-aware weights all underflow; the floor keeps the
+  // system regular and the result bounded.
+  const Mesh m = icosphere(3);
+  const SurfaceOperators ops = build_surface_operators(m);
+  Eigen::VectorXd g = mean_curvature_signal(ops, m.V);
+  g[17] += 1e6 * g.cwiseAbs().maxCoeff();
+  FpmdOptions o;
+  o.tau = 0.3;
+  const Decomposition d = fpmd(ops, g, {}, o);
+  EXPECT_TRUE(d.residue.allFinite());
+  EXPECT_LE(d.residue.cwiseAbs().maxCoeff(), 2 * g.cwiseAbs().maxCoeff());
+}
+
+TEST(Features, VotingFindsTheOctahedronEdgesUnderNoise) {
+  const Mesh clean = subdivided_octahedron();
+  ASSERT_EQ(clean.num_vertices(), 4098);
+  const MeshTopology t = build_topology(clean);
+  const std::vector<int> truth = dihedral_features(clean, t, 30.0);
+  EXPECT_EQ(truth.size(), 12u * 31u + 6u);  // 31 inner vertices on each of the 12 edges + corners
+  for (double K : {0.05, 0.1, 0.2}) {
+    NoiseOptions no;
+    no.sigma = K;
+    const Mesh noisy = add_gaussian_noise(clean, no);
+    const FeatureScores s = compare_features(detect_features(noisy, t), truth);
+    std::printf("  K = %.2f: precision %.3f recall %.3f (%d detected, %d true)\n", K, s.precision, s.recall, s.detected,
+                s.reference);
+    EXPECT_GE(s.recall, 0.9) << K;
+    if (K <= 0.1) {
+      EXPECT_GE(s.precision, 0.9) << K;  // at K = 0.2 precision is reported, not yet 0.9
+    }
+  }
+}
+
+TEST(Denoise, LowersEaAndEvBelowTheNoisyInput) {
+  std::vector<std::pair<std::string, Mesh>> meshes = {
+      {"fandisk", test::load("fandisk.off")}, {"octahedron", subdivided_octahedron()}, {"cube", subdivided_cube()}};
+  for (const auto& [name, clean] : meshes) {
+    NoiseOptions no;
+    no.sigma = 0.1;
+    no.seed = 3;
+    const Mesh noisy = add_gaussian_noise(clean, no);
+    const QualityMetrics q0 = compare_meshes(noisy, clean);
+    const DenoiseResult r = denoise_fpmd(noisy, DenoiseOptions{});
+    const QualityMetrics q1 = compare_meshes(r.mesh, clean);
+    const QualityMetrics qb = compare_meshes(denoise_bilateral(noisy), clean);
+    std::printf("  %-10s Ea/Ev*1e3: noisy %.2f/%.3f  fpmd %.2f/%.3f  bilateral %.2f/%.3f\n", name.c_str(), q0.ea_degrees,
+                q0.ev * 1e3, q1.ea_degrees, q1.ev * 1e3, qb.ea_degrees, qb.ev * 1e3);
+    EXPECT_LT(q1.ea_degrees, q0.ea_degrees) << name;
+    EXPECT_LT(q1.ev, q0.ev) << name;
+  }
+}
+
+TEST(Metrics, CompareOfAMeshWithItselfIsZeroAndNoiseIsMeasured) {
+  const Mesh m = subdivided_octahedron();
+  const QualityMetrics q = compare_meshes(m, m);
+  EXPECT_EQ(q.ea_degrees, 0.0);
+  EXPECT_LT(q.ev, 1e-15);
+  NoiseOptions no;
+  no.sigma = 0.1;
+  no.along_normal = true;
+  const Mesh n = add_gaussian_noise(m, no);
+  const QualityMetrics qn = compare_meshes(n, m);
+  // Normal noise of sigma = 0.1 h: mean |N(0, s^2)| = s sqrt(2/pi) of the distance to the
+  // (flat) faces, up to the vertices near edges.
+  const double expected = 0.1 * mean_edge_length(m) * std::sqrt(2.0 / 3.14159265358979) / q.diagonal;
+  EXPECT_NEAR(qn.ev, expected, 0.1 * expected);
+  EXPECT_THROW(compare_meshes(n, icosphere(1)), InvalidInput);
+}
