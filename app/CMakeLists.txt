@@ -8,6 +8,7 @@ add_executable(meshemd_cli
   cmd_filter.cpp
   cmd_transfer.cpp
   cmd_denoise.cpp
+  cmd_generate.cpp
 )
 set_target_properties(meshemd_cli PROPERTIES OUTPUT_NAME meshemd)
 target_link_libraries(meshemd_cli PRIVATE meshemd::meshemd CLI11::CLI11 nlohmann_json::nlohmann_json

@@ -17,5 +17,7 @@ Runner register_features(CLI::App& app);
 Runner register_noise(CLI::App& app);
 Runner register_compare(CLI::App& app);
 Runner register_denoise(CLI::App& app);
+Runner register_generate(CLI::App& app);
+Runner register_subdivide(CLI::App& app);
 
 }  // namespace meshemd::cli

@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   runners["denoise"] = meshemd::cli::register_denoise(app);
   runners["noise"] = meshemd::cli::register_noise(app);
   runners["compare"] = meshemd::cli::register_compare(app);
+  runners["generate"] = meshemd::cli::register_generate(app);
+  runners["subdivide"] = meshemd::cli::register_subdivide(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -19,5 +19,11 @@ mkdir -p "$out/fandisk_levels"
 # Filters from one decomposition and one factorisation: band enhancement and low-pass.
 "$bin" filter "$mesh" -o "$out/fandisk_filtered.ply" --preset band-enhancement --preset low-pass \
   --json > "$out/filter.json"
+# Denoising: noise of 0.1 mean edge lengths, FPMD denoising, quality against the clean mesh.
+"$bin" noise "$mesh" -o "$out/fandisk_noisy.off" --sigma 0.1 --seed 1
+"$bin" denoise "$out/fandisk_noisy.off" -o "$out/fandisk_denoised.off" --json > "$out/denoise.json"
+echo "noisy:    $("$bin" compare "$out/fandisk_noisy.off" "$mesh")"
+echo "denoised: $("$bin" compare "$out/fandisk_denoised.off" "$mesh")"
+"$bin" compare "$out/fandisk_denoised.off" "$mesh" --json > "$out/compare.json"
 echo "main job: outputs in $out:"
 ls -l "$out"

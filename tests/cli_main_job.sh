@@ -29,4 +29,8 @@ for f in fandisk_imf1 fandisk_imf2 fandisk_imf3 fandisk_residue; do
 done
 [ -s "$out/fandisk_filtered_1.ply" ] && [ -s "$out/fandisk_filtered_2.ply" ] || fail "missing filter outputs"
 grep -q '"sifting_iterations"' "$out/decompose.json" || fail "decompose report lacks IMF statistics"
+# Denoising lowers Ea below the noisy input's.
+ea_noisy=$("$MESHEMD" compare "$out/fandisk_noisy.off" "$data/fandisk.off" --json | sed -n 's/.*"ea_degrees": \([-0-9.e+]*\).*/\1/p')
+ea_dn=$(sed -n 's/.*"ea_degrees": \([-0-9.e+]*\).*/\1/p' "$out/compare.json")
+awk -v a="$ea_dn" -v b="$ea_noisy" 'BEGIN { exit !(a + 0 < b + 0) }' || fail "denoising did not lower Ea ($ea_dn vs $ea_noisy)"
 echo "cli_main_job: 1 passed, 0 failed"

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# Denoising quality table (issue: FPMD and denoising): noisy input, ours (FPMD with and without
+# features), bilateral (σ_c = 0.4ρ, σ_s = 0.025ρ and 0.05ρ, 3 iterations), Laplacian with
+# features (weight 10), MeshDenoiser (meshsdfilter-tools, SPEC §10 options) and
+# OpenMesh-Smoothing 10, on CAD meshes at K = 0.05..0.3 and organic meshes at K = 0.1, 0.2,
+# seeds 1-3. Prints a Markdown table of means over seeds (Ea degrees, Ev x 1e3, max x 1e3,
+# flipped faces %, wall time s) and keeps every measurement in OUT/results.tsv.
+# Usage: scripts/quality_table.sh [--quick] OUT
+#   --quick: seed 1 and K = 0.1 only.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+quick=0
+if [ "${1:-}" = "--quick" ]; then quick=1; shift; fi
+out=${1:?usage: quality_table.sh [--quick] OUT}
+bash "$root/scripts/setup.sh"
+bash "$root/scripts/build.sh" >/dev/null
+for p in meshsdfilter-tools libopenmesh-apps; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || {
+    sudo_cmd=""; [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+    $sudo_cmd apt-get update -qq && DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "$p" >/dev/null; }
+done
+bin="$root/build/app/meshemd"
+data="$root/data/cgal/meshes"
+mkdir -p "$out/clean" "$out/work"
+cp "$data/fandisk.off" "$data/anchor_dense.off" "$data/bunny00.off" "$data/armadillo.off" "$out/clean/"
+"$bin" generate octahedron --subdivide 5 -o "$out/clean/octahedron.off"
+"$bin" subdivide "$data/cube.off" --scheme midpoint --times 5 -o "$out/clean/cube.off"
+cat > "$out/work/meshdenoiser.txt" <<'OPT'
+Lambda 2
+Eta 1.5
+Mu 1.5
+Nu 0.3
+MeshUpdateClosenessWeight 0.001
+MeshUpdateIterations 20
+OuterIterations 5
+OPT
+cad="fandisk octahedron cube anchor_dense"
+organic="bunny00 armadillo"
+seeds="1 2 3"; cad_k="0.05 0.1 0.2 0.3"; org_k="0.1 0.2"
+if [ $quick = 1 ]; then seeds="1"; cad_k="0.1"; org_k="0.1"; fi
+results="$out/results.tsv"
+printf 'mesh\tK\tseed\tmethod\tea\tev\tmax\tflipped\tseconds\n' > "$results"
+now() { date +%s.%N; }
+measure() {  # measure MESH K SEED METHOD RESULT START
+  local m=$1 k=$2 s=$3 method=$4 res=$5 t0=$6 t1 js
+  t1=$(now)
+  js=$("$bin" compare "$res" "$out/clean/$m.off" --json)
+  val() { printf '%s\n' "$js" | sed -n "s/.*\"$1\": \\([-0-9.e+]*\\).*/\\1/p" | head -n 1; }
+  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$m" "$k" "$s" "$method" "$(val ea_degrees)" "$(val ev)" \
+    "$(val max_distance)" "$(val flipped_faces)" "$(awk -v a="$t1" -v b="$t0" 'BEGIN { printf "%.3f", a - b }')" >> "$results"
+}
+run_mesh() {  # run_mesh MESH "K..."
+  local m=$1 ks=$2
+  for k in $ks; do for s in $seeds; do
+    local w="$out/work/${m}_${k}_${s}" t0
+    mkdir -p "$w"
+    "$bin" noise "$out/clean/$m.off" -o "$w/noisy.off" --sigma "$k" --seed "$s" -q
+    measure "$m" "$k" "$s" noisy "$w/noisy.off" "$(now)"
+    t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/ours.off" -q; measure "$m" "$k" "$s" ours "$w/ours.off" "$t0"
+    t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/ours_nf.off" --features none -q; measure "$m" "$k" "$s" ours-no-features "$w/ours_nf.off" "$t0"
+    t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/bil025.off" --method bilateral --sigma-c 0.4 --sigma-s 0.025 --iterations 3 -q
+    measure "$m" "$k" "$s" bilateral-0.025 "$w/bil025.off" "$t0"
+    t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/bil05.off" --method bilateral --sigma-c 0.4 --sigma-s 0.05 --iterations 3 -q
+    measure "$m" "$k" "$s" bilateral-0.05 "$w/bil05.off" "$t0"
+    t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/lap.off" --method laplacian-features -q; measure "$m" "$k" "$s" laplacian-features "$w/lap.off" "$t0"
+    t0=$(now); MeshDenoiser "$out/work/meshdenoiser.txt" "$w/noisy.off" "$w/msd.off" >/dev/null 2>&1
+    measure "$m" "$k" "$s" MeshDenoiser "$w/msd.off" "$t0"
+    t0=$(now); OpenMesh-Smoothing 10 "$w/noisy.off" "$w/oms.off" >/dev/null 2>&1
+    measure "$m" "$k" "$s" OpenMesh-Smoothing "$w/oms.off" "$t0"
+  done; done
+}
+for m in $cad; do run_mesh "$m" "$cad_k"; done
+for m in $organic; do run_mesh "$m" "$org_k"; done
+# Means over seeds, one row per mesh, K and method.
+awk -F'\t' 'NR > 1 { key = $1 "\t" $2 "\t" $4; n[key]++; ea[key] += $5; ev[key] += $6; mx[key] += $7; fl[key] += $8; t[key] += $9;
+             if (!(key in seen)) { seen[key] = 1; order[++cnt] = key } }
+  END { print "| mesh | K | method | Ea (deg) | Ev x1e3 | max x1e3 | flipped % | time (s) |";
+        print "|---|---|---|---|---|---|---|---|";
+        for (i = 1; i <= cnt; i++) { k = order[i]; split(k, p, "\t");
+          printf "| %s | %s | %s | %.2f | %.3f | %.2f | %.2f | %.2f |\n", p[1], p[2], p[3], ea[k]/n[k], 1e3*ev[k]/n[k], 1e3*mx[k]/n[k], 100*fl[k]/n[k], t[k]/n[k] } }' "$results"
