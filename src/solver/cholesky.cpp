@@ -2,6 +2,8 @@
 
 #include "meshemd/core/errors.h"
 
+#include <cstdlib>
+
 #ifdef MESHEMD_WITH_CHOLMOD
 #include <Eigen/CholmodSupport>
 #else
@@ -21,7 +23,29 @@ struct CholeskySolver::Impl {
   int n = 0;
 };
 
-CholeskySolver::CholeskySolver() : impl_(std::make_unique<Impl>()) {}
+CholeskySolver::CholeskySolver(Ordering ordering) : impl_(std::make_unique<Impl>()), ordering_(ordering) {
+#ifdef MESHEMD_WITH_CHOLMOD
+  cholmod_common& c = impl_->solver.cholmod();
+  if (ordering == Ordering::Amd) {
+    c.nmethods = 1;
+    c.method[0].ordering = CHOLMOD_AMD;
+    c.postorder = 1;
+  } else if (ordering == Ordering::Metis) {
+    c.nmethods = 1;
+    c.method[0].ordering = CHOLMOD_METIS;
+    c.postorder = 1;
+  }
+#endif
+}
+
+Ordering CholeskySolver::default_ordering() {
+  const char* e = std::getenv("MESHEMD_ORDERING");
+  if (!e) return Ordering::Default;
+  const std::string s = e;
+  if (s == "amd") return Ordering::Amd;
+  if (s == "metis") return Ordering::Metis;
+  return Ordering::Default;
+}
 CholeskySolver::~CholeskySolver() = default;
 CholeskySolver::CholeskySolver(CholeskySolver&&) noexcept = default;
 CholeskySolver& CholeskySolver::operator=(CholeskySolver&&) noexcept = default;

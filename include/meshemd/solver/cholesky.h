@@ -13,9 +13,18 @@
 
 namespace meshemd {
 
+/// Fill-reducing ordering of the symbolic analysis (CHOLMOD only; Eigen's fallback uses AMD).
+enum class Ordering {
+  Default,  ///< CHOLMOD's default strategy (AMD, METIS tried if AMD fills badly)
+  Amd,      ///< approximate minimum degree
+  Metis,    ///< METIS nested dissection
+};
+
 class CholeskySolver {
  public:
-  CholeskySolver();
+  explicit CholeskySolver(Ordering ordering = default_ordering());
+  /// The ordering used when none is given: MESHEMD_ORDERING=default|amd|metis, else Default.
+  static Ordering default_ordering();
   ~CholeskySolver();
   CholeskySolver(CholeskySolver&&) noexcept;
   CholeskySolver& operator=(CholeskySolver&&) noexcept;
@@ -35,6 +44,7 @@ class CholeskySolver {
 
   bool factorized() const;
   int rows() const;
+  Ordering ordering() const { return ordering_; }
   std::int64_t analyses() const { return analyses_; }
   std::int64_t factorizations() const { return factorizations_; }
   std::int64_t solves() const { return solves_; }
@@ -44,6 +54,7 @@ class CholeskySolver {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  Ordering ordering_ = Ordering::Default;
   std::int64_t analyses_ = 0, factorizations_ = 0;
   mutable std::int64_t solves_ = 0;
 };
