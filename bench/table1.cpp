@@ -1,7 +1,7 @@
 // The paper's Table 1 on this machine: per-stage wall times (signal, EMD or FPMD,
 // reconstruction, total) and peak RSS for one mesh, median of --repeat runs.
 // Usage: meshemd_table1 MESH (emd|fpmd) [--t T] [--tau TAU] [--lambda L] [--mu MU] [--nu NU]
-//        [--repeat 3] [--serial]
+//        [--repeat 3] [--parallel]
 // Prints one JSON object. scripts/table1.sh runs every row in its own process, so that the
 // peak RSS (getrusage) is the row's own.
 #include <sys/resource.h>
@@ -41,10 +41,10 @@ int main(int argc, char** argv) {
   EmdOptions eo;
   ReconstructionOptions ro;
   int repeat = 3;
-  for (int a = 3; a + 1 < argc || (a < argc && std::string(argv[a]) == "--serial"); ++a) {
+  for (int a = 3; a + 1 < argc || (a < argc && std::string(argv[a]) == "--parallel"); ++a) {
     const std::string s = argv[a];
-    if (s == "--serial") {
-      eo.parallel_envelopes = fo.parallel_envelopes = false;
+    if (s == "--parallel") {
+      eo.parallel_envelopes = fo.parallel_envelopes = true;
       continue;
     }
     const double v = std::atof(argv[a + 1]);

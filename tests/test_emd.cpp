@@ -144,9 +144,9 @@ TEST(Emd, ParallelAndSerialEnvelopesAgree) {
   const Mesh m = test::load("fandisk.off");
   const SurfaceOperators ops = build_surface_operators(m);
   const Eigen::VectorXd s = mean_curvature_signal(ops, m.V);
-  EmdOptions serial;
-  serial.parallel_envelopes = false;
-  const Decomposition a = emd(ops, s), b = emd(ops, s, serial);
+  EmdOptions parallel;
+  parallel.parallel_envelopes = true;
+  const Decomposition a = emd(ops, s, parallel), b = emd(ops, s);
   ASSERT_EQ(a.imfs.size(), b.imfs.size());
   for (size_t k = 0; k < a.imfs.size(); ++k) EXPECT_EQ((a.imfs[k] - b.imfs[k]).norm(), 0.0);
 }

@@ -110,13 +110,15 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
       b[v] = o.lambda * o.lambda * r[v];
     }
     A += Eigen::SparseMatrix<double>(dg.asDiagonal());
+    // One solver (one symbolic analysis) for both envelopes unless they run in parallel.
     if (!upper) {
       upper = std::make_unique<ConstrainedQuadraticSolver>(A);
-      lower = std::make_unique<ConstrainedQuadraticSolver>(A);
+      if (o.parallel_envelopes) lower = std::make_unique<ConstrainedQuadraticSolver>(A);
     } else {
       upper->set_matrix(A);
-      lower->set_matrix(A);
+      if (lower) lower->set_matrix(A);
     }
+    ConstrainedQuadraticSolver& low = lower ? *lower : *upper;
     std::vector<char> cmax(static_cast<size_t>(n), 0), cmin(static_cast<size_t>(n), 0);
     for (int v : e.maxima) cmax[static_cast<size_t>(v)] = 1;
     for (int v : e.minima) cmin[static_cast<size_t>(v)] = 1;
@@ -133,12 +135,12 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
     pin_free_components(t, cmin, vmin, fmin, &is_feature);
     Eigen::VectorXd U, D;
     if (o.parallel_envelopes) {
-      auto fut = std::async(std::launch::async, [&] { return lower->solve(b, cmin, vmin); });
+      auto fut = std::async(std::launch::async, [&] { return low.solve(b, cmin, vmin); });
       U = upper->solve(b, cmax, vmax);
       D = fut.get();
     } else {
       U = upper->solve(b, cmax, vmax);
-      D = lower->solve(b, cmin, vmin);
+      D = low.solve(b, cmin, vmin);
     }
     const Eigen::VectorXd m = 0.5 * (U + D);
     const Eigen::VectorXd detail = r - m;

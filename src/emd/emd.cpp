@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <future>
+#include <optional>
 
 #include "meshemd/core/errors.h"
 #include "meshemd/emd/envelope.h"
@@ -50,7 +51,11 @@ Decomposition emd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const E
   Decomposition d;
   d.method = "emd";
   d.input = g;
-  ThinPlateInterpolator upper(ops), lower(ops);
+  // One interpolator (one symbolic analysis) for both envelopes unless they run in parallel.
+  ThinPlateInterpolator upper(ops);
+  std::optional<ThinPlateInterpolator> second;
+  if (options.parallel_envelopes) second.emplace(ops);
+  ThinPlateInterpolator& lower = second ? *second : upper;
   const double tol = options.tie_tolerance * (g.size() ? g.cwiseAbs().maxCoeff() : 0.0);
   Eigen::VectorXd r = g;
   for (int k = 1; k <= options.levels; ++k) {

@@ -15,7 +15,7 @@ Eigen::SparseMatrix<double> with_full_diagonal(const Eigen::SparseMatrix<double>
 }
 
 ConstrainedQuadraticSolver::ConstrainedQuadraticSolver(const Eigen::SparseMatrix<double>& A)
-    : A_(with_full_diagonal(A)) {
+    : A_(with_full_diagonal(A)), solver_(CholeskySolver::ordering_or_env(Ordering::Metis)) {
   work_ = A_;
   diag_ = A_.diagonal();
   solver_.analyze(work_);

@@ -27,7 +27,8 @@ std::string ReconstructionOptions::validate() const {
 
 SurfaceReconstructor::SurfaceReconstructor(const Mesh& mesh, const SurfaceOperators& ops,
                                            const ReconstructionOptions& options)
-    : options_(options), V_(mesh.V), N_(ops.normals), L_(ops.L) {
+    : options_(options), V_(mesh.V), N_(ops.normals), L_(ops.L),
+      solver_(CholeskySolver::ordering_or_env(Ordering::Amd)) {
   if (const std::string why = options.validate(); !why.empty()) throw InvalidInput(why);
   if (mesh.V.rows() != ops.L.rows()) throw InvalidInput("operators do not belong to this mesh");
   const Eigen::Index n = mesh.V.rows();

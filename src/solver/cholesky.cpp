@@ -38,13 +38,14 @@ CholeskySolver::CholeskySolver(Ordering ordering) : impl_(std::make_unique<Impl>
 #endif
 }
 
-Ordering CholeskySolver::default_ordering() {
+Ordering CholeskySolver::ordering_or_env(Ordering preferred) {
   const char* e = std::getenv("MESHEMD_ORDERING");
-  if (!e) return Ordering::Default;
+  if (!e) return preferred;
   const std::string s = e;
   if (s == "amd") return Ordering::Amd;
   if (s == "metis") return Ordering::Metis;
-  return Ordering::Default;
+  if (s == "default") return Ordering::Default;
+  return preferred;
 }
 CholeskySolver::~CholeskySolver() = default;
 CholeskySolver::CholeskySolver(CholeskySolver&&) noexcept = default;

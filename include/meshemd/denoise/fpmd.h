@@ -37,7 +37,7 @@ struct FpmdOptions {
   /// τ = 0.3 (residue 34x the clean signal's maximum); 1e-2 does not.
   double weight_floor = 1e-2;
   double tie_tolerance = 1e-9;
-  bool parallel_envelopes = true;
+  bool parallel_envelopes = false;  ///< see EmdOptions::parallel_envelopes
   std::string validate() const;
 };
 

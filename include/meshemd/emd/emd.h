@@ -16,7 +16,11 @@ struct EmdOptions {
   int levels = 3;             ///< N: number of IMFs to extract (default 3, paper §6.4)
   double sd_threshold = 0.1;  ///< SD: sifting stops when SD < threshold (§4.1.3)
   int max_sift = 10;          ///< cap on sifting iterations per IMF
-  bool parallel_envelopes = true;  ///< upper and lower envelopes in two threads
+  /// Upper and lower envelopes in two threads, each with its own factorisation. Off by
+  /// default: measured on lion subdivided to 30k vertices, EMD took 8.2 s in parallel and
+  /// 4.3 s serially (CHOLMOD's BLAS already uses both cores; two factorisations at once
+  /// oversubscribe them), and serially one symbolic analysis serves both envelopes.
+  bool parallel_envelopes = false;
   /// Values closer than tie_tolerance * max|g| count as equal when extrema are located
   /// (find_extrema), which makes the decomposition independent of round-off on flat regions.
   double tie_tolerance = 1e-9;

@@ -22,9 +22,10 @@ enum class Ordering {
 
 class CholeskySolver {
  public:
-  explicit CholeskySolver(Ordering ordering = default_ordering());
-  /// The ordering used when none is given: MESHEMD_ORDERING=default|amd|metis, else Default.
-  static Ordering default_ordering();
+  explicit CholeskySolver(Ordering ordering = Ordering::Default);
+  /// `preferred`, unless the environment variable MESHEMD_ORDERING (default|amd|metis)
+  /// overrides it (for benchmarks that compare orderings).
+  static Ordering ordering_or_env(Ordering preferred);
   ~CholeskySolver();
   CholeskySolver(CholeskySolver&&) noexcept;
   CholeskySolver& operator=(CholeskySolver&&) noexcept;
