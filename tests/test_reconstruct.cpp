@@ -145,7 +145,13 @@ TEST(Reconstruct, MatchesIndependentDenseLeastSquares) {
     for (int i = 0; i < n; ++i)
       for (int d = 0; d < 3; ++d) err = std::max(err, std::abs(x[3 * i + d] - V(i, d)));
     EXPECT_LT(err / c.ops.mean_edge_length, 1e-8) << boundary_rows_name(rows);
-    EXPECT_GT(rec.last_stats().cg_iterations, 0);
+    EXPECT_GT(rec.last_stats().cg_iterations, 0);  // first call: PCG
+    // Second call: the Woodbury capacitance is built and the solve is exact at once.
+    const Eigen::MatrixXd Vw = rec.solve_targets(targets);
+    EXPECT_LE(rec.last_stats().cg_iterations, 2);
+    EXPECT_LT(rec.last_stats().relative_residual, 1e-12);
+    EXPECT_LT((Vw - V).cwiseAbs().maxCoeff() / c.ops.mean_edge_length, 1e-8) << boundary_rows_name(rows);
+    EXPECT_EQ(rec.factorizations(), 1);
   }
 }
 

@@ -1,6 +1,9 @@
 #include "meshemd/reconstruct/reconstruct.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include <Eigen/Eigenvalues>
 
 #include "meshemd/core/errors.h"
 #include "meshemd/core/signal.h"
@@ -51,6 +54,55 @@ SurfaceReconstructor::SurfaceReconstructor(const Mesh& mesh, const SurfaceOperat
   Dm.diagonal() = D_;
   const Eigen::SparseMatrix<double> M = Lt_ * L_ + Dm;
   solver_.compute(M);
+
+  // Woodbury: the directions removed by the boundary projectors, and C = I - U^T M^{-1} U with
+  // (U^T M^{-1} U)_kl = (l_k^T M^{-1} l_l)(e_k . e_l).
+  for (size_t b = 0; b < boundary_.size(); ++b) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(Eigen::Matrix3d::Identity() - projectors_[b]);
+    for (int k = 0; k < 3; ++k)
+      if (es.eigenvalues()[k] > 0.5) {
+        dir_vertex_.push_back(boundary_[b]);
+        dir_.conservativeResize(static_cast<Eigen::Index>(dir_vertex_.size()), 3);
+        dir_.row(dir_.rows() - 1) = es.eigenvectors().col(k).transpose();
+      }
+  }
+}
+
+void SurfaceReconstructor::build_capacitance() const {
+  const Eigen::Index n = V_.rows();
+  const Eigen::Index m = static_cast<Eigen::Index>(dir_vertex_.size());
+  {
+    std::vector<Eigen::Triplet<double>> trip;
+    for (Eigen::Index k = 0; k < m; ++k)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(Lt_, dir_vertex_[static_cast<size_t>(k)]); it; ++it)
+        trip.emplace_back(static_cast<int>(it.row()), static_cast<int>(k), it.value());
+    Eigen::SparseMatrix<double> Lam(n, m);  // column k = l_{i_k}, the i_k-th row of L
+    Lam.setFromTriplets(trip.begin(), trip.end());
+    Eigen::MatrixXd G(m, m);
+    // Columns in blocks of at most ~128 MB of right-hand sides.
+    const Eigen::Index block = std::max<Eigen::Index>(8, std::min<Eigen::Index>(m, (Eigen::Index(1) << 24) / std::max<Eigen::Index>(n, 1)));
+    for (Eigen::Index k0 = 0; k0 < m; k0 += block) {
+      const Eigen::Index b = std::min(block, m - k0);
+      const Eigen::MatrixXd Z = solver_.solve(Eigen::MatrixXd(Lam.middleCols(k0, b)));
+      G.middleCols(k0, b) = Lam.transpose() * Z;
+    }
+    const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(m, m) - (G.array() * (dir_ * dir_.transpose()).array()).matrix();
+    capacitance_.compute(0.5 * (C + C.transpose()));
+    woodbury_ = capacitance_.info() == Eigen::Success;
+  }
+}
+
+Eigen::MatrixXd SurfaceReconstructor::precondition(const Eigen::MatrixXd& R) const {
+  Eigen::MatrixXd X0 = solver_.solve(R);
+  if (!woodbury_) return X0;
+  const Eigen::MatrixXd LX = L_ * X0;
+  const Eigen::Index m = static_cast<Eigen::Index>(dir_vertex_.size());
+  Eigen::VectorXd w(m);
+  for (Eigen::Index k = 0; k < m; ++k) w[k] = LX.row(dir_vertex_[static_cast<size_t>(k)]).dot(dir_.row(k));
+  const Eigen::VectorXd y = capacitance_.solve(w);
+  Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(R.rows(), 3);
+  for (Eigen::Index k = 0; k < m; ++k) Y.row(dir_vertex_[static_cast<size_t>(k)]) += y[k] * dir_.row(k);
+  return X0 + solver_.solve(Lt_ * Y);
 }
 
 void SurfaceReconstructor::project(Eigen::MatrixXd& rows) const {
@@ -72,7 +124,11 @@ Eigen::MatrixXd SurfaceReconstructor::solve_targets(const Eigen::MatrixXd& targe
   Eigen::MatrixXd T = targets;
   project(T);
   const Eigen::MatrixXd rhs = Lt_ * T + D_.asDiagonal() * V_;
-  Eigen::MatrixXd X = solver_.solve(rhs);
+  // From the second reconstruction on, the Woodbury capacitance pays for itself.
+  if (++calls_ == 2 && !dir_vertex_.empty() &&
+      static_cast<int>(dir_vertex_.size()) <= options_.max_woodbury_directions)
+    build_capacitance();
+  Eigen::MatrixXd X = precondition(rhs);
   stats_ = {};
 
   // Preconditioned CG on the matrix space (Frobenius inner product) with M^{-1} as the
@@ -86,7 +142,7 @@ Eigen::MatrixXd SurfaceReconstructor::solve_targets(const Eigen::MatrixXd& targe
     stats_.relative_residual = rel;
     return X;
   }
-  Eigen::MatrixXd Z = solver_.solve(R);
+  Eigen::MatrixXd Z = precondition(R);
   Eigen::MatrixXd P = Z;
   double rz = (R.array() * Z.array()).sum();
   int it = 0;
@@ -102,7 +158,7 @@ Eigen::MatrixXd SurfaceReconstructor::solve_targets(const Eigen::MatrixXd& targe
       ++it;
       break;
     }
-    Z = solver_.solve(R);
+    Z = precondition(R);
     const double rz_new = (R.array() * Z.array()).sum();
     P = Z + (rz_new / rz) * P;
     rz = rz_new;

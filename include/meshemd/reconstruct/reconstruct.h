@@ -11,9 +11,15 @@
 /// Normal equations: (L^T Pi L + D) V' = L^T Pi d' + D V, D = diag(mu^2 | nu^2).
 /// M = L^T L + D is factorised once per mesh (CHOLMOD). Without boundary, or with plain rows,
 /// Pi = I and a reconstruction is one 3-column solve plus a refinement step. With projected
-/// boundary rows the system matrix is M - L^T (I - Pi) L, a positive semidefinite low-rank
-/// change of M: solved by conjugate gradients preconditioned with M's factor (on the space of
-/// #V by 3 matrices, so x, y and z stay one multi-column solve), still one factorisation.
+/// boundary rows the system matrix is A = M - L^T (I - Pi) L = M - U U^T, a low-rank change of
+/// M (one column u = l_i e^T per direction e that P_i removes, l_i the i-th row of L). Up to
+/// `max_woodbury_directions` directions, the second reconstruction on a mesh forms the
+/// capacitance matrix C = I - U^T M^{-1} U (one blocked multi-column solve; measured 1.2-1.6 s
+/// on 30-50k-vertex open meshes) and from then on applies the Woodbury identity
+/// A^{-1} = M^{-1} + M^{-1} U C^{-1} U^T M^{-1}: two 3-column solves (0.05-0.13 s instead of
+/// 1.4-2.5 s of CG). The first reconstruction, and meshes with more directions, use conjugate
+/// gradients preconditioned with M^{-1} on the space of #V by 3 matrices (which also refines
+/// the Woodbury result). Still one factorisation per mesh.
 ///
 /// Targets d' (SPEC §5):
 ///   paper: d'_i = s'_i n_i                       (Eq. 16 as printed)
@@ -23,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Sparse>
 
@@ -43,6 +50,7 @@ struct ReconstructionOptions {
   double nu = 1.0;                  ///< ν: weight of boundary vertex positions (Eq. 18)
   BoundaryRows boundary_rows = BoundaryRows::NormalPlane;  ///< boundary rows of L (§3)
   double cg_tolerance = 1e-13;      ///< relative residual of the normal equations
+  int max_woodbury_directions = 4000;  ///< capacitance matrix up to this size (0: never)
   int cg_max_iterations = 2000;
   /// Empty if valid, else what is wrong.
   std::string validate() const;
@@ -54,7 +62,7 @@ struct ReconstructionStats {
 };
 
 /// Precompute once per mesh (factorisation of M = L^T L + D), then reconstruct any number of
-/// signals with solves only.
+/// signals with solves only. Not thread-safe: the Woodbury capacitance is built lazily.
 class SurfaceReconstructor {
  public:
   /// AMD ordering: the system is factorised once, and on a 164k-vertex mesh analysis +
@@ -80,6 +88,7 @@ class SurfaceReconstructor {
  private:
   Eigen::MatrixXd apply_system(const Eigen::MatrixXd& X) const;
   void project(Eigen::MatrixXd& rows) const;
+  Eigen::MatrixXd precondition(const Eigen::MatrixXd& R) const;  // A^{-1} (Woodbury) or M^{-1}
 
   ReconstructionOptions options_;
   Eigen::MatrixXd V_;          // original positions
@@ -90,6 +99,12 @@ class SurfaceReconstructor {
   Eigen::VectorXd D_;          // mu^2 / nu^2 per vertex
   std::vector<int> boundary_;              // boundary vertices whose rows are projected
   std::vector<Eigen::Matrix3d> projectors_;  // P_i of those vertices
+  void build_capacitance() const;
+  std::vector<int> dir_vertex_;              // Woodbury: vertex of each removed direction
+  Eigen::MatrixXd dir_;                      // ... and the direction (rows)
+  mutable Eigen::LLT<Eigen::MatrixXd> capacitance_;  // C = I - U^T M^{-1} U, built lazily
+  mutable bool woodbury_ = false;
+  mutable int calls_ = 0;
   CholeskySolver solver_;
   mutable ReconstructionStats stats_;
 };
