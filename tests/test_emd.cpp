@@ -74,11 +74,7 @@ TEST(Envelope, InterpolatesAndMinimisesThinPlateEnergy) {
 
 TEST(Envelope, ComponentWithoutConstraintsGetsItsFallback) {
   const Mesh a = icosphere(1);
-  Mesh two;
-  two.V.resize(2 * a.V.rows(), 3);
-  two.V << a.V, (a.V.array() + 5.0).matrix();
-  two.F.resize(2 * a.F.rows(), 3);
-  two.F << a.F, (a.F.array() + static_cast<int>(a.V.rows())).matrix();
+  const Mesh two = test::disjoint_union(a, a, 5.0);
   const SurfaceOperators ops = build_surface_operators(two);
   const Eigen::VectorXd g = two.V.col(2);
   std::vector<char> mask(static_cast<size_t>(two.num_vertices()), 0);

@@ -30,6 +30,15 @@ Eigen::Matrix3d random_rotation(unsigned seed) {
   return q.toRotationMatrix();
 }
 
+Mesh disjoint_union(const Mesh& a, const Mesh& b, double offset) {
+  Mesh two;
+  two.V.resize(a.V.rows() + b.V.rows(), 3);
+  two.V << a.V, (b.V.array() + offset).matrix();
+  two.F.resize(a.F.rows() + b.F.rows(), 3);
+  two.F << a.F, (b.F.array() + static_cast<int>(a.V.rows())).matrix();
+  return two;
+}
+
 Mesh jitter(const Mesh& m, double amount, unsigned seed, bool keep_z) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-amount, amount);

@@ -13,6 +13,8 @@ Mesh load(const std::string& name);
 std::string tmp_path(const std::string& name);
 /// Random proper rotation (seeded).
 Eigen::Matrix3d random_rotation(unsigned seed);
+/// Two meshes in one (b's indices shifted), b translated by `offset` in x, y and z.
+Mesh disjoint_union(const Mesh& a, const Mesh& b, double offset);
 /// Moves every vertex by a uniform random offset of at most `amount` in each coordinate.
 Mesh jitter(const Mesh& m, double amount, unsigned seed, bool keep_z = false);
 

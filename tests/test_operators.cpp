@@ -100,11 +100,7 @@ TEST(Topology, BoundaryLoopsComponentsGenus) {
 
   // Two spheres in one mesh: two components, genus 0 each.
   const Mesh a = icosphere(1);
-  Mesh two;
-  two.V.resize(2 * a.V.rows(), 3);
-  two.V << a.V, (a.V.array() + 5.0).matrix();
-  two.F.resize(2 * a.F.rows(), 3);
-  two.F << a.F, (a.F.array() + static_cast<int>(a.V.rows())).matrix();
+  const Mesh two = test::disjoint_union(a, a, 5.0);
   const MeshTopology t2 = build_topology(two);
   EXPECT_EQ(t2.num_components, 2);
   EXPECT_EQ(genus(t2), 0);
