@@ -1,8 +1,9 @@
-// Benchmarks of the core stages (signal, reconstruction precompute and solve) on generated and
-// CGAL meshes. Run: build/bench/meshemd_bench_core --benchmark_repetitions=5
+// Benchmarks of the core stages (signal, reconstruction precompute and solve, EMD, CHOLMOD
+// orderings) on generated and CGAL meshes. Run: build/bench/meshemd_bench_core --benchmark_repetitions=5
 // --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <filesystem>
 
 #include "meshemd/meshemd.h"
@@ -54,8 +55,47 @@ void BM_ReconstructSolve(benchmark::State& state) {
   state.counters["vertices"] = m.num_vertices();
 }
 
+// Symbolic analysis + numeric factorisation of L^T L + mu^2 I (2-ring pattern) by ordering:
+// arg 0 = CHOLMOD default, 1 = AMD, 2 = METIS. Counters: analysis and refactorisation seconds.
+void BM_FactorizeOrdering(benchmark::State& state) {
+  const Mesh m = bench_mesh(static_cast<int>(state.range(0)));
+  const SurfaceOperators ops = build_surface_operators(m);
+  Eigen::SparseMatrix<double> I(m.num_vertices(), m.num_vertices());
+  I.setIdentity();
+  const Eigen::SparseMatrix<double> A = Eigen::SparseMatrix<double>(ops.L.transpose()) * ops.L + 0.01 * I;
+  const Ordering ord = state.range(1) == 1 ? Ordering::Amd : state.range(1) == 2 ? Ordering::Metis : Ordering::Default;
+  double analyze = 0, refactor = 0;
+  for (auto _ : state) {
+    CholeskySolver s(ord);
+    auto t0 = std::chrono::steady_clock::now();
+    s.analyze(A);
+    auto t1 = std::chrono::steady_clock::now();
+    s.factorize(A);
+    auto t2 = std::chrono::steady_clock::now();
+    s.factorize(A);
+    auto t3 = std::chrono::steady_clock::now();
+    analyze = std::chrono::duration<double>(t1 - t0).count();
+    refactor = std::chrono::duration<double>(t3 - t2).count();
+    (void)t2;
+  }
+  state.counters["analyze_s"] = analyze;
+  state.counters["refactorize_s"] = refactor;
+  state.counters["vertices"] = m.num_vertices();
+}
+
+// EMD of the signal (3 IMFs, default options).
+void BM_Emd(benchmark::State& state) {
+  const Mesh m = bench_mesh(static_cast<int>(state.range(0)));
+  const SurfaceOperators ops = build_surface_operators(m);
+  const Eigen::VectorXd s = mean_curvature_signal(ops, m.V);
+  for (auto _ : state) benchmark::DoNotOptimize(emd(ops, s).residue.data());
+  state.counters["vertices"] = m.num_vertices();
+}
+
 }  // namespace
 
+BENCHMARK(BM_FactorizeOrdering)->ArgsProduct({{2}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Emd)->Arg(3)->Arg(4)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Operators)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Signal)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReconstructPrecompute)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);

@@ -25,9 +25,10 @@ namespace meshemd {
 
 class ConstrainedQuadraticSolver {
  public:
-  /// A: symmetric, compressed, with every diagonal entry stored. METIS ordering: measured on
-  /// a 164k-vertex 2-ring system, refactorisation takes 1.36 s with METIS, 1.68 s with
-  /// CHOLMOD's default and 2.08 s with AMD, and envelopes refactorise many times.
+  /// A: symmetric, compressed, with every diagonal entry stored. METIS ordering: envelopes
+  /// refactorise many times, and on a 164k-vertex 2-ring system a refactorisation took
+  /// 1.36-1.47 s with METIS, 1.38-1.68 s with CHOLMOD's default strategy (which tries AMD and
+  /// METIS) and 2.08-2.57 s with AMD (BENCHMARKS.md, BM_FactorizeOrdering).
   explicit ConstrainedQuadraticSolver(const Eigen::SparseMatrix<double>& A);
   /// New values of A. If the pattern differs from the analysed one, it is analysed again.
   void set_matrix(const Eigen::SparseMatrix<double>& A);

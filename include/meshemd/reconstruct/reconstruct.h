@@ -65,8 +65,10 @@ struct ReconstructionStats {
 /// signals with solves only. Not thread-safe: the Woodbury capacitance is built lazily.
 class SurfaceReconstructor {
  public:
-  /// AMD ordering: the system is factorised once, and on a 164k-vertex mesh analysis +
-  /// factorisation take 0.23 + 3.1 s with AMD against 1.9 + 2.4 s with CHOLMOD's default.
+  /// AMD ordering: most reconstructors serve one or a few solves, and AMD's analysis is cheap.
+  /// bench_core, same session: precompute 3.5 s (AMD) vs 4.1 s (METIS) at 164k vertices and
+  /// 41-77 ms vs 70-140 ms at 6-10k; the 3-column solve is slower with AMD (0.31 vs 0.22 s at
+  /// 164k), which matters for many filters on one large mesh (MESHEMD_ORDERING=metis).
   /// \throw InvalidInput for bad options, SolverError if the factorisation fails.
   SurfaceReconstructor(const Mesh& mesh, const SurfaceOperators& ops,
                        const ReconstructionOptions& options = {});
