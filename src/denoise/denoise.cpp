@@ -75,27 +75,20 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std
     res.decomposition = fpmd(ops, s, res.features, o.fpmd);
     const SurfaceReconstructor rec(res.mesh, ops, o.reconstruction);
     const Eigen::VectorXd& r = res.decomposition.residue;
-    Eigen::MatrixXd targets;
-    if (o.target == ReconstructionTarget::Delta) {
-      targets = laplacian_vectors(ops, res.mesh.V, o.reconstruction.boundary_rows) +
-                (ops.normals.array().colwise() * (r - s).array()).matrix();
-      if (o.update_normals) {
-        const Eigen::MatrixXd N = updated_normals(
-            res.mesh, ops.topology,
-            filtered_face_normals(res.mesh, ops.topology, o.feature_options.normal_iterations, o.feature_options.normal_sigma),
-            is_feature);
-        targets = N.array().colwise() * r.array();
-      }
-    } else {
-      const Eigen::MatrixXd N =
-          o.update_normals
-              ? updated_normals(res.mesh, ops.topology,
-                                filtered_face_normals(res.mesh, ops.topology, o.feature_options.normal_iterations,
-                                                      o.feature_options.normal_sigma),
-                                is_feature)
-              : ops.normals;
-      targets = N.array().colwise() * r.array();
-    }
+    // n': the feature-aware update of the filtered normals (or the mesh's normals).
+    const Eigen::MatrixXd N =
+        o.update_normals
+            ? updated_normals(res.mesh, ops.topology,
+                              filtered_face_normals(res.mesh, ops.topology, o.feature_options.normal_iterations,
+                                                    o.feature_options.normal_sigma),
+                              is_feature)
+            : ops.normals;
+    // paper: d' = r n'.  delta: d' = Delta(v) - s n + r n' (the tangential part of the noisy
+    // Laplacian kept, its normal part replaced; with n' = n this is Delta(v) + (r - s) n).
+    Eigen::MatrixXd targets = N.array().colwise() * r.array();
+    if (o.target == ReconstructionTarget::Delta)
+      targets += laplacian_vectors(ops, res.mesh.V, o.reconstruction.boundary_rows) -
+                 (ops.normals.array().colwise() * s.array()).matrix();
     res.mesh.V = rec.solve_targets(targets);
   }
   return res;
