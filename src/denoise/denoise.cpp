@@ -57,18 +57,28 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std
   validate_mesh(noisy);
   DenoiseResult res;
   res.mesh = noisy;
-  {
-    const MeshTopology t = build_topology(noisy);
-    if (o.features == FeatureSource::Auto) res.features = detect_features(noisy, t, o.feature_options);
-    else if (o.features == FeatureSource::Given) res.features = given;
-  }
+  if (o.features == FeatureSource::Given) res.features = given;
   std::vector<char> is_feature(static_cast<size_t>(noisy.num_vertices()), 0);
-  for (int v : res.features) {
-    if (v < 0 || v >= noisy.num_vertices()) throw InvalidInput("feature vertex " + std::to_string(v) + " is out of range");
-    is_feature[static_cast<size_t>(v)] = 1;
-  }
+  auto mark_features = [&] {
+    for (int v : res.features) {
+      if (v < 0 || v >= noisy.num_vertices()) throw InvalidInput("feature vertex " + std::to_string(v) + " is out of range");
+      is_feature[static_cast<size_t>(v)] = 1;
+    }
+  };
+  mark_features();
   for (int pass = 0; pass < o.passes; ++pass) {
     const SurfaceOperators ops = build_surface_operators(res.mesh);
+    // Filtered face normals: for the feature detector (first pass) and the normal update.
+    const bool need_filtered = o.update_normals || (pass == 0 && o.features == FeatureSource::Auto);
+    const Eigen::MatrixXd Nf = need_filtered ? filtered_face_normals(res.mesh, ops.topology, o.feature_options.normal_iterations,
+                                                                     o.feature_options.normal_sigma)
+                                             : Eigen::MatrixXd();
+    if (pass == 0 && o.features == FeatureSource::Auto) {
+      res.features = o.feature_options.method == FeatureMethod::Voting
+                         ? voting_features(res.mesh, ops.topology, Nf, o.feature_options)
+                         : detect_features(res.mesh, ops.topology, o.feature_options);
+      mark_features();
+    }
     SignalOptions so;
     so.boundary_rows = o.reconstruction.boundary_rows;
     const Eigen::VectorXd s = mean_curvature_signal(ops, res.mesh.V, so);
@@ -76,13 +86,7 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std
     const SurfaceReconstructor rec(res.mesh, ops, o.reconstruction);
     const Eigen::VectorXd& r = res.decomposition.residue;
     // n': the feature-aware update of the filtered normals (or the mesh's normals).
-    const Eigen::MatrixXd N =
-        o.update_normals
-            ? updated_normals(res.mesh, ops.topology,
-                              filtered_face_normals(res.mesh, ops.topology, o.feature_options.normal_iterations,
-                                                    o.feature_options.normal_sigma),
-                              is_feature)
-            : ops.normals;
+    const Eigen::MatrixXd N = o.update_normals ? updated_normals(res.mesh, ops.topology, Nf, is_feature) : ops.normals;
     // paper: d' = r n'.  delta: d' = Delta(v) - s n + r n' (the tangential part of the noisy
     // Laplacian kept, its normal part replaced; with n' = n this is Delta(v) + (r - s) n).
     Eigen::MatrixXd targets = N.array().colwise() * r.array();

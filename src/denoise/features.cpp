@@ -62,20 +62,30 @@ Eigen::MatrixXd filtered_face_normals(const Mesh& mesh, const MeshTopology& t, i
     A[f] = 0.5 * (b - a).cross(c - a).norm();
   }
   const double h = mean_edge_length(mesh);
+  // Face neighbours (sharing a vertex) and their area x spatial weights, once for all passes.
+  std::vector<int> offsets(static_cast<size_t>(nf) + 1, 0), nbrs;
+  std::vector<double> wspatial;
   std::vector<int> nb;
+  for (int f = 0; f < nf; ++f) {
+    nb.clear();
+    for (int k = 0; k < 3; ++k)
+      for (int g : t.faces_of(mesh.F(f, k))) nb.push_back(g);
+    std::sort(nb.begin(), nb.end());
+    nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
+    for (int g : nb) {
+      nbrs.push_back(g);
+      wspatial.push_back(A[g] * std::exp(-(C.row(f) - C.row(g)).squaredNorm() / (2 * h * h)));
+    }
+    offsets[static_cast<size_t>(f) + 1] = static_cast<int>(nbrs.size());
+  }
   for (int it = 0; it < iterations; ++it) {
-    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(nf, 3);
+    Eigen::MatrixXd M(nf, 3);
     for (int f = 0; f < nf; ++f) {
-      nb.clear();
-      for (int k = 0; k < 3; ++k)
-        for (int g : t.faces_of(mesh.F(f, k))) nb.push_back(g);
-      std::sort(nb.begin(), nb.end());
-      nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
       Eigen::RowVector3d s = Eigen::RowVector3d::Zero();
-      for (int g : nb) {
-        const double ds = (C.row(f) - C.row(g)).squaredNorm() / (2 * h * h);
+      for (int q = offsets[static_cast<size_t>(f)]; q < offsets[static_cast<size_t>(f) + 1]; ++q) {
+        const int g = nbrs[static_cast<size_t>(q)];
         const double dr = (N.row(f) - N.row(g)).squaredNorm() / (2 * sigma * sigma);
-        s += A[g] * std::exp(-ds - dr) * N.row(g);
+        s += wspatial[static_cast<size_t>(q)] * std::exp(-dr) * N.row(g);
       }
       const double len = s.norm();
       M.row(f) = len > 0 ? Eigen::RowVector3d(s / len) : N.row(f);
@@ -88,7 +98,11 @@ Eigen::MatrixXd filtered_face_normals(const Mesh& mesh, const MeshTopology& t, i
 std::vector<int> detect_features(const Mesh& mesh, const MeshTopology& t, const FeatureOptions& o) {
   if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
   if (o.method == FeatureMethod::Dihedral) return dihedral_features(mesh, t, o.dihedral_degrees);
-  const Eigen::MatrixXd N = filtered_face_normals(mesh, t, o.normal_iterations, o.normal_sigma);
+  return voting_features(mesh, t, filtered_face_normals(mesh, t, o.normal_iterations, o.normal_sigma), o);
+}
+
+std::vector<int> voting_features(const Mesh& mesh, const MeshTopology& t, const Eigen::MatrixXd& N,
+                                 const FeatureOptions& o) {
   const int n = mesh.num_vertices();
   const double theta = o.dihedral_degrees * std::numbers::pi / 180.0;
   const double l2_edge = 0.5 * (1.0 - std::cos(theta)) * 0.5;  // half the value of a clean edge

@@ -57,15 +57,17 @@ SurfaceReconstructor::SurfaceReconstructor(const Mesh& mesh, const SurfaceOperat
 
   // Woodbury: the directions removed by the boundary projectors, and C = I - U^T M^{-1} U with
   // (U^T M^{-1} U)_kl = (l_k^T M^{-1} l_l)(e_k . e_l).
+  std::vector<Eigen::RowVector3d> dirs;
   for (size_t b = 0; b < boundary_.size(); ++b) {
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(Eigen::Matrix3d::Identity() - projectors_[b]);
     for (int k = 0; k < 3; ++k)
       if (es.eigenvalues()[k] > 0.5) {
         dir_vertex_.push_back(boundary_[b]);
-        dir_.conservativeResize(static_cast<Eigen::Index>(dir_vertex_.size()), 3);
-        dir_.row(dir_.rows() - 1) = es.eigenvectors().col(k).transpose();
+        dirs.push_back(es.eigenvectors().col(k).transpose());
       }
   }
+  dir_.resize(static_cast<Eigen::Index>(dirs.size()), 3);
+  for (size_t k = 0; k < dirs.size(); ++k) dir_.row(static_cast<Eigen::Index>(k)) = dirs[k];
 }
 
 void SurfaceReconstructor::build_capacitance() const {

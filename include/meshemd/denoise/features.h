@@ -41,6 +41,11 @@ struct FeatureOptions {
 std::vector<int> detect_features(const Mesh& mesh, const MeshTopology& topology,
                                  const FeatureOptions& options = {});
 
+/// Steps 2-4 of `Voting` on face normals N that are already filtered (step 1), so that a
+/// caller that also needs the filtered normals computes them once.
+std::vector<int> voting_features(const Mesh& mesh, const MeshTopology& topology, const Eigen::MatrixXd& N,
+                                 const FeatureOptions& options);
+
 /// Vertices incident to an edge with dihedral angle above `degrees`.
 std::vector<int> dihedral_features(const Mesh& mesh, const MeshTopology& topology, double degrees,
                                    const Eigen::MatrixXd* face_normals = nullptr);
