@@ -1,7 +1,11 @@
 // The paper's Table 1 on this machine: per-stage wall times (signal, EMD or FPMD,
 // reconstruction, total) and peak RSS for one mesh, median of --repeat runs.
 // Usage: meshemd_table1 MESH (emd|fpmd) [--t T] [--tau TAU] [--lambda L] [--mu MU] [--nu NU]
-//        [--repeat 3] [--parallel]
+//        [--repeat 3] [--mode optimised|serial|naive]
+// Modes: optimised (the library's defaults), serial (envelopes one after the other, one
+// shared analysis), naive (every envelope system analysed and factorised from scratch, one
+// thread, BLAS included). Also measures the floor: one analysis + factorisation + solve of the
+// decomposition's first envelope system (the cost of a single direct solve of that matrix).
 // Prints one JSON object. scripts/table1.sh runs every row in its own process, so that the
 // peak RSS (getrusage) is the row's own.
 #include <sys/resource.h>
@@ -10,11 +14,15 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "meshemd/denoise/denoise.h"
+#include "meshemd/emd/envelope.h"
+#include "meshemd/emd/extrema.h"
 #include "meshemd/meshemd.h"
+#include "meshemd/solver/blas_threads.h"
 
 namespace {
 
@@ -25,6 +33,48 @@ double now() {
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0 : v[v.size() / 2];
+}
+
+// One direct solve of the first envelope system of the decomposition (upper envelope of
+// level 1), analysis included.
+double floor_seconds(const meshemd::Mesh& mesh, const meshemd::SurfaceOperators& ops, const Eigen::VectorXd& s,
+                     const std::string& method, const meshemd::FpmdOptions& fo) {
+  using namespace meshemd;
+  const int n = static_cast<int>(s.size());
+  const double tol = 1e-9 * s.cwiseAbs().maxCoeff();
+  std::vector<char> fixed(static_cast<size_t>(n), 0);
+  if (method == "emd") {
+    for (int v : find_extrema(ops.topology, s, tol).maxima) fixed[static_cast<size_t>(v)] = 1;
+    const std::vector<double> fallback(static_cast<size_t>(ops.topology.num_components), s.maxCoeff());
+    const double t0 = now();
+    ThinPlateInterpolator tp(ops);
+    const Eigen::VectorXd e = tp.interpolate(s, fixed, fallback);
+    const double t = now() - t0;
+    if (!e.allFinite()) throw SolverError("non-finite floor solve");
+    return t;
+  }
+  const std::vector<int> feat = detect_features(mesh, ops.topology);
+  std::vector<char> is_feature(static_cast<size_t>(n), 0);
+  for (int v : feat) is_feature[static_cast<size_t>(v)] = 1;
+  for (int v : kring_extrema(ops.topology, s, 1, fo.t, tol).maxima)
+    if (!is_feature[static_cast<size_t>(v)]) fixed[static_cast<size_t>(v)] = 1;
+  const Eigen::SparseMatrix<double> L = edge_aware_laplacian(ops, s, is_feature, fo);
+  Eigen::SparseMatrix<double> A = L.transpose() * L;
+  Eigen::VectorXd dg = Eigen::VectorXd::Zero(n), b = Eigen::VectorXd::Zero(n);
+  for (int v : feat) {
+    dg[v] = fo.lambda * fo.lambda;
+    b[v] = dg[v] * s[v];
+  }
+  A += Eigen::SparseMatrix<double>(dg.asDiagonal());
+  std::vector<double> fallback(static_cast<size_t>(ops.topology.num_components), s.maxCoeff());
+  Eigen::VectorXd values = s;
+  pin_free_components(ops.topology, fixed, values, fallback, &is_feature);
+  const double t0 = now();
+  ConstrainedQuadraticSolver solver(A);
+  const Eigen::VectorXd e = solver.solve(b, fixed, values);
+  const double t = now() - t0;
+  if (!e.allFinite()) throw SolverError("non-finite floor solve");
+  return t;
 }
 
 }  // namespace
@@ -41,10 +91,11 @@ int main(int argc, char** argv) {
   EmdOptions eo;
   ReconstructionOptions ro;
   int repeat = 3;
-  for (int a = 3; a + 1 < argc || (a < argc && std::string(argv[a]) == "--parallel"); ++a) {
+  std::string mode = "optimised";
+  for (int a = 3; a + 1 < argc; ++a) {
     const std::string s = argv[a];
-    if (s == "--parallel") {
-      eo.parallel_envelopes = fo.parallel_envelopes = true;
+    if (s == "--mode") {
+      mode = argv[++a];
       continue;
     }
     const double v = std::atof(argv[a + 1]);
@@ -56,9 +107,17 @@ int main(int argc, char** argv) {
     else if (s == "--repeat") repeat = static_cast<int>(v);
     ++a;
   }
+  if (mode != "optimised" && mode != "serial" && mode != "naive") {
+    std::fprintf(stderr, "meshemd_table1: unknown mode %s\n", mode.c_str());
+    return 2;
+  }
+  if (mode != "optimised") eo.parallel_envelopes = fo.parallel_envelopes = false;
+  if (mode == "naive") eo.reuse_analysis = fo.reuse_analysis = false;
+  std::optional<ScopedBlasThreads> one_thread;
+  if (mode == "naive") one_thread.emplace(1);
   try {
     const Mesh mesh = read_mesh(path).mesh;
-    std::vector<double> t_ops, t_sig, t_dec, t_rec, t_total;
+    std::vector<double> t_ops, t_sig, t_dec, t_rec, t_total, t_floor;
     int levels = 0;
     for (int r = 0; r < repeat; ++r) {
       const double t0 = now();
@@ -84,14 +143,16 @@ int main(int argc, char** argv) {
       t_rec.push_back(t4 - t3);
       t_total.push_back(t4 - t0);
       if (!V.allFinite()) throw SolverError("non-finite reconstruction");
+      t_floor.push_back(floor_seconds(mesh, ops, s, method, fo));
     }
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);
-    std::printf("{\"mesh\": \"%s\", \"vertices\": %d, \"method\": \"%s\", \"levels\": %d, \"repeat\": %d, "
-                "\"operators_s\": %.4f, \"signal_s\": %.4f, \"decomposition_s\": %.4f, \"reconstruction_s\": %.4f, "
-                "\"total_s\": %.4f, \"peak_rss_mb\": %.1f}\n",
-                path.c_str(), mesh.num_vertices(), method.c_str(), levels, repeat, median(t_ops), median(t_sig),
-                median(t_dec), median(t_rec), median(t_total), static_cast<double>(ru.ru_maxrss) / 1024.0);
+    std::printf("{\"mesh\": \"%s\", \"vertices\": %d, \"method\": \"%s\", \"mode\": \"%s\", \"levels\": %d, "
+                "\"repeat\": %d, \"operators_s\": %.4f, \"signal_s\": %.4f, \"decomposition_s\": %.4f, "
+                "\"reconstruction_s\": %.4f, \"total_s\": %.4f, \"floor_s\": %.4f, \"peak_rss_mb\": %.1f}\n",
+                path.c_str(), mesh.num_vertices(), method.c_str(), mode.c_str(), levels, repeat, median(t_ops),
+                median(t_sig), median(t_dec), median(t_rec), median(t_total), median(t_floor),
+                static_cast<double>(ru.ru_maxrss) / 1024.0);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "meshemd_table1: error: %s\n", e.what());
     return 1;

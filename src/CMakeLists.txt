@@ -27,6 +27,7 @@ add_library(meshemd
   core/signal.cpp
   reconstruct/reconstruct.cpp
   solver/cholesky.cpp
+  solver/blas_threads.cpp
   generators/generators.cpp
   generators/subdivision.cpp
   util/colormap.cpp
@@ -37,7 +38,7 @@ target_include_directories(meshemd PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(meshemd PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE OpenMeshCore $<BUILD_INTERFACE:meshemd_warnings>)
+  PRIVATE OpenMeshCore ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:meshemd_warnings>)
 if(MESHEMD_WITH_CHOLMOD)
   target_compile_definitions(meshemd PRIVATE MESHEMD_WITH_CHOLMOD=1)
   target_include_directories(meshemd PRIVATE ${CHOLMOD_INCLUDE_DIR})

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cstdio>
 
 #include "meshemd/denoise/denoise.h"
@@ -32,6 +33,28 @@ TEST(Fpmd, LevelsPlusResidueSumToTheInput) {
   for (const auto& f : d.imfs) sum += f;
   EXPECT_LT((sum - s).norm() / s.norm(), 1e-12);
   EXPECT_TRUE(d.residue.allFinite());
+}
+
+TEST(Fpmd, FasterEnvelopeSolversDoNotChangeTheLevels) {
+  // Parallel envelopes on a shared analysis vs serial vs every system analysed afresh: the
+  // same levels up to round-off (stated tolerance 1e-10 of |g|).
+  const Mesh clean = test::load("fandisk.off");
+  NoiseOptions no;
+  no.sigma = 0.1;
+  const Mesh m = add_gaussian_noise(clean, no);
+  const SurfaceOperators ops = build_surface_operators(m);
+  const Eigen::VectorXd s = mean_curvature_signal(ops, m.V);
+  const std::vector<int> feat = detect_features(m, ops.topology);
+  FpmdOptions serial, naive;
+  serial.parallel_envelopes = naive.parallel_envelopes = false;
+  naive.reuse_analysis = false;
+  const Decomposition a = fpmd(ops, s, feat), b = fpmd(ops, s, feat, serial), c = fpmd(ops, s, feat, naive);
+  ASSERT_EQ(a.imfs.size(), 3u);
+  double worst = 0;
+  for (size_t k = 0; k < a.imfs.size(); ++k)
+    worst = std::max({worst, (a.imfs[k] - b.imfs[k]).norm(), (a.imfs[k] - c.imfs[k]).norm()});
+  std::printf("largest level difference optimised vs serial / naive %.2e (|g| %.2e)\n", worst, s.norm());
+  EXPECT_LT(worst, 1e-10 * s.norm());
 }
 
 TEST(Fpmd, WithoutFeaturesAndLargeTauTheEnvelopeIsTheUniformLeastSquaresInterpolant) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -136,13 +137,28 @@ TEST(Emd, StopsOnMonotonicResidueAndValidatesInput) {
   EXPECT_THROW(emd(ops, Eigen::VectorXd::Zero(3)), InvalidInput);
 }
 
-TEST(Emd, ParallelAndSerialEnvelopesAgree) {
-  const Mesh m = test::load("fandisk.off");
-  const SurfaceOperators ops = build_surface_operators(m);
-  const Eigen::VectorXd s = mean_curvature_signal(ops, m.V);
-  EmdOptions parallel;
-  parallel.parallel_envelopes = true;
-  const Decomposition a = emd(ops, s, parallel), b = emd(ops, s);
-  ASSERT_EQ(a.imfs.size(), b.imfs.size());
-  for (size_t k = 0; k < a.imfs.size(); ++k) EXPECT_EQ((a.imfs[k] - b.imfs[k]).norm(), 0.0);
+TEST(Emd, FasterEnvelopeSolversDoNotChangeTheImfs) {
+  // The optimised envelopes (two threads with one BLAS thread each, one shared analysis)
+  // against serial ones and against the naive pipeline (every system analysed afresh): same
+  // sifting, IMFs equal up to round-off (stated tolerance 1e-10 of |g|).
+  for (const char* name : {"fandisk.off", "lion.off"}) {
+    const Mesh m = test::load(name);
+    const SurfaceOperators ops = build_surface_operators(m);
+    const Eigen::VectorXd s = mean_curvature_signal(ops, m.V);
+    EmdOptions serial, naive;
+    serial.parallel_envelopes = false;
+    naive.parallel_envelopes = false;
+    naive.reuse_analysis = false;
+    const Decomposition a = emd(ops, s), b = emd(ops, s, serial), c = emd(ops, s, naive);
+    ASSERT_EQ(a.imfs.size(), b.imfs.size()) << name;
+    ASSERT_EQ(a.imfs.size(), c.imfs.size()) << name;
+    double worst = 0;
+    for (size_t k = 0; k < a.imfs.size(); ++k) {
+      EXPECT_EQ(a.stats[k].sifting_iterations, b.stats[k].sifting_iterations) << name;
+      EXPECT_EQ(a.stats[k].sifting_iterations, c.stats[k].sifting_iterations) << name;
+      worst = std::max({worst, (a.imfs[k] - b.imfs[k]).norm(), (a.imfs[k] - c.imfs[k]).norm()});
+    }
+    std::printf("%s: largest IMF difference optimised vs serial / naive %.2e (|g| %.2e)\n", name, worst, s.norm());
+    EXPECT_LT(worst, 1e-10 * s.norm()) << name;
+  }
 }

@@ -115,6 +115,7 @@ TEST(Reconstruct, MatchesIndependentDenseLeastSquares) {
   for (BoundaryRows rows : {BoundaryRows::NormalPlane, BoundaryRows::NormalLine}) {
     ReconstructionOptions o;
     o.boundary_rows = rows;
+    o.woodbury_first_call_directions = 0;  // first call: CG, second: Woodbury
     const SurfaceReconstructor rec(c.mesh, c.ops, o);
     const Eigen::VectorXd s_new = rec.signal() + 0.3 * Eigen::VectorXd::Random(c.mesh.num_vertices()) *
                                                      rec.signal().cwiseAbs().mean();
@@ -152,6 +153,14 @@ TEST(Reconstruct, MatchesIndependentDenseLeastSquares) {
     EXPECT_LT(rec.last_stats().relative_residual, 1e-12);
     EXPECT_LT((Vw - V).cwiseAbs().maxCoeff() / c.ops.mean_edge_length, 1e-8) << boundary_rows_name(rows);
     EXPECT_EQ(rec.factorizations(), 1);
+    // Default options: few directions, so the first call already uses the capacitance.
+    ReconstructionOptions d;
+    d.boundary_rows = rows;
+    ASSERT_LE(static_cast<int>(c.ops.boundary_vertices.size()), d.woodbury_first_call_directions);
+    const SurfaceReconstructor first(c.mesh, c.ops, d);
+    const Eigen::MatrixXd Vf = first.solve_targets(targets);
+    EXPECT_LE(first.last_stats().cg_iterations, 2);
+    EXPECT_LT((Vf - V).cwiseAbs().maxCoeff() / c.ops.mean_edge_length, 1e-8) << boundary_rows_name(rows);
   }
 }
 

@@ -1,7 +1,6 @@
 #include "meshemd/denoise/fpmd.h"
 
 #include <cmath>
-#include <future>
 #include <limits>
 #include <memory>
 
@@ -93,7 +92,7 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
   d.method = "fpmd";
   d.input = g;
   Eigen::VectorXd r = g;
-  std::unique_ptr<ConstrainedQuadraticSolver> upper, lower;
+  std::unique_ptr<ConstrainedQuadraticSolver> envelopes;  // one analysis for every level
   for (int k = 1; k <= o.levels; ++k) {
     Extrema e = kring_extrema(t, r, k, o.t, tol);
     auto drop_features = [&](std::vector<int>& v) {
@@ -110,15 +109,12 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
       b[v] = o.lambda * o.lambda * r[v];
     }
     A += Eigen::SparseMatrix<double>(dg.asDiagonal());
-    // One solver (one symbolic analysis) for both envelopes unless they run in parallel.
-    if (!upper) {
-      upper = std::make_unique<ConstrainedQuadraticSolver>(A);
-      if (o.parallel_envelopes) lower = std::make_unique<ConstrainedQuadraticSolver>(A);
+    if (!envelopes) {
+      envelopes = std::make_unique<ConstrainedQuadraticSolver>(A);
+      envelopes->set_reuse_analysis(o.reuse_analysis);
     } else {
-      upper->set_matrix(A);
-      if (lower) lower->set_matrix(A);
+      envelopes->set_matrix(A);
     }
-    ConstrainedQuadraticSolver& low = lower ? *lower : *upper;
     std::vector<char> cmax(static_cast<size_t>(n), 0), cmin(static_cast<size_t>(n), 0);
     for (int v : e.maxima) cmax[static_cast<size_t>(v)] = 1;
     for (int v : e.minima) cmin[static_cast<size_t>(v)] = 1;
@@ -133,15 +129,7 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
     Eigen::VectorXd vmax = r, vmin = r;
     pin_free_components(t, cmax, vmax, fmax, &is_feature);
     pin_free_components(t, cmin, vmin, fmin, &is_feature);
-    Eigen::VectorXd U, D;
-    if (o.parallel_envelopes) {
-      auto fut = std::async(std::launch::async, [&] { return low.solve(b, cmin, vmin); });
-      U = upper->solve(b, cmax, vmax);
-      D = fut.get();
-    } else {
-      U = upper->solve(b, cmax, vmax);
-      D = low.solve(b, cmin, vmin);
-    }
+    const auto [U, D] = envelopes->solve_pair(b, cmax, vmax, cmin, vmin, o.parallel_envelopes);
     const Eigen::VectorXd m = 0.5 * (U + D);
     const Eigen::VectorXd detail = r - m;
     ImfStats st;

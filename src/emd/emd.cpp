@@ -1,8 +1,6 @@
 #include "meshemd/emd/emd.h"
 
 #include <cmath>
-#include <future>
-#include <optional>
 
 #include "meshemd/core/errors.h"
 #include "meshemd/emd/envelope.h"
@@ -51,11 +49,8 @@ Decomposition emd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const E
   Decomposition d;
   d.method = "emd";
   d.input = g;
-  // One interpolator (one symbolic analysis) for both envelopes unless they run in parallel.
-  ThinPlateInterpolator upper(ops);
-  std::optional<ThinPlateInterpolator> second;
-  if (options.parallel_envelopes) second.emplace(ops);
-  ThinPlateInterpolator& lower = second ? *second : upper;
+  // One interpolator, one symbolic analysis, for both envelopes and every sifting iteration.
+  ThinPlateInterpolator envelopes(ops, options.reuse_analysis);
   const double tol = options.tie_tolerance * (g.size() ? g.cwiseAbs().maxCoeff() : 0.0);
   Eigen::VectorXd r = g;
   for (int k = 1; k <= options.levels; ++k) {
@@ -73,15 +68,7 @@ Decomposition emd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const E
       if (count_interior_extrema(t, e) == 0) break;  // h is already monotonic: nothing to sift
       const std::vector<char> cmax = mask_of(e.maxima, n), cmin = mask_of(e.minima, n);
       const std::vector<double> fmax = component_extreme(t, h, true), fmin = component_extreme(t, h, false);
-      Eigen::VectorXd U, D;
-      if (options.parallel_envelopes) {
-        auto fut = std::async(std::launch::async, [&] { return lower.interpolate(h, cmin, fmin); });
-        U = upper.interpolate(h, cmax, fmax);
-        D = fut.get();
-      } else {
-        U = upper.interpolate(h, cmax, fmax);
-        D = lower.interpolate(h, cmin, fmin);
-      }
+      const auto [U, D] = envelopes.interpolate_pair(h, cmax, fmax, cmin, fmin, options.parallel_envelopes);
       const Eigen::VectorXd m = 0.5 * (U + D);
       const double denom = h.squaredNorm();
       const double sd = denom > 0 ? m.squaredNorm() / denom : 0.0;  // sum(h_j - h_{j-1})^2 / sum h_{j-1}^2

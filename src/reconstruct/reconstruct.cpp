@@ -126,10 +126,11 @@ Eigen::MatrixXd SurfaceReconstructor::solve_targets(const Eigen::MatrixXd& targe
   Eigen::MatrixXd T = targets;
   project(T);
   const Eigen::MatrixXd rhs = Lt_ * T + D_.asDiagonal() * V_;
-  // From the second reconstruction on, the Woodbury capacitance pays for itself.
-  if (++calls_ == 2 && !dir_vertex_.empty() &&
-      static_cast<int>(dir_vertex_.size()) <= options_.max_woodbury_directions)
-    build_capacitance();
+  // The Woodbury capacitance pays for itself from the second reconstruction on, or at once
+  // when there are few directions.
+  const int dirs = static_cast<int>(dir_vertex_.size());
+  const int build_at = dirs <= options_.woodbury_first_call_directions ? 1 : 2;
+  if (++calls_ == build_at && dirs > 0 && dirs <= options_.max_woodbury_directions) build_capacitance();
   Eigen::MatrixXd X = precondition(rhs);
   stats_ = {};
 

@@ -1,6 +1,7 @@
 #include "meshemd/solver/cholesky.h"
 
 #include "meshemd/core/errors.h"
+#include "meshemd/solver/blas_threads.h"
 
 #include <cstdlib>
 
@@ -12,9 +13,30 @@
 
 namespace meshemd {
 
+namespace {
+#ifdef MESHEMD_WITH_CHOLMOD
+// Eigen's CHOLMOD wrapper plus a copy of another instance's symbolic analysis (CHOLMOD's
+// cholmod_copy_factor), so that two solvers of one pattern share one analysis.
+class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Lower> {
+ public:
+  bool copy_analysis(const Cholmod& other) {
+    if (!other.m_cholmodFactor) return false;
+    if (m_cholmodFactor) cholmod_free_factor(&m_cholmodFactor, &cholmod());
+    m_cholmodFactor = cholmod_copy_factor(other.m_cholmodFactor, &cholmod());
+    if (!m_cholmodFactor) return false;
+    m_isInitialized = true;
+    m_info = Eigen::Success;
+    m_analysisIsOk = true;
+    m_factorizationIsOk = false;
+    return true;
+  }
+};
+#endif
+}  // namespace
+
 struct CholeskySolver::Impl {
 #ifdef MESHEMD_WITH_CHOLMOD
-  Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Lower> solver;
+  Cholmod solver;
 #else
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> solver;
 #endif
@@ -61,6 +83,7 @@ std::string CholeskySolver::backend() {
 
 void CholeskySolver::analyze(const Eigen::SparseMatrix<double>& A) {
   if (A.rows() != A.cols()) throw SolverError("Cholesky: matrix is not square");
+  const ScopedNoOpenMP serial_openmp;
   impl_->solver.analyzePattern(A);
   if (impl_->solver.info() != Eigen::Success) throw SolverError("Cholesky: symbolic analysis failed");
   impl_->analyzed = true;
@@ -69,10 +92,25 @@ void CholeskySolver::analyze(const Eigen::SparseMatrix<double>& A) {
   ++analyses_;
 }
 
+void CholeskySolver::copy_analysis(const CholeskySolver& other) {
+  if (!other.impl_->analyzed) throw SolverError("Cholesky: copy_analysis() from a solver without an analysis");
+#ifdef MESHEMD_WITH_CHOLMOD
+  if (!impl_->solver.copy_analysis(other.impl_->solver)) throw SolverError("Cholesky: copying the analysis failed");
+#else
+  throw SolverError("Cholesky: copy_analysis() needs CHOLMOD");
+#endif
+  impl_->analyzed = true;
+  impl_->factorized = false;
+  impl_->n = other.impl_->n;
+}
+
 void CholeskySolver::factorize(const Eigen::SparseMatrix<double>& A) {
   if (!impl_->analyzed || A.rows() != impl_->n)
     throw SolverError("Cholesky: factorize() without a matching analyze()");
-  impl_->solver.factorize(A);
+  {
+    const ScopedNoOpenMP serial_openmp;
+    impl_->solver.factorize(A);
+  }
   ++factorizations_;
   if (impl_->solver.info() != Eigen::Success) {
     impl_->factorized = false;
@@ -89,11 +127,23 @@ void CholeskySolver::compute(const Eigen::SparseMatrix<double>& A) {
 Eigen::MatrixXd CholeskySolver::solve(const Eigen::MatrixXd& B) const {
   if (!impl_->factorized) throw SolverError("Cholesky: solve() before a successful factorize()");
   if (B.rows() != impl_->n) throw SolverError("Cholesky: right-hand side has the wrong size");
-  Eigen::MatrixXd X = impl_->solver.solve(B);
+  Eigen::MatrixXd X;
+  {
+    const ScopedNoOpenMP serial_openmp;
+    X = impl_->solver.solve(B);
+  }
   ++solves_;
   if (impl_->solver.info() != Eigen::Success) throw SolverError("Cholesky: solve failed");
   if (!X.allFinite()) throw SolverError("Cholesky: solution is not finite");
   return X;
+}
+
+bool CholeskySolver::can_copy_analysis() {
+#ifdef MESHEMD_WITH_CHOLMOD
+  return true;
+#else
+  return false;
+#endif
 }
 
 bool CholeskySolver::factorized() const { return impl_->factorized; }

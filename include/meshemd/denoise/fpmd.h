@@ -37,7 +37,8 @@ struct FpmdOptions {
   /// τ = 0.3 (residue 34x the clean signal's maximum); 1e-2 does not.
   double weight_floor = 1e-2;
   double tie_tolerance = 1e-9;
-  bool parallel_envelopes = false;  ///< see EmdOptions::parallel_envelopes
+  bool parallel_envelopes = true;  ///< see EmdOptions::parallel_envelopes
+  bool reuse_analysis = true;      ///< see EmdOptions::reuse_analysis
   std::string validate() const;
 };
 

@@ -16,11 +16,16 @@ struct EmdOptions {
   int levels = 3;             ///< N: number of IMFs to extract (default 3, paper §6.4)
   double sd_threshold = 0.1;  ///< SD: sifting stops when SD < threshold (§4.1.3)
   int max_sift = 10;          ///< cap on sifting iterations per IMF
-  /// Upper and lower envelopes in two threads, each with its own factorisation. Off by
-  /// default: measured on lion subdivided to 30k vertices, EMD took 8.2 s in parallel and
-  /// 4.3 s serially (CHOLMOD's BLAS already uses both cores; two factorisations at once
-  /// oversubscribe them), and serially one symbolic analysis serves both envelopes.
-  bool parallel_envelopes = false;
+  /// Upper and lower envelopes factorised at once in two threads, one BLAS thread each, the
+  /// second solver on a copy of the first one's symbolic analysis
+  /// (ConstrainedQuadraticSolver::solve_pair). Measured in one session (BENCHMARKS.md): EMD of
+  /// bunny00 subdivided to 150,818 vertices 14.7 s serially, 9.6 s in parallel. (Two threads
+  /// whose BLAS each used both cores, as first tried, were 2x slower than serial.) The result
+  /// does not depend on this beyond round-off.
+  bool parallel_envelopes = true;
+  /// One symbolic analysis of the envelope pattern for the whole decomposition. false analyses
+  /// every envelope system afresh: the naive baseline of the benchmarks (same result).
+  bool reuse_analysis = true;
   /// Values closer than tie_tolerance * max|g| count as equal when extrema are located
   /// (find_extrema), which makes the decomposition independent of round-off on flat regions.
   double tie_tolerance = 1e-9;

@@ -13,6 +13,8 @@
 /// Laplacian, M the mixed Voronoi mass matrix), the discrete integral of (Delta_M Phi)^2 and
 /// the symmetric form of "L^2" in Eq. 8; b = 0.
 #include <cstdint>
+#include <memory>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -30,18 +32,45 @@ class ConstrainedQuadraticSolver {
   /// 1.36-1.47 s with METIS, 1.38-1.68 s with CHOLMOD's default strategy (which tries AMD and
   /// METIS) and 2.08-2.57 s with AMD (BENCHMARKS.md, BM_FactorizeOrdering).
   explicit ConstrainedQuadraticSolver(const Eigen::SparseMatrix<double>& A);
+  /// false: every solve analyses its system afresh (the "naive" baseline of the benchmarks;
+  /// the result is the same).
+  void set_reuse_analysis(bool reuse) { reuse_analysis_ = reuse; }
   /// New values of A. If the pattern differs from the analysed one, it is analysed again.
   void set_matrix(const Eigen::SparseMatrix<double>& A);
   /// \throw SolverError if the eliminated matrix is not positive definite.
   Eigen::VectorXd solve(const Eigen::VectorXd& b, const std::vector<char>& fixed, const Eigen::VectorXd& values);
+  /// Two problems with the same A and b and different constraints (the upper and lower
+  /// envelopes). With `parallel`, the two factorisations run in two threads, each with one
+  /// BLAS thread (ScopedBlasThreads), the second solver holding a copy of the first one's
+  /// symbolic analysis (one analysis per pattern either way). The results do not depend on
+  /// `parallel` beyond round-off of the BLAS's blocking.
+  std::pair<Eigen::VectorXd, Eigen::VectorXd> solve_pair(const Eigen::VectorXd& b, const std::vector<char>& fixed_a,
+                                                         const Eigen::VectorXd& values_a,
+                                                         const std::vector<char>& fixed_b,
+                                                         const Eigen::VectorXd& values_b, bool parallel);
   const Eigen::SparseMatrix<double>& matrix() const { return A_; }
-  std::int64_t factorizations() const { return solver_.factorizations(); }
-  std::int64_t analyses() const { return solver_.analyses(); }
+  /// Numeric factorisations and symbolic analyses done so far (both solvers).
+  std::int64_t factorizations() const { return solver_.factorizations() + (second_ ? second_->factorizations() : 0); }
+  std::int64_t analyses() const { return solver_.analyses() + (second_ ? second_->analyses() : 0); }
 
  private:
-  Eigen::SparseMatrix<double> A_, work_;
+  struct Work {
+    Eigen::SparseMatrix<double> matrix;  ///< A on its own pattern with the constraints eliminated
+    Eigen::VectorXd rhs;
+  };
+  void eliminate(const Eigen::VectorXd& b, const std::vector<char>& fixed, const Eigen::VectorXd& values,
+                 Work& w) const;
+  static Eigen::VectorXd factor_and_solve(CholeskySolver& solver, Work& w, const std::vector<char>& fixed,
+                                          const Eigen::VectorXd& values);
+  CholeskySolver& second_solver();
+
+  Eigen::SparseMatrix<double> A_;
   Eigen::VectorXd diag_;
+  Work work_, work2_;
   CholeskySolver solver_;
+  std::unique_ptr<CholeskySolver> second_;  ///< parallel solve_pair only; shares solver_'s analysis
+  bool second_current_ = false;             ///< second_ holds the analysis of A_'s pattern
+  bool reuse_analysis_ = true;
 };
 
 /// Fixes every vertex of a component that has no fixed vertex (and, if `anchored` is given, no
@@ -55,12 +84,20 @@ Eigen::SparseMatrix<double> with_full_diagonal(const Eigen::SparseMatrix<double>
 
 class ThinPlateInterpolator {
  public:
-  explicit ThinPlateInterpolator(const SurfaceOperators& ops);
+  /// reuse_analysis: see ConstrainedQuadraticSolver::set_reuse_analysis.
+  explicit ThinPlateInterpolator(const SurfaceOperators& ops, bool reuse_analysis = true);
 
   /// Phi minimising the thin-plate energy with Phi_i = values_i where constrained[i] != 0.
   /// Components with no constrained vertex are set to fallback[component].
   Eigen::VectorXd interpolate(const Eigen::VectorXd& values, const std::vector<char>& constrained,
                               const std::vector<double>& fallback);
+  /// Two interpolants of the same values (upper: constrained_a, fallback_a; lower: _b), in two
+  /// threads if `parallel` (ConstrainedQuadraticSolver::solve_pair).
+  std::pair<Eigen::VectorXd, Eigen::VectorXd> interpolate_pair(const Eigen::VectorXd& values,
+                                                               const std::vector<char>& constrained_a,
+                                                               const std::vector<double>& fallback_a,
+                                                               const std::vector<char>& constrained_b,
+                                                               const std::vector<double>& fallback_b, bool parallel);
 
   /// The energy matrix Q (#V by #V, symmetric positive semidefinite).
   const Eigen::SparseMatrix<double>& energy_matrix() const { return solver_.matrix(); }

@@ -13,7 +13,8 @@
 /// Pi = I and a reconstruction is one 3-column solve plus a refinement step. With projected
 /// boundary rows the system matrix is A = M - L^T (I - Pi) L = M - U U^T, a low-rank change of
 /// M (one column u = l_i e^T per direction e that P_i removes, l_i the i-th row of L). Up to
-/// `max_woodbury_directions` directions, the second reconstruction on a mesh forms the
+/// `max_woodbury_directions` directions, the second reconstruction on a mesh (the first, up to
+/// `woodbury_first_call_directions`) forms the
 /// capacitance matrix C = I - U^T M^{-1} U (one blocked multi-column solve; measured 1.2-1.6 s
 /// on 30-50k-vertex open meshes) and from then on applies the Woodbury identity
 /// A^{-1} = M^{-1} + M^{-1} U C^{-1} U^T M^{-1}: two 3-column solves (0.05-0.13 s instead of
@@ -51,6 +52,11 @@ struct ReconstructionOptions {
   BoundaryRows boundary_rows = BoundaryRows::NormalPlane;  ///< boundary rows of L (§3)
   double cg_tolerance = 1e-13;      ///< relative residual of the normal equations
   int max_woodbury_directions = 4000;  ///< capacitance matrix up to this size (0: never)
+  /// Up to this many directions the capacitance is built at the first reconstruction already
+  /// (otherwise at the second; the first one runs CG). Measured on one reconstructor per mesh:
+  /// mannequin-devil subdivided (51,841 vertices, 128 directions) CG 2.29 s vs capacitance
+  /// 1.15 s + 0.09 s; lion subdivided (29,920 vertices, 410 directions) CG 1.29 s vs 2.44 s.
+  int woodbury_first_call_directions = 256;
   int cg_max_iterations = 2000;
   /// Empty if valid, else what is wrong.
   std::string validate() const;

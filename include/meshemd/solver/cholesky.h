@@ -35,6 +35,12 @@ class CholeskySolver {
   /// Symbolic analysis (fill-reducing ordering) of the pattern of the symmetric matrix A
   /// (lower triangle used).
   void analyze(const Eigen::SparseMatrix<double>& A);
+  /// Takes a copy of `other`'s symbolic analysis instead of analysing again (CHOLMOD builds
+  /// only; the fallback analyses each solver itself). The orderings of the two solvers must
+  /// agree for the counters to mean anything; the copy itself does not count as an analysis.
+  void copy_analysis(const CholeskySolver& other);
+  /// Whether copy_analysis() is available (CHOLMOD builds).
+  static bool can_copy_analysis();
   /// Numeric factorisation of A, which must have the pattern given to analyze().
   /// \throw SolverError if A is not positive definite.
   void factorize(const Eigen::SparseMatrix<double>& A);

@@ -1,0 +1,64 @@
+#include "meshemd/solver/blas_threads.h"
+
+#include <dlfcn.h>
+
+namespace meshemd {
+
+namespace {
+using GetFn = int (*)();
+using SetFn = void (*)(int);
+GetFn get_fn() { return reinterpret_cast<GetFn>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads")); }
+SetFn set_fn() { return reinterpret_cast<SetFn>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")); }
+// CHOLMOD's supernodal factorisation also opens OpenMP regions (Debian builds it with libgomp).
+// The OpenMP thread count is per thread: set in the calling thread only.
+GetFn omp_get_fn() { return reinterpret_cast<GetFn>(dlsym(RTLD_DEFAULT, "omp_get_max_threads")); }
+SetFn omp_set_fn() { return reinterpret_cast<SetFn>(dlsym(RTLD_DEFAULT, "omp_set_num_threads")); }
+GetFn omp_get_levels_fn() {
+  static const GetFn f = reinterpret_cast<GetFn>(dlsym(RTLD_DEFAULT, "omp_get_max_active_levels"));
+  return f;
+}
+SetFn omp_set_levels_fn() {
+  static const SetFn f = reinterpret_cast<SetFn>(dlsym(RTLD_DEFAULT, "omp_set_max_active_levels"));
+  return f;
+}
+}  // namespace
+
+ScopedNoOpenMP::ScopedNoOpenMP() {
+  const GetFn get = omp_get_levels_fn();
+  const SetFn set = omp_set_levels_fn();
+  if (!get || !set) return;
+  previous_ = get();
+  if (previous_ != 0) set(0);
+}
+
+ScopedNoOpenMP::~ScopedNoOpenMP() {
+  if (previous_ > 0)
+    if (const SetFn set = omp_set_levels_fn(); set) set(previous_);
+}
+
+int blas_threads() {
+  const GetFn get = get_fn();
+  return get ? get() : 0;
+}
+
+ScopedBlasThreads::ScopedBlasThreads(int threads) {
+  if (const GetFn oget = omp_get_fn(); oget)
+    if (const SetFn oset = omp_set_fn(); oset) {
+      omp_previous_ = oget();
+      if (omp_previous_ != threads) oset(threads);
+    }
+  const GetFn get = get_fn();
+  const SetFn set = set_fn();
+  if (!get || !set) return;
+  previous_ = get();
+  if (previous_ != threads) set(threads);
+}
+
+ScopedBlasThreads::~ScopedBlasThreads() {
+  if (omp_previous_ > 0)
+    if (const SetFn os = omp_set_fn(); os) os(omp_previous_);
+  if (previous_ <= 0) return;
+  if (const SetFn set = set_fn(); set && blas_threads() != previous_) set(previous_);
+}
+
+}  // namespace meshemd
