@@ -14,26 +14,14 @@ if [ "${1:-}" = "--quick" ]; then quick=1; shift; fi
 out=${1:?usage: quality_table.sh [--quick] OUT}
 bash "$root/scripts/setup.sh"
 bash "$root/scripts/build.sh" >/dev/null
-for p in meshsdfilter-tools libopenmesh-apps; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || {
-    sudo_cmd=""; [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
-    $sudo_cmd apt-get update -qq && DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "$p" >/dev/null; }
-done
+bash "$root/scripts/install_peers.sh"
 bin="$root/build/app/meshemd"
 data="$root/data/cgal/meshes"
 mkdir -p "$out/clean" "$out/work"
 cp "$data/fandisk.off" "$data/anchor_dense.off" "$data/bunny00.off" "$data/armadillo.off" "$out/clean/"
 "$bin" generate octahedron --subdivide 5 -o "$out/clean/octahedron.off"
 "$bin" subdivide "$data/cube.off" --scheme midpoint --times 5 -o "$out/clean/cube.off"
-cat > "$out/work/meshdenoiser.txt" <<'OPT'
-Lambda 2
-Eta 1.5
-Mu 1.5
-Nu 0.3
-MeshUpdateClosenessWeight 0.001
-MeshUpdateIterations 20
-OuterIterations 5
-OPT
+cp "$root/scripts/meshdenoiser.txt" "$out/work/meshdenoiser.txt"  # SPEC §10 options
 cad="fandisk octahedron cube anchor_dense"
 organic="bunny00 armadillo"
 seeds="1 2 3"; cad_k="0.05 0.1 0.2 0.3"; org_k="0.1 0.2"

@@ -47,3 +47,32 @@ for row in "${rows[@]}"; do
   printf '| %s | %s | %s / %s | %s | %.2f (%s) | %.2f (%s) | %.2f (%s) | %.1fx | %s |\n' "$fig" "$mesh" "$v" "$pv" "$method" \
     "$dec" "$pdec" "$rec" "$psr" "$tot" "$ptot" "$(awk -v a="$ptot" -v b="$tot" 'BEGIN { print a / b }')" "$rss"
 done
+
+# Side-by-side ratios, measured in this run (each mode in its own process, median of 3):
+# optimised (library defaults) vs serial envelopes vs naive (every envelope system analysed
+# and factorised from scratch, one thread), and the floor: one analysis + factorisation + solve
+# of the first envelope system.
+ratio_rows=(
+  "lion_30k.ply|emd|--mu 0.1"
+  "fandisk.off|fpmd|--t 0.8 --lambda 0.1 --tau 0.3 --mu 0.1"
+  "mannequin_52k.ply|fpmd|--t 0.6 --tau 0.6 --mu 0.1 --nu 1.0"
+  "bunny_150k.ply|emd|--mu 0.1"
+)
+echo
+echo "| mesh | method | naive s | serial s | optimised s | floor s | naive / optimised | optimised / floor |"
+echo "|---|---|---|---|---|---|---|---|"
+for row in "${ratio_rows[@]}"; do
+  IFS='|' read -r mesh method opts <<< "$row"
+  declare -A dec=()
+  fl=""
+  for mode in naive serial optimised; do
+    # shellcheck disable=SC2086
+    js=$("$t1" "$out/$mesh" "$method" $opts --repeat 3 --mode $mode)
+    dec[$mode]=$(printf '%s\n' "$js" | sed -n 's/.*"decomposition_s": \([-0-9.e+]*\).*/\1/p')
+    [ "$mode" = optimised ] && fl=$(printf '%s\n' "$js" | sed -n 's/.*"floor_s": \([-0-9.e+]*\).*/\1/p')
+  done
+  printf '| %s | %s | %.2f | %.2f | %.2f | %.2f | %.1fx | %.1fx |\n' "$mesh" "$method" "${dec[naive]}" "${dec[serial]}" \
+    "${dec[optimised]}" "$fl" "$(awk -v a="${dec[naive]}" -v b="${dec[optimised]}" 'BEGIN { print a / b }')" \
+    "$(awk -v a="${dec[optimised]}" -v b="$fl" 'BEGIN { print a / b }')"
+  unset dec
+done

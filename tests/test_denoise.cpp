@@ -140,18 +140,18 @@ TEST(Features, VotingFindsTheOctahedronEdgesUnderNoise) {
   const MeshTopology t = build_topology(clean);
   const std::vector<int> truth = dihedral_features(clean, t, 30.0);
   EXPECT_EQ(truth.size(), 12u * 31u + 6u);  // 31 inner vertices on each of the 12 edges + corners
-  for (double K : {0.05, 0.1, 0.2}) {
-    NoiseOptions no;
-    no.sigma = K;
-    const Mesh noisy = add_gaussian_noise(clean, no);
-    const FeatureScores s = compare_features(detect_features(noisy, t), truth);
-    std::printf("  K = %.2f: precision %.3f recall %.3f (%d detected, %d true)\n", K, s.precision, s.recall, s.detected,
-                s.reference);
-    EXPECT_GE(s.recall, 0.9) << K;
-    if (K <= 0.1) {
-      EXPECT_GE(s.precision, 0.9) << K;  // at K = 0.2 precision is reported, not yet 0.9
+  for (double K : {0.05, 0.1, 0.2})
+    for (std::uint64_t seed : {1, 2, 3}) {
+      NoiseOptions no;
+      no.sigma = K;
+      no.seed = seed;
+      const Mesh noisy = add_gaussian_noise(clean, no);
+      const FeatureScores s = compare_features(detect_features(noisy, t), truth);
+      std::printf("  K = %.2f seed %d: precision %.3f recall %.3f (%d detected, %d true)\n", K, static_cast<int>(seed),
+                  s.precision, s.recall, s.detected, s.reference);
+      EXPECT_GE(s.recall, 0.9) << K << " seed " << seed;
+      EXPECT_GE(s.precision, 0.9) << K << " seed " << seed;
     }
-  }
 }
 
 TEST(Denoise, LowersEaAndEvBelowTheNoisyInput) {

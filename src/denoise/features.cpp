@@ -107,18 +107,61 @@ std::vector<int> voting_features(const Mesh& mesh, const MeshTopology& t, const 
   const double theta = o.dihedral_degrees * std::numbers::pi / 180.0;
   const double l2_edge = 0.5 * (1.0 - std::cos(theta)) * 0.5;  // half the value of a clean edge
   std::vector<char> cand(static_cast<size_t>(n), 0);
+  std::vector<double> l2(static_cast<size_t>(n), 0.0), l3(static_cast<size_t>(n), 0.0);
+  Eigen::MatrixXd edge_dir = Eigen::MatrixXd::Zero(n, 3);  // eigenvector of l3: along an edge
+  const Eigen::MatrixXd N0 = face_normals(mesh);
   for (int i = 0; i < n; ++i) {
-    Eigen::Matrix3d T = Eigen::Matrix3d::Zero();
+    Eigen::Matrix3d T = Eigen::Matrix3d::Zero(), T0 = Eigen::Matrix3d::Zero();
     for (int f : t.faces_of(i)) {
       const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
-      const Eigen::Vector3d nf = N.row(f).transpose();
-      T += 0.5 * (b - a).cross(c - a).norm() * nf * nf.transpose();
+      const double area = 0.5 * (b - a).cross(c - a).norm();
+      const Eigen::Vector3d nf = N.row(f).transpose(), n0 = N0.row(f).transpose();
+      T += area * nf * nf.transpose();
+      T0 += area * n0 * n0.transpose();
     }
     const double tr = T.trace();
     if (!(tr > 0)) continue;
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(T / tr, Eigen::EigenvaluesOnly);
+    // The unfiltered normals must split too: the filter can bend the normals of a flat 1-ring
+    // next to a corner (its neighbourhood reaches across the corner), the raw ones cannot.
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es0(T0 / T0.trace(), Eigen::EigenvaluesOnly);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(T / tr);
     const Eigen::Vector3d l = es.eigenvalues();  // ascending
-    if (l[1] > l2_edge) cand[static_cast<size_t>(i)] = 1;
+    l2[static_cast<size_t>(i)] = l[1];
+    l3[static_cast<size_t>(i)] = l[0];
+    edge_dir.row(i) = es.eigenvectors().col(0).transpose();
+    if (l[1] > l2_edge && es0.eigenvalues()[1] > l2_edge) cand[static_cast<size_t>(i)] = 1;
+  }
+  if (o.thin) {
+    // Non-maximum suppression across the edge: an edge candidate (not a corner, whose third
+    // normal family makes l3 large) is dropped if a candidate neighbour lying across the edge
+    // direction (angle to it above 60 degrees) has an l2 over 1.15 times its own. Noise widens
+    // the band of candidates around an edge; this keeps its crest.
+    const double l3_corner = 0.5 * l2_edge;
+    // A 15 % margin: chosen on the noisy octahedron (seeds 1-4, K = 0.05-0.2), where a plain
+    // maximum (margin 1) lost true edge vertices to noisy neighbours (recall 0.89 at K = 0.2).
+    const double margin = 1.15;
+    std::vector<char> thinned(cand);
+    for (int i = 0; i < n; ++i) {
+      if (!cand[static_cast<size_t>(i)]) continue;
+      if (l3[static_cast<size_t>(i)] > l3_corner) {
+        // A corner is the crest of l3 (a third normal family); its neighbours near the corner
+        // are treated as edge candidates.
+        bool crest = true;
+        for (int j : t.neighbors(i)) crest = crest && !(l3[static_cast<size_t>(j)] > l3[static_cast<size_t>(i)]);
+        if (crest) continue;
+      }
+      const Eigen::RowVector3d e = edge_dir.row(i);
+      for (int j : t.neighbors(i)) {
+        if (!cand[static_cast<size_t>(j)] || !(l2[static_cast<size_t>(j)] > margin * l2[static_cast<size_t>(i)])) continue;
+        const Eigen::RowVector3d d = mesh.V.row(j) - mesh.V.row(i);
+        const double len = d.norm();
+        if (len > 0 && std::abs(d.dot(e)) < 0.5 * len) {
+          thinned[static_cast<size_t>(i)] = 0;
+          break;
+        }
+      }
+    }
+    cand.swap(thinned);
   }
   // Neighbour supporting.
   std::vector<char> keep(static_cast<size_t>(n), 0);
@@ -133,7 +176,15 @@ std::vector<int> voting_features(const Mesh& mesh, const MeshTopology& t, const 
         for (size_t b = a + 1; b < nb.size(); ++b) {
           if (!cand[static_cast<size_t>(nb[a])] || !cand[static_cast<size_t>(nb[b])]) continue;
           const auto na = t.neighbors(nb[a]);
-          if (!std::binary_search(na.begin(), na.end(), nb[b])) {
+          if (std::binary_search(na.begin(), na.end(), nb[b])) continue;
+          // Only a gap in a line: the two candidates on opposite sides of v_i (angle > 120
+          // degrees), not two feature lines meeting at a corner next to v_i.
+          // The line a-b must also run along the feature at a (within 30 degrees of its edge
+          // direction): near a corner a vertex can sit between two different feature lines.
+          const Eigen::RowVector3d da = mesh.V.row(nb[a]) - mesh.V.row(i), db = mesh.V.row(nb[b]) - mesh.V.row(i);
+          const Eigen::RowVector3d ab = db - da;
+          if (da.dot(db) < -0.5 * da.norm() * db.norm() &&
+              std::abs(ab.dot(edge_dir.row(nb[a]))) > 0.866 * ab.norm()) {
             keep[static_cast<size_t>(i)] = 1;
             break;
           }

@@ -12,9 +12,15 @@
 ///     the normals around v_i split into two families (flat: l2 ~ 0; edge between planes whose
 ///     normals make an angle theta: l2 = (1 - cos theta) / 2);
 ///  3. vertices with l2 above the value of a `dihedral_degrees` edge are candidates;
+///     3b. (`thin`) an edge candidate is dropped when a candidate neighbour across the edge
+///     direction (the eigenvector of l3) has an l2 15 % larger, so that the band of candidates that
+///     noise spreads around an edge is thinned to its crest; corners (large l3, a third
+///     normal family) are kept where l3 peaks;
 ///  4. neighbour supporting: a candidate is kept only if at least `min_support` of its 1-ring
 ///     neighbours are candidates too (isolated noise responses disappear), and a
-///     non-candidate with two non-adjacent candidate neighbours is added (gaps close).
+///     non-candidate with two non-adjacent candidate neighbours on opposite sides (angle above
+///     120 degrees at v_i) is added (gaps in a line close; two lines meeting at a corner next
+///     to v_i do not make it a feature).
 /// `Dihedral` marks both end points of every edge whose face normals differ by more than
 /// `dihedral_degrees` (the ground truth on clean models).
 #include <string>
@@ -34,6 +40,7 @@ struct FeatureOptions {
   int normal_iterations = 10;      ///< bilateral normal filtering passes (Voting)
   double normal_sigma = 0.35;      ///< range width of the normal filter, |n_f - n_g| units
   int min_support = 2;             ///< candidate neighbours needed to keep a candidate
+  bool thin = true;                ///< non-maximum suppression of l2 across the edge (step 3b)
   std::string validate() const;
 };
 
