@@ -2,7 +2,8 @@
 # Denoising speed against the peers (issue: performance, item 3): `meshemd denoise` (default
 # options) vs MeshDenoiser (meshsdfilter-tools, SPEC §10 options) vs `OpenMesh-Smoothing 10`,
 # on the same noisy meshes (K = 0.1, seed 1), each program in its own process, interleaved,
-# median of 3 wall times (read + write included for every program). Prints a Markdown table.
+# median of 3 wall times (read + write included for every program). Prints a Markdown table
+# (about 3 minutes).
 # Usage: scripts/speed_vs_peers.sh [OUT]   (default OUT = out/speed)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -12,9 +13,8 @@ bash "$root/scripts/build.sh" >/dev/null
 bash "$root/scripts/install_peers.sh"
 bin="$root/build/app/meshemd" data="$root/data/cgal/meshes"
 mkdir -p "$out"
-[ -f "$out/bunny_150k.off" ] || "$bin" subdivide "$data/bunny00.off" --times 1 -o "$out/bunny_150k.off" -q
-[ -f "$out/armadillo_416k.off" ] || "$bin" subdivide "$data/armadillo.off" --times 2 -o "$out/armadillo_416k.off" -q
-meshes=("$data/fandisk.off" "$data/armadillo.off" "$data/bunny00.off" "$out/bunny_150k.off" "$out/armadillo_416k.off")
+# CGAL's meshes as they are: MeshDenoiser needs ~25 s at 38k vertices, minutes beyond.
+meshes=("$data/fandisk.off" "$data/armadillo.off" "$data/bunny00.off")
 now() { date +%s.%N; }
 median3() { printf '%s\n' "$@" | sort -g | sed -n 2p; }
 echo "| mesh | #V | ours s | MeshDenoiser s | OpenMesh-Smoothing s | MeshDenoiser / ours | OpenMesh-Smoothing / ours |"
