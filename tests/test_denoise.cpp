@@ -17,16 +17,25 @@ namespace {
 Mesh subdivided_octahedron() { return midpoint_subdivide(octahedron(), 5); }
 Mesh subdivided_cube() { return midpoint_subdivide(test::load("cube.off"), 5); }
 
+// fandisk with noise K = 0.1 (seed 1), its operators, signal and detected features.
+struct NoisyFandisk {
+  Mesh mesh = add_gaussian_noise(test::load("fandisk.off"), [] {
+    NoiseOptions no;
+    no.sigma = 0.1;
+    return no;
+  }());
+  SurfaceOperators ops = build_surface_operators(mesh);
+  Eigen::VectorXd s = mean_curvature_signal(ops, mesh.V);
+  std::vector<int> features = detect_features(mesh, ops.topology);
+};
+
 }  // namespace
 
 TEST(Fpmd, LevelsPlusResidueSumToTheInput) {
-  const Mesh clean = test::load("fandisk.off");
-  NoiseOptions no;
-  no.sigma = 0.1;
-  const Mesh m = add_gaussian_noise(clean, no);
-  const SurfaceOperators ops = build_surface_operators(m);
-  const Eigen::VectorXd s = mean_curvature_signal(ops, m.V);
-  const std::vector<int> feat = detect_features(m, ops.topology);
+  const NoisyFandisk fandisk;
+  const SurfaceOperators& ops = fandisk.ops;
+  const Eigen::VectorXd& s = fandisk.s;
+  const std::vector<int>& feat = fandisk.features;
   const Decomposition d = fpmd(ops, s, feat);
   ASSERT_EQ(d.imfs.size(), 3u);
   Eigen::VectorXd sum = d.residue;
@@ -38,13 +47,10 @@ TEST(Fpmd, LevelsPlusResidueSumToTheInput) {
 TEST(Fpmd, FasterEnvelopeSolversDoNotChangeTheLevels) {
   // Parallel envelopes on a shared analysis vs serial vs every system analysed afresh: the
   // same levels up to round-off (stated tolerance 1e-10 of |g|).
-  const Mesh clean = test::load("fandisk.off");
-  NoiseOptions no;
-  no.sigma = 0.1;
-  const Mesh m = add_gaussian_noise(clean, no);
-  const SurfaceOperators ops = build_surface_operators(m);
-  const Eigen::VectorXd s = mean_curvature_signal(ops, m.V);
-  const std::vector<int> feat = detect_features(m, ops.topology);
+  const NoisyFandisk fandisk;
+  const SurfaceOperators& ops = fandisk.ops;
+  const Eigen::VectorXd& s = fandisk.s;
+  const std::vector<int>& feat = fandisk.features;
   FpmdOptions serial, naive;
   serial.parallel_envelopes = naive.parallel_envelopes = false;
   naive.reuse_analysis = false;
