@@ -58,14 +58,7 @@ double floor_seconds(const meshemd::Mesh& mesh, const meshemd::SurfaceOperators&
   for (int v : feat) is_feature[static_cast<size_t>(v)] = 1;
   for (int v : kring_extrema(ops.topology, s, 1, fo.t, tol).maxima)
     if (!is_feature[static_cast<size_t>(v)]) fixed[static_cast<size_t>(v)] = 1;
-  const Eigen::SparseMatrix<double> L = edge_aware_laplacian(ops, s, is_feature, fo);
-  Eigen::SparseMatrix<double> A = L.transpose() * L;
-  Eigen::VectorXd dg = Eigen::VectorXd::Zero(n), b = Eigen::VectorXd::Zero(n);
-  for (int v : feat) {
-    dg[v] = fo.lambda * fo.lambda;
-    b[v] = dg[v] * s[v];
-  }
-  A += Eigen::SparseMatrix<double>(dg.asDiagonal());
+  const auto [A, b] = fpmd_envelope_system(ops, s, is_feature, fo);
   std::vector<double> fallback(static_cast<size_t>(ops.topology.num_components), s.maxCoeff());
   Eigen::VectorXd values = s;
   pin_free_components(ops.topology, fixed, values, fallback, &is_feature);

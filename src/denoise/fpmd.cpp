@@ -75,6 +75,21 @@ Eigen::SparseMatrix<double> edge_aware_laplacian(const SurfaceOperators& ops, co
   return L;
 }
 
+FpmdEnvelopeSystem fpmd_envelope_system(const SurfaceOperators& ops, const Eigen::VectorXd& g,
+                                        const std::vector<char>& is_feature, const FpmdOptions& o) {
+  const Eigen::Index n = g.size();
+  const Eigen::SparseMatrix<double> L = edge_aware_laplacian(ops, g, is_feature, o);
+  FpmdEnvelopeSystem sys{L.transpose() * L, Eigen::VectorXd::Zero(n)};
+  Eigen::VectorXd dg = Eigen::VectorXd::Zero(n);
+  for (Eigen::Index v = 0; v < n; ++v)
+    if (is_feature[static_cast<size_t>(v)]) {
+      dg[v] = o.lambda * o.lambda;
+      sys.b[v] = dg[v] * g[v];
+    }
+  sys.A += Eigen::SparseMatrix<double>(dg.asDiagonal());
+  return sys;
+}
+
 Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const std::vector<int>& features,
                    const FpmdOptions& o, const FpmdProgress& progress) {
   if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
@@ -100,15 +115,7 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
     };
     drop_features(e.maxima);
     drop_features(e.minima);
-    const Eigen::SparseMatrix<double> L = edge_aware_laplacian(ops, r, is_feature, o);
-    Eigen::SparseMatrix<double> A = L.transpose() * L;
-    Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
-    Eigen::VectorXd dg = Eigen::VectorXd::Zero(n);
-    for (int v : features) {
-      dg[v] = o.lambda * o.lambda;
-      b[v] = o.lambda * o.lambda * r[v];
-    }
-    A += Eigen::SparseMatrix<double>(dg.asDiagonal());
+    const auto [A, b] = fpmd_envelope_system(ops, r, is_feature, o);
     if (!envelopes) {
       envelopes = std::make_unique<ConstrainedQuadraticSolver>(A);
       envelopes->set_reuse_analysis(o.reuse_analysis);

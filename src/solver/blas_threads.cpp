@@ -7,20 +7,19 @@ namespace meshemd {
 namespace {
 using GetFn = int (*)();
 using SetFn = void (*)(int);
-GetFn get_fn() { return reinterpret_cast<GetFn>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads")); }
-SetFn set_fn() { return reinterpret_cast<SetFn>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")); }
+// Looked up once; null if the process has no such symbol (another BLAS, no OpenMP).
+template <class Fn>
+Fn lookup(const char* name) {
+  return reinterpret_cast<Fn>(dlsym(RTLD_DEFAULT, name));
+}
+GetFn get_fn() { static const GetFn f = lookup<GetFn>("openblas_get_num_threads"); return f; }
+SetFn set_fn() { static const SetFn f = lookup<SetFn>("openblas_set_num_threads"); return f; }
 // CHOLMOD's supernodal factorisation also opens OpenMP regions (Debian builds it with libgomp).
-// The OpenMP thread count is per thread: set in the calling thread only.
-GetFn omp_get_fn() { return reinterpret_cast<GetFn>(dlsym(RTLD_DEFAULT, "omp_get_max_threads")); }
-SetFn omp_set_fn() { return reinterpret_cast<SetFn>(dlsym(RTLD_DEFAULT, "omp_set_num_threads")); }
-GetFn omp_get_levels_fn() {
-  static const GetFn f = reinterpret_cast<GetFn>(dlsym(RTLD_DEFAULT, "omp_get_max_active_levels"));
-  return f;
-}
-SetFn omp_set_levels_fn() {
-  static const SetFn f = reinterpret_cast<SetFn>(dlsym(RTLD_DEFAULT, "omp_set_max_active_levels"));
-  return f;
-}
+// The OpenMP settings used here are per thread: they affect the calling thread only.
+GetFn omp_get_fn() { static const GetFn f = lookup<GetFn>("omp_get_max_threads"); return f; }
+SetFn omp_set_fn() { static const SetFn f = lookup<SetFn>("omp_set_num_threads"); return f; }
+GetFn omp_get_levels_fn() { static const GetFn f = lookup<GetFn>("omp_get_max_active_levels"); return f; }
+SetFn omp_set_levels_fn() { static const SetFn f = lookup<SetFn>("omp_set_max_active_levels"); return f; }
 }  // namespace
 
 ScopedNoOpenMP::ScopedNoOpenMP() {

@@ -53,6 +53,15 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
 Eigen::SparseMatrix<double> edge_aware_laplacian(const SurfaceOperators& ops, const Eigen::VectorXd& g,
                                                  const std::vector<char>& is_feature, const FpmdOptions& options);
 
+/// The envelope energy of one FPMD level (Eq. 12): A = L^T L + λ² D_G and b = λ² D_G g, with L
+/// the edge-aware Laplacian of g and D_G the feature indicator.
+struct FpmdEnvelopeSystem {
+  Eigen::SparseMatrix<double> A;
+  Eigen::VectorXd b;
+};
+FpmdEnvelopeSystem fpmd_envelope_system(const SurfaceOperators& ops, const Eigen::VectorXd& g,
+                                        const std::vector<char>& is_feature, const FpmdOptions& options);
+
 /// k-ring extrema with threshold t (features not removed).
 Extrema kring_extrema(const MeshTopology& topology, const Eigen::VectorXd& g, int k, double t, double tolerance);
 
