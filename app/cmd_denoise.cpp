@@ -148,7 +148,7 @@ Runner register_compare(CLI::App& app) {
 
 Runner register_denoise(CLI::App& app) {
   struct Opts {
-    std::string input, output, method = "fpmd", features = "auto", target = "paper";
+    std::string input, output, method = "fpmd", features = "auto", target = "paper", preset = "cad";
     DenoiseOptions d;
     BilateralOptions b;
     LaplacianFeatureOptions lf;
@@ -161,6 +161,16 @@ Runner register_denoise(CLI::App& app) {
   cmd->add_option("-o,--output", o->output, "Output mesh")->required();
   cmd->add_option("--method", o->method, "fpmd, bilateral or laplacian-features")
       ->check(CLI::IsMember({"fpmd", "bilateral", "laplacian-features"}))->capture_default_str();
+  // The preset replaces the FPMD defaults as soon as it is parsed; options given explicitly
+  // are assigned after the parse, so they override the preset wherever they stand.
+  cmd->add_option("--preset", o->preset, "cad (sharp features, the defaults) or scan (organic: no features, gentler vertex update)")
+      ->check(CLI::IsMember({"cad", "scan"}))
+      ->trigger_on_parse()
+      ->each([o](const std::string& name) {
+        o->d = denoise_preset(parse_denoise_preset(name));
+        o->features = o->d.features == FeatureSource::None ? "none" : "auto";
+      })
+      ->capture_default_str();
   cmd->add_option("--features", o->features, "auto (detect), none, or a vertex-list FILE")->capture_default_str();
   cmd->add_option("--levels", o->d.fpmd.levels, "FPMD levels N")->capture_default_str();
   cmd->add_option("--t", o->d.fpmd.t, "t: extremum fraction of the k-ring")->capture_default_str();
@@ -171,6 +181,10 @@ Runner register_denoise(CLI::App& app) {
   cmd->add_option("--passes", o->d.passes, "FPMD + reconstruction passes")->capture_default_str();
   cmd->add_option("--target", o->target, "Reconstruction target: paper (s'n', default) or delta")
       ->check(CLI::IsMember({"paper", "delta"}))->capture_default_str();
+  cmd->add_option("--vertex-update", o->d.vertex_update_iterations, "Steps fitting the faces to filtered normals after the reconstruction")->capture_default_str();
+  cmd->add_option("--vertex-update-normals", o->d.vertex_update_normal_iterations, "Bilateral normal passes for the vertex update")->capture_default_str();
+  cmd->add_option("--normal-sigma", o->d.feature_options.normal_sigma, "Range width of the bilateral normal filter")->capture_default_str();
+  cmd->add_option("--normal-iterations", o->d.feature_options.normal_iterations, "Bilateral normal passes (features, normal update)")->capture_default_str();
   cmd->add_flag("--no-normal-update", o->no_normal_update, "Reconstruct with the noisy normals");
   cmd->add_option("--sigma-c", o->b.sigma_c, "bilateral: spatial sigma / mean edge length")->capture_default_str();
   cmd->add_option("--sigma-s", o->b.sigma_s, "bilateral: range sigma / mean edge length")->capture_default_str();
@@ -203,7 +217,11 @@ Runner register_denoise(CLI::App& app) {
       r["parameters"] = {{"method", "fpmd"}, {"levels", o->d.fpmd.levels}, {"t", o->d.fpmd.t}, {"tau", o->d.fpmd.tau},
                          {"lambda", o->d.fpmd.lambda}, {"mu", o->d.reconstruction.mu}, {"nu", o->d.reconstruction.nu},
                          {"passes", o->d.passes}, {"target", o->target}, {"normal_update", o->d.update_normals},
-                         {"features", o->features}};
+                         {"features", o->features}, {"preset", o->preset},
+                         {"vertex_update", o->d.vertex_update_iterations},
+                         {"vertex_update_normal_iterations", o->d.vertex_update_normal_iterations},
+                         {"normal_iterations", o->d.feature_options.normal_iterations},
+                         {"normal_sigma", o->d.feature_options.normal_sigma}};
     } else if (o->method == "bilateral") {
       out = denoise_bilateral(file.mesh, o->b);
       r["parameters"] = {{"method", "bilateral"}, {"sigma_c", o->b.sigma_c}, {"sigma_s", o->b.sigma_s},

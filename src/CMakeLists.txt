@@ -22,6 +22,7 @@ add_library(meshemd
   denoise/features.cpp
   denoise/fpmd.cpp
   denoise/denoise.cpp
+  denoise/vertex_update.cpp
   metrics/noise.cpp
   metrics/compare.cpp
   core/signal.cpp

@@ -160,7 +160,7 @@ TEST(Features, VotingFindsTheOctahedronEdgesUnderNoise) {
     }
 }
 
-TEST(Denoise, LowersEaAndEvBelowTheNoisyInput) {
+TEST(Denoise, LowersEaAndEvBelowTheNoisyInputAndBilateral) {
   std::vector<std::pair<std::string, Mesh>> meshes = {
       {"fandisk", test::load("fandisk.off")}, {"octahedron", subdivided_octahedron()}, {"cube", subdivided_cube()}};
   for (const auto& [name, clean] : meshes) {
@@ -176,7 +176,29 @@ TEST(Denoise, LowersEaAndEvBelowTheNoisyInput) {
                 q0.ev * 1e3, q1.ea_degrees, q1.ev * 1e3, qb.ea_degrees, qb.ev * 1e3);
     EXPECT_LT(q1.ea_degrees, q0.ea_degrees) << name;
     EXPECT_LT(q1.ev, q0.ev) << name;
+    // The goal on CAD: better than bilateral mesh denoising on both measures.
+    EXPECT_LT(q1.ea_degrees, qb.ea_degrees) << name;
+    EXPECT_LT(q1.ev, qb.ev) << name;
   }
+}
+
+TEST(Denoise, ScanPresetOnBunnyBeatsTheNoisyInputAndBilateral) {
+  const Mesh clean = test::load("bunny00.off");
+  NoiseOptions no;
+  no.sigma = 0.1;
+  no.seed = 2;
+  const Mesh noisy = add_gaussian_noise(clean, no);
+  const QualityMetrics q0 = compare_meshes(noisy, clean);
+  const DenoiseResult r = denoise_fpmd(noisy, denoise_preset(DenoisePreset::Scan));
+  EXPECT_TRUE(r.features.empty());
+  const QualityMetrics q1 = compare_meshes(r.mesh, clean);
+  const QualityMetrics qb = compare_meshes(denoise_bilateral(noisy), clean);
+  std::printf("  bunny00 Ea/Ev*1e3: noisy %.2f/%.3f  scan %.2f/%.3f  bilateral %.2f/%.3f\n", q0.ea_degrees, q0.ev * 1e3,
+              q1.ea_degrees, q1.ev * 1e3, qb.ea_degrees, qb.ev * 1e3);
+  EXPECT_LT(q1.ea_degrees, qb.ea_degrees);
+  EXPECT_LT(q1.ev, qb.ev);
+  EXPECT_LT(q1.ev, q0.ev);
+  EXPECT_THROW(parse_denoise_preset("organic"), InvalidInput);
 }
 
 TEST(Metrics, CompareOfAMeshWithItselfIsZeroAndNoiseIsMeasured) {

@@ -15,7 +15,25 @@ std::string DenoiseOptions::validate() const {
   if (std::string w = reconstruction.validate(); !w.empty()) return w;
   if (std::string w = feature_options.validate(); !w.empty()) return w;
   if (passes < 1) return "passes must be at least 1";
+  if (vertex_update_iterations < 0 || vertex_update_normal_iterations < 0)
+    return "vertex update iterations must be >= 0";
   return {};
+}
+
+DenoiseOptions denoise_preset(DenoisePreset p) {
+  DenoiseOptions o;
+  if (p == DenoisePreset::Scan) {
+    o.features = FeatureSource::None;
+    o.vertex_update_iterations = 5;
+    o.vertex_update_normal_iterations = 2;
+  }
+  return o;
+}
+
+DenoisePreset parse_denoise_preset(const std::string& name) {
+  if (name == "cad") return DenoisePreset::Cad;
+  if (name == "scan") return DenoisePreset::Scan;
+  throw InvalidInput("unknown denoise preset '" + name + "' (cad or scan)");
 }
 
 namespace {
@@ -94,6 +112,11 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std
       targets += laplacian_vectors(ops, res.mesh.V, o.reconstruction.boundary_rows) -
                  (ops.normals.array().colwise() * s.array()).matrix();
     res.mesh.V = rec.solve_targets(targets);
+    if (o.vertex_update_iterations > 0) {
+      const Eigen::MatrixXd Nv = filtered_face_normals(res.mesh, ops.topology, o.vertex_update_normal_iterations,
+                                                       o.feature_options.normal_sigma);
+      fit_vertices_to_normals(res.mesh, ops.topology, Nv, o.vertex_update_iterations);
+    }
   }
   return res;
 }

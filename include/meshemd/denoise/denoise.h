@@ -8,6 +8,7 @@
 #include "meshemd/core/mesh.h"
 #include "meshemd/denoise/features.h"
 #include "meshemd/denoise/fpmd.h"
+#include "meshemd/denoise/vertex_update.h"
 #include "meshemd/reconstruct/reconstruct.h"
 
 namespace meshemd {
@@ -15,20 +16,22 @@ namespace meshemd {
 /// Where the feature vertices come from.
 enum class FeatureSource { Auto, None, Given };
 
-/// Defaults differ from the paper's where measurement says so (docs/denoise.md; fandisk,
-/// K = 0.1): τ = 0.3 (the paper's CAD value), t = 0.6, λ = 1 (soft feature constraints that
-/// hold: residue correlation with the clean signal 0.92 instead of 0.81), weight floor 0.03,
-/// and μ = 1 (with μ = 0.1 low-frequency errors of the residue move the whole surface).
+/// Defaults (the `cad` preset) differ from the paper's where measurement says so
+/// (docs/denoise.md; fandisk, K = 0.1): τ = 0.3 (the paper's CAD value), t = 0.6, λ = 1 (soft
+/// feature constraints that hold: residue correlation with the clean signal 0.92 instead of
+/// 0.81), weight floor 0.03, μ = 3 (with μ = 0.1 low-frequency errors of the residue move the
+/// whole surface), and 20 vertex-update steps after the reconstruction (not in the paper:
+/// fandisk K = 0.1 4.46°/0.80e-3 without, 1.55°/0.45e-3 with).
 struct DenoiseOptions {
   DenoiseOptions() {
     fpmd.tau = 0.3;
     fpmd.t = 0.6;
     fpmd.lambda = 1.0;
     fpmd.weight_floor = 0.03;
-    reconstruction.mu = 1.0;
+    reconstruction.mu = 3.0;
   }
   FpmdOptions fpmd;                     ///< levels 3, t 0.6, τ 0.3, λ 1 (see above)
-  ReconstructionOptions reconstruction; ///< μ 1, ν 1
+  ReconstructionOptions reconstruction; ///< μ 3, ν 1
   ReconstructionTarget target = ReconstructionTarget::Paper;
   FeatureSource features = FeatureSource::Auto;
   FeatureOptions feature_options;
@@ -37,8 +40,20 @@ struct DenoiseOptions {
   /// is a feature vertex, with n_j the vertex normals of the filtered face normals.
   bool update_normals = true;
   int passes = 1;                       ///< FPMD + reconstruction repeated on the result
+  /// Vertex update after the reconstruction (not in the paper): this many steps fitting the
+  /// faces to normals filtered again on the reconstructed mesh (fit_vertices_to_normals).
+  int vertex_update_iterations = 20;
+  int vertex_update_normal_iterations = 10; ///< bilateral normal passes for those normals
   std::string validate() const;
 };
+
+/// Named parameter sets. `Cad`: the defaults above (sharp features detected). `Scan`: for
+/// organic, scanned surfaces without sharp features: no features, 5 vertex-update steps on
+/// normals filtered twice (measured on bunny00 and armadillo, docs/denoise.md).
+enum class DenoisePreset { Cad, Scan };
+DenoiseOptions denoise_preset(DenoisePreset preset);
+/// "cad" or "scan"; throws InvalidInput otherwise.
+DenoisePreset parse_denoise_preset(const std::string& name);
 
 struct DenoiseResult {
   Mesh mesh;
