@@ -4,7 +4,10 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
+#include <map>
+#include <memory>
 
 #include "meshemd/meshemd.h"
 
@@ -92,8 +95,42 @@ void BM_Emd(benchmark::State& state) {
   state.counters["vertices"] = m.num_vertices();
 }
 
+// The interactive case: a further filter on an already decomposed mesh (the decomposition and
+// the reconstruction's factorisation are set up once, outside the timing; the first filter is
+// run before timing too). arg 0: armadillo Loop x1 (104,002 vertices, closed), 1:
+// mannequin-devil Loop x1 (51,841, open: Woodbury path), 2: bunny00 Loop x1 (150,818,
+// closed); arg 1: ordering of the
+// reconstruction's factorisation, 1 = AMD (the default), 2 = METIS; arg 2: k of the solve
+// tolerance 10^-k (11, the default; 13, before the third session: one refinement solve more).
+void BM_SecondFilter(benchmark::State& state) {
+  static std::map<int64_t, Decomposition> decompositions;
+  static std::map<int64_t, std::unique_ptr<SurfaceFilter>> cache;
+  auto& filter = cache[state.range(0) * 1000 + state.range(1) * 100 + state.range(2)];
+  if (!filter) {
+    const std::string name = state.range(0) == 0 ? "/armadillo.off" : state.range(0) == 1 ? "/mannequin-devil.off" : "/bunny00.off";
+    const Mesh m = loop_subdivide(read_mesh(std::string(MESHEMD_DATA_DIR) + name).mesh, 1);
+    const SurfaceOperators ops = build_surface_operators(m);
+    const Eigen::VectorXd s = mean_curvature_signal(ops, m.V);
+    auto& d = decompositions[state.range(0)];
+    if (d.imfs.empty()) d = emd(ops, s);
+    ReconstructionOptions ro;
+    ro.ordering = state.range(1) == 2 ? Ordering::Metis : Ordering::Amd;
+    ro.cg_tolerance = std::pow(10.0, -static_cast<double>(state.range(2)));
+    filter = std::make_unique<SurfaceFilter>(m, ops, d, ro);
+    benchmark::DoNotOptimize(filter->apply({0, 1, 1}, ReconstructionTarget::Delta).data());
+  }
+  double gain = 0;
+  for (auto _ : state) {
+    gain = gain > 2 ? 0 : gain + 0.5;  // a different filter each time
+    benchmark::DoNotOptimize(filter->apply({gain, 1, 1}, ReconstructionTarget::Delta).data());
+  }
+  state.counters["vertices"] = static_cast<double>(filter->decomposition().residue.size());
+  state.counters["cg_iterations"] = filter->reconstructor().last_stats().cg_iterations;
+}
+
 }  // namespace
 
+BENCHMARK(BM_SecondFilter)->ArgsProduct({{0, 1, 2}, {1, 2}, {11, 13}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FactorizeOrdering)->ArgsProduct({{2}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Emd)->Arg(3)->Arg(4)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Operators)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);

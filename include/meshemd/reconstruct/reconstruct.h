@@ -50,7 +50,11 @@ struct ReconstructionOptions {
   double mu = 0.1;                  ///< μ: weight of interior vertex positions (Eq. 16)
   double nu = 1.0;                  ///< ν: weight of boundary vertex positions (Eq. 18)
   BoundaryRows boundary_rows = BoundaryRows::NormalPlane;  ///< boundary rows of L (§3)
-  double cg_tolerance = 1e-13;      ///< relative residual of the normal equations
+  /// Relative residual of the normal equations at which a solve stops. A direct solve on a
+  /// closed mesh reaches 1e-12 (armadillo Loop x1) and lands 2.6e-11 mean edge lengths from
+  /// the exact identity; a refinement step (one more solve) is paid only above this value
+  /// (e.g. mannequin-devil, 1e-10, whose degenerate triangles make M ill-conditioned).
+  double cg_tolerance = 1e-11;
   int max_woodbury_directions = 4000;  ///< capacitance matrix up to this size (0: never)
   /// Up to this many directions the capacitance is built at the first reconstruction already
   /// (otherwise at the second; the first one runs CG). Measured on one reconstructor per mesh:
@@ -58,6 +62,10 @@ struct ReconstructionOptions {
   /// 1.15 s + 0.09 s; lion subdivided (29,920 vertices, 410 directions) CG 1.29 s vs 2.44 s.
   int woodbury_first_call_directions = 256;
   int cg_max_iterations = 2000;
+  /// Fill-reducing ordering of M. AMD: cheapest analysis, for one or a few solves. METIS:
+  /// dearer analysis, faster solves; for interactive sessions with many filters on one mesh
+  /// (BM_SecondFilter in bench_core). MESHEMD_ORDERING overrides it for comparisons.
+  Ordering ordering = Ordering::Amd;
   /// Empty if valid, else what is wrong.
   std::string validate() const;
 };
