@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "meshemd/denoise/denoise.h"
+#include "meshemd/util/memory.h"
 #include "meshemd/emd/envelope.h"
 #include "meshemd/emd/extrema.h"
 #include "meshemd/meshemd.h"
@@ -108,6 +109,8 @@ int main(int argc, char** argv) {
   if (mode == "naive") eo.reuse_analysis = fo.reuse_analysis = false;
   std::optional<ScopedBlasThreads> one_thread;
   if (mode == "naive") one_thread.emplace(1);
+  // The allocator policy of the CLI (memory.h); the naive pipeline keeps the C library's default.
+  const bool retained = mode != "naive" && retain_freed_memory();
   try {
     const Mesh mesh = read_mesh(path).mesh;
     std::vector<double> t_ops, t_sig, t_dec, t_rec, t_total, t_floor;
@@ -142,10 +145,11 @@ int main(int argc, char** argv) {
     getrusage(RUSAGE_SELF, &ru);
     std::printf("{\"mesh\": \"%s\", \"vertices\": %d, \"method\": \"%s\", \"mode\": \"%s\", \"levels\": %d, "
                 "\"repeat\": %d, \"operators_s\": %.4f, \"signal_s\": %.4f, \"decomposition_s\": %.4f, "
-                "\"reconstruction_s\": %.4f, \"total_s\": %.4f, \"floor_s\": %.4f, \"peak_rss_mb\": %.1f}\n",
+                "\"reconstruction_s\": %.4f, \"total_s\": %.4f, \"floor_s\": %.4f, \"peak_rss_mb\": %.1f, "
+                "\"retained_memory\": %s}\n",
                 path.c_str(), mesh.num_vertices(), method.c_str(), mode.c_str(), levels, repeat, median(t_ops),
                 median(t_sig), median(t_dec), median(t_rec), median(t_total), median(t_floor),
-                static_cast<double>(ru.ru_maxrss) / 1024.0);
+                static_cast<double>(ru.ru_maxrss) / 1024.0, retained ? "true" : "false");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "meshemd_table1: error: %s\n", e.what());
     return 1;

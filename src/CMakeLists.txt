@@ -33,6 +33,7 @@ add_library(meshemd
   generators/subdivision.cpp
   util/colormap.cpp
   util/progress.cpp
+  util/memory.cpp
 )
 add_library(meshemd::meshemd ALIAS meshemd)
 target_include_directories(meshemd PUBLIC

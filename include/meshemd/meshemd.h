@@ -22,3 +22,4 @@
 #include "meshemd/solver/cholesky.h"
 #include "meshemd/util/colormap.h"
 #include "meshemd/util/progress.h"
+#include "meshemd/util/memory.h"
