@@ -81,11 +81,12 @@ void SurfaceReconstructor::build_capacitance() const {
     Eigen::SparseMatrix<double> Lam(n, m);  // column k = l_{i_k}, the i_k-th row of L
     Lam.setFromTriplets(trip.begin(), trip.end());
     Eigen::MatrixXd G(m, m);
-    // Columns in blocks of at most ~128 MB of right-hand sides.
-    const Eigen::Index block = std::max<Eigen::Index>(8, std::min<Eigen::Index>(m, (Eigen::Index(1) << 24) / std::max<Eigen::Index>(n, 1)));
+    // Columns in blocks of about 32 MB of right-hand sides (at least 32 columns, so that the
+    // supernodal solve stays compute-bound), split between two threads.
+    const Eigen::Index block = std::min<Eigen::Index>(m, std::max<Eigen::Index>(32, (Eigen::Index(1) << 22) / std::max<Eigen::Index>(n, 1)));
     for (Eigen::Index k0 = 0; k0 < m; k0 += block) {
       const Eigen::Index b = std::min(block, m - k0);
-      const Eigen::MatrixXd Z = solver_.solve(Eigen::MatrixXd(Lam.middleCols(k0, b)));
+      const Eigen::MatrixXd Z = solver_.solve_two_threads(Eigen::MatrixXd(Lam.middleCols(k0, b)));
       G.middleCols(k0, b) = Lam.transpose() * Z;
     }
     const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(m, m) - (G.array() * (dir_ * dir_.transpose()).array()).matrix();

@@ -4,6 +4,7 @@
 #include "meshemd/solver/blas_threads.h"
 
 #include <cstdlib>
+#include <thread>
 
 #ifdef MESHEMD_WITH_CHOLMOD
 #include <Eigen/CholmodSupport>
@@ -29,6 +30,27 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
     m_analysisIsOk = true;
     m_factorizationIsOk = false;
     return true;
+  }
+  // Solves for the columns of B with a private cholmod_common (thread-safe against other such
+  // calls: the factor is only read). Returns false on failure.
+  bool solve_private(const Eigen::MatrixXd& B, Eigen::MatrixXd& X) const {
+    cholmod_common c;
+    cholmod_start(&c);
+    cholmod_dense b;
+    b.nrow = static_cast<size_t>(B.rows());
+    b.ncol = static_cast<size_t>(B.cols());
+    b.nzmax = b.nrow * b.ncol;
+    b.d = b.nrow;
+    b.x = const_cast<double*>(B.data());
+    b.z = nullptr;
+    b.xtype = CHOLMOD_REAL;
+    b.dtype = CHOLMOD_DOUBLE;
+    cholmod_dense* x = cholmod_solve(CHOLMOD_A, m_cholmodFactor, &b, &c);
+    const bool ok = x != nullptr && c.status == CHOLMOD_OK;
+    if (ok) X = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(x->x), B.rows(), B.cols());
+    if (x) cholmod_free_dense(&x, &c);
+    cholmod_finish(&c);
+    return ok;
   }
 };
 #endif
@@ -136,6 +158,40 @@ Eigen::MatrixXd CholeskySolver::solve(const Eigen::MatrixXd& B) const {
   if (impl_->solver.info() != Eigen::Success) throw SolverError("Cholesky: solve failed");
   if (!X.allFinite()) throw SolverError("Cholesky: solution is not finite");
   return X;
+}
+
+Eigen::MatrixXd CholeskySolver::solve_two_threads(const Eigen::MatrixXd& B) const {
+#ifdef MESHEMD_WITH_CHOLMOD
+  if (B.cols() < 16) return solve(B);
+  if (!impl_->factorized) throw SolverError("Cholesky: solve() before a successful factorize()");
+  if (B.rows() != impl_->n) throw SolverError("Cholesky: right-hand side has the wrong size");
+  const Eigen::Index half = B.cols() / 2;
+  const Eigen::MatrixXd B1 = B.leftCols(half), B2 = B.rightCols(B.cols() - half);
+  Eigen::MatrixXd X1, X2;
+  bool ok1 = false, ok2 = false;
+  {
+    const ScopedBlasThreads one_each(1);
+    std::thread worker([&] {
+      const ScopedBlasThreads one(1);
+      const ScopedNoOpenMP serial_openmp;
+      ok2 = impl_->solver.solve_private(B2, X2);
+    });
+    {
+      const ScopedNoOpenMP serial_openmp;
+      ok1 = impl_->solver.solve_private(B1, X1);
+    }
+    worker.join();
+  }
+  solves_ += 2;
+  if (!ok1 || !ok2) throw SolverError("Cholesky: solve failed");
+  Eigen::MatrixXd X(B.rows(), B.cols());
+  X.leftCols(half) = X1;
+  X.rightCols(B.cols() - half) = X2;
+  if (!X.allFinite()) throw SolverError("Cholesky: solution is not finite");
+  return X;
+#else
+  return solve(B);
+#endif
 }
 
 bool CholeskySolver::can_copy_analysis() {

@@ -10,13 +10,13 @@
 /// signal) and P_i = I at interior vertices.
 /// Normal equations: (L^T Pi L + D) V' = L^T Pi d' + D V, D = diag(mu^2 | nu^2).
 /// M = L^T L + D is factorised once per mesh (CHOLMOD). Without boundary, or with plain rows,
-/// Pi = I and a reconstruction is one 3-column solve plus a refinement step. With projected
+/// Pi = I and a reconstruction is one 3-column solve (a refinement step only when the
+/// residual is above `cg_tolerance`). With projected
 /// boundary rows the system matrix is A = M - L^T (I - Pi) L = M - U U^T, a low-rank change of
 /// M (one column u = l_i e^T per direction e that P_i removes, l_i the i-th row of L). Up to
 /// `max_woodbury_directions` directions, the second reconstruction on a mesh (the first, up to
-/// `woodbury_first_call_directions`) forms the
-/// capacitance matrix C = I - U^T M^{-1} U (one blocked multi-column solve; measured 1.2-1.6 s
-/// on 30-50k-vertex open meshes) and from then on applies the Woodbury identity
+/// `woodbury_first_call_directions`) forms the capacitance matrix C = I - U^T M^{-1} U
+/// (blocked multi-column solves in two threads) and from then on applies the Woodbury identity
 /// A^{-1} = M^{-1} + M^{-1} U C^{-1} U^T M^{-1}: two 3-column solves (0.05-0.13 s instead of
 /// 1.4-2.5 s of CG). The first reconstruction, and meshes with more directions, use conjugate
 /// gradients preconditioned with M^{-1} on the space of #V by 3 matrices (which also refines
@@ -59,8 +59,10 @@ struct ReconstructionOptions {
   /// Up to this many directions the capacitance is built at the first reconstruction already
   /// (otherwise at the second; the first one runs CG). Measured on one reconstructor per mesh:
   /// mannequin-devil subdivided (51,841 vertices, 128 directions) CG 2.29 s vs capacitance
-  /// 1.15 s + 0.09 s; lion subdivided (29,920 vertices, 410 directions) CG 1.29 s vs 2.44 s.
-  int woodbury_first_call_directions = 256;
+  /// 1.15 s + 0.09 s; lion subdivided (29,920 vertices, 410 directions), with the
+  /// capacitance's solves in two threads and the CLI's allocator policy (memory.h):
+  /// precompute + first reconstruction 0.63 s against 1.25 s with CG (meshemd_table1).
+  int woodbury_first_call_directions = 512;
   int cg_max_iterations = 2000;
   /// Fill-reducing ordering of M. AMD: cheapest analysis, for one or a few solves. METIS:
   /// dearer analysis, faster solves; for interactive sessions with many filters on one mesh

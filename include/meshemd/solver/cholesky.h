@@ -48,6 +48,11 @@ class CholeskySolver {
   void compute(const Eigen::SparseMatrix<double>& A);
   /// Solves A X = B for all columns of B at once. \throw SolverError on failure or non-finite X.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
+  /// The same, with the columns split between two threads (one BLAS thread each, each with its
+  /// own CHOLMOD workspace; the factor is only read). For many right-hand sides, where the
+  /// supernodal solve is compute-bound; falls back to solve() for fewer than 16 columns or
+  /// without CHOLMOD.
+  Eigen::MatrixXd solve_two_threads(const Eigen::MatrixXd& B) const;
 
   bool factorized() const;
   int rows() const;

@@ -1,0 +1,48 @@
+// CholeskySolver: direct solves against an independent dense factorisation.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include "meshemd/generators/generators.h"
+#include "meshemd/operators/surface_operators.h"
+#include "meshemd/solver/cholesky.h"
+
+using namespace meshemd;
+
+namespace {
+// L^T L + mu^2 I of an icosphere: the 2-ring pattern of every envelope and reconstruction.
+Eigen::SparseMatrix<double> two_ring_system(double mu2) {
+  const Mesh m = icosphere(3);
+  const SurfaceOperators ops = build_surface_operators(m);
+  Eigen::SparseMatrix<double> I(m.num_vertices(), m.num_vertices());
+  I.setIdentity();
+  return Eigen::SparseMatrix<double>(ops.L.transpose()) * ops.L + mu2 * I;
+}
+}  // namespace
+
+TEST(Cholesky, SolvesMatchADenseFactorisationInOneOrTwoThreads) {
+  const Eigen::SparseMatrix<double> A = two_ring_system(0.01);
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 40);
+  const Eigen::MatrixXd Xd = Eigen::MatrixXd(A).llt().solve(B);
+  for (Ordering o : {Ordering::Amd, Ordering::Metis}) {
+    CholeskySolver s(o);
+    s.compute(A);
+    const Eigen::MatrixXd X1 = s.solve(B), X2 = s.solve_two_threads(B);
+    EXPECT_LT((X1 - Xd).norm() / Xd.norm(), 1e-10);
+    EXPECT_LT((X2 - X1).norm() / X1.norm(), 1e-14);  // the same arithmetic, split by columns
+    EXPECT_LT((A * X2 - B).norm() / B.norm(), 1e-10);
+  }
+}
+
+TEST(Cholesky, CopiedAnalysisFactorisesAnotherMatrixOfThePattern) {
+  const Eigen::SparseMatrix<double> A = two_ring_system(0.01), C = two_ring_system(1.0);
+  CholeskySolver a(Ordering::Metis), c(Ordering::Metis);
+  a.analyze(A);
+  c.copy_analysis(a);
+  a.factorize(A);
+  c.factorize(C);
+  EXPECT_EQ(c.analyses(), 0);
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(A.rows());
+  EXPECT_LT((C * c.solve(b) - b).norm() / b.norm(), 1e-12);
+  EXPECT_LT((A * a.solve(b) - b).norm() / b.norm(), 1e-10);
+}
