@@ -34,6 +34,7 @@ add_library(meshemd
   util/colormap.cpp
   util/progress.cpp
   util/memory.cpp
+  util/parallel.cpp
 )
 add_library(meshemd::meshemd ALIAS meshemd)
 target_include_directories(meshemd PUBLIC

@@ -1,11 +1,14 @@
-// CholeskySolver: direct solves against an independent dense factorisation.
+// CholeskySolver against an independent dense factorisation; parallel_chunks.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <stdexcept>
+#include <vector>
 
 #include "meshemd/generators/generators.h"
 #include "meshemd/operators/surface_operators.h"
 #include "meshemd/solver/cholesky.h"
+#include "meshemd/util/parallel.h"
 
 using namespace meshemd;
 
@@ -45,4 +48,24 @@ TEST(Cholesky, CopiedAnalysisFactorisesAnotherMatrixOfThePattern) {
   const Eigen::VectorXd b = Eigen::VectorXd::Random(A.rows());
   EXPECT_LT((C * c.solve(b) - b).norm() / b.norm(), 1e-12);
   EXPECT_LT((A * a.solve(b) - b).norm() / b.norm(), 1e-10);
+}
+
+TEST(Parallel, ChunksCoverEveryIndexOnceAndRethrow) {
+  for (std::int64_t n : {0, 1, 100, 5000, 100001}) {
+    std::vector<int> hits(static_cast<size_t>(n), 0);
+    parallel_chunks(
+        n,
+        [&](std::int64_t b, std::int64_t e) {
+          for (std::int64_t i = b; i < e; ++i) ++hits[static_cast<size_t>(i)];
+        },
+        4, 1000);
+    for (int h : hits) ASSERT_EQ(h, 1) << n;
+  }
+  EXPECT_THROW(parallel_chunks(
+                   10000,
+                   [](std::int64_t b, std::int64_t) {
+                     if (b > 0) throw std::runtime_error("chunk");
+                   },
+                   2, 100),
+               std::runtime_error);
 }

@@ -23,3 +23,4 @@
 #include "meshemd/util/colormap.h"
 #include "meshemd/util/progress.h"
 #include "meshemd/util/memory.h"
+#include "meshemd/util/parallel.h"

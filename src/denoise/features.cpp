@@ -10,6 +10,7 @@
 #include "meshemd/core/errors.h"
 #include "meshemd/io/atomic_file.h"
 #include "meshemd/operators/vertex_normals.h"
+#include "meshemd/util/parallel.h"
 
 namespace meshemd {
 
@@ -20,7 +21,8 @@ FeatureMethod parse_feature_method(const std::string& name) {
 }
 
 std::string FeatureOptions::validate() const {
-  if (!(dihedral_degrees > 0 && dihedral_degrees < 180)) return "dihedral angle must be in (0, 180) degrees";
+  if (!(dihedral_degrees > 0 && dihedral_degrees < 180))
+    return "dihedral angle must be in (0, 180) degrees";
   if (normal_iterations < 0) return "normal iterations must be >= 0";
   if (!(normal_sigma > 0)) return "normal sigma must be positive";
   if (min_support < 0) return "min support must be >= 0";
@@ -43,7 +45,8 @@ std::vector<int> dihedral_features(const Mesh& mesh, const MeshTopology& t, doub
         (count == 0 ? f0 : f1) = f;
         ++count;
       }
-      if (count == 2 && N.row(f0).dot(N.row(f1)) < c) mark[static_cast<size_t>(i)] = mark[static_cast<size_t>(j)] = 1;
+      if (count == 2 && N.row(f0).dot(N.row(f1)) < c)
+        mark[static_cast<size_t>(i)] = mark[static_cast<size_t>(j)] = 1;
     }
   std::vector<int> out;
   for (int i = 0; i < mesh.num_vertices(); ++i)
@@ -51,13 +54,15 @@ std::vector<int> dihedral_features(const Mesh& mesh, const MeshTopology& t, doub
   return out;
 }
 
-Eigen::MatrixXd filtered_face_normals(const Mesh& mesh, const MeshTopology& t, int iterations, double sigma) {
+Eigen::MatrixXd filtered_face_normals(const Mesh& mesh, const MeshTopology& t, int iterations,
+                                      double sigma) {
   Eigen::MatrixXd N = face_normals(mesh);
   const int nf = mesh.num_faces();
   Eigen::MatrixXd C(nf, 3);
   Eigen::VectorXd A(nf);
   for (int f = 0; f < nf; ++f) {
-    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)),
+                          c = mesh.V.row(mesh.F(f, 2));
     C.row(f) = ((a + b + c) / 3).transpose();
     A[f] = 0.5 * (b - a).cross(c - a).norm();
   }
@@ -78,27 +83,37 @@ Eigen::MatrixXd filtered_face_normals(const Mesh& mesh, const MeshTopology& t, i
     }
     offsets[static_cast<size_t>(f) + 1] = static_cast<int>(nbrs.size());
   }
+  // Normals as columns (one face's three values contiguous) for the passes.
+  Eigen::Matrix3Xd P = N.transpose(), Q(3, nf);
+  const double two_s2 = 2 * sigma * sigma;
   for (int it = 0; it < iterations; ++it) {
-    Eigen::MatrixXd M(nf, 3);
-    for (int f = 0; f < nf; ++f) {
-      Eigen::RowVector3d s = Eigen::RowVector3d::Zero();
-      for (int q = offsets[static_cast<size_t>(f)]; q < offsets[static_cast<size_t>(f) + 1]; ++q) {
-        const int g = nbrs[static_cast<size_t>(q)];
-        const double dr = (N.row(f) - N.row(g)).squaredNorm() / (2 * sigma * sigma);
-        s += wspatial[static_cast<size_t>(q)] * std::exp(-dr) * N.row(g);
-      }
-      const double len = s.norm();
-      M.row(f) = len > 0 ? Eigen::RowVector3d(s / len) : N.row(f);
-    }
-    N = M;
+    // Faces are independent within a pass: split them between the cores.
+    parallel_chunks(nf,
+                    [&P, &Q, &offsets, &nbrs, &wspatial, two_s2](std::int64_t f0, std::int64_t f1) {
+                      for (auto f = static_cast<int>(f0); f < static_cast<int>(f1); ++f) {
+                        const Eigen::Vector3d nf_ = P.col(f);
+                        Eigen::Vector3d s = Eigen::Vector3d::Zero();
+                        for (int q = offsets[static_cast<size_t>(f)];
+                             q < offsets[static_cast<size_t>(f) + 1]; ++q) {
+                          const int g = nbrs[static_cast<size_t>(q)];
+                          const double dr = (nf_ - P.col(g)).squaredNorm() / two_s2;
+                          s += wspatial[static_cast<size_t>(q)] * std::exp(-dr) * P.col(g);
+                        }
+                        const double len = s.norm();
+                        Q.col(f) = len > 0 ? Eigen::Vector3d(s / len) : nf_;
+                      }
+                    });
+    P.swap(Q);
   }
+  N = P.transpose();
   return N;
 }
 
 std::vector<int> detect_features(const Mesh& mesh, const MeshTopology& t, const FeatureOptions& o) {
   if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
   if (o.method == FeatureMethod::Dihedral) return dihedral_features(mesh, t, o.dihedral_degrees);
-  return voting_features(mesh, t, filtered_face_normals(mesh, t, o.normal_iterations, o.normal_sigma), o);
+  return voting_features(mesh, t,
+                         filtered_face_normals(mesh, t, o.normal_iterations, o.normal_sigma), o);
 }
 
 std::vector<int> voting_features(const Mesh& mesh, const MeshTopology& t, const Eigen::MatrixXd& N,
@@ -110,27 +125,31 @@ std::vector<int> voting_features(const Mesh& mesh, const MeshTopology& t, const 
   std::vector<double> l2(static_cast<size_t>(n), 0.0), l3(static_cast<size_t>(n), 0.0);
   Eigen::MatrixXd edge_dir = Eigen::MatrixXd::Zero(n, 3);  // eigenvector of l3: along an edge
   const Eigen::MatrixXd N0 = face_normals(mesh);
-  for (int i = 0; i < n; ++i) {
-    Eigen::Matrix3d T = Eigen::Matrix3d::Zero(), T0 = Eigen::Matrix3d::Zero();
-    for (int f : t.faces_of(i)) {
-      const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
-      const double area = 0.5 * (b - a).cross(c - a).norm();
-      const Eigen::Vector3d nf = N.row(f).transpose(), n0 = N0.row(f).transpose();
-      T += area * nf * nf.transpose();
-      T0 += area * n0 * n0.transpose();
+  // Vertices are independent: split them between the cores.
+  parallel_chunks(n, [&](std::int64_t i0, std::int64_t i1) {
+    for (auto i = static_cast<int>(i0); i < static_cast<int>(i1); ++i) {
+      Eigen::Matrix3d T = Eigen::Matrix3d::Zero(), T0 = Eigen::Matrix3d::Zero();
+      for (int f : t.faces_of(i)) {
+        const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)),
+                              c = mesh.V.row(mesh.F(f, 2));
+        const double area = 0.5 * (b - a).cross(c - a).norm();
+        const Eigen::Vector3d nf = N.row(f).transpose(), n0 = N0.row(f).transpose();
+        T += area * nf * nf.transpose();
+        T0 += area * n0 * n0.transpose();
+      }
+      const double tr = T.trace();
+      if (!(tr > 0)) continue;
+      // The unfiltered normals must split too: the filter can bend the normals of a flat 1-ring
+      // next to a corner (its neighbourhood reaches across the corner), the raw ones cannot.
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es0(T0 / T0.trace(), Eigen::EigenvaluesOnly);
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(T / tr);
+      const Eigen::Vector3d l = es.eigenvalues();  // ascending
+      l2[static_cast<size_t>(i)] = l[1];
+      l3[static_cast<size_t>(i)] = l[0];
+      edge_dir.row(i) = es.eigenvectors().col(0).transpose();
+      if (l[1] > l2_edge && es0.eigenvalues()[1] > l2_edge) cand[static_cast<size_t>(i)] = 1;
     }
-    const double tr = T.trace();
-    if (!(tr > 0)) continue;
-    // The unfiltered normals must split too: the filter can bend the normals of a flat 1-ring
-    // next to a corner (its neighbourhood reaches across the corner), the raw ones cannot.
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es0(T0 / T0.trace(), Eigen::EigenvaluesOnly);
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(T / tr);
-    const Eigen::Vector3d l = es.eigenvalues();  // ascending
-    l2[static_cast<size_t>(i)] = l[1];
-    l3[static_cast<size_t>(i)] = l[0];
-    edge_dir.row(i) = es.eigenvectors().col(0).transpose();
-    if (l[1] > l2_edge && es0.eigenvalues()[1] > l2_edge) cand[static_cast<size_t>(i)] = 1;
-  }
+  });
   if (o.thin) {
     // Non-maximum suppression across the edge: an edge candidate (not a corner, whose third
     // normal family makes l3 large) is dropped if a candidate neighbour lying across the edge
@@ -147,12 +166,15 @@ std::vector<int> voting_features(const Mesh& mesh, const MeshTopology& t, const 
         // A corner is the crest of l3 (a third normal family); its neighbours near the corner
         // are treated as edge candidates.
         bool crest = true;
-        for (int j : t.neighbors(i)) crest = crest && !(l3[static_cast<size_t>(j)] > l3[static_cast<size_t>(i)]);
+        for (int j : t.neighbors(i))
+          crest = crest && !(l3[static_cast<size_t>(j)] > l3[static_cast<size_t>(i)]);
         if (crest) continue;
       }
       const Eigen::RowVector3d e = edge_dir.row(i);
       for (int j : t.neighbors(i)) {
-        if (!cand[static_cast<size_t>(j)] || !(l2[static_cast<size_t>(j)] > margin * l2[static_cast<size_t>(i)])) continue;
+        if (!cand[static_cast<size_t>(j)] ||
+            !(l2[static_cast<size_t>(j)] > margin * l2[static_cast<size_t>(i)]))
+          continue;
         const Eigen::RowVector3d d = mesh.V.row(j) - mesh.V.row(i);
         const double len = d.norm();
         if (len > 0 && std::abs(d.dot(e)) < 0.5 * len) {
@@ -181,7 +203,8 @@ std::vector<int> voting_features(const Mesh& mesh, const MeshTopology& t, const 
           // degrees), not two feature lines meeting at a corner next to v_i.
           // The line a-b must also run along the feature at a (within 30 degrees of its edge
           // direction): near a corner a vertex can sit between two different feature lines.
-          const Eigen::RowVector3d da = mesh.V.row(nb[a]) - mesh.V.row(i), db = mesh.V.row(nb[b]) - mesh.V.row(i);
+          const Eigen::RowVector3d da = mesh.V.row(nb[a]) - mesh.V.row(i),
+                                   db = mesh.V.row(nb[b]) - mesh.V.row(i);
           const Eigen::RowVector3d ab = db - da;
           if (da.dot(db) < -0.5 * da.norm() * db.norm() &&
               std::abs(ab.dot(edge_dir.row(nb[a]))) > 0.866 * ab.norm()) {
@@ -217,7 +240,8 @@ std::vector<int> read_vertex_list(const std::string& path) {
         used = 0;
       }
       if (used != tok.size() || x < 0 || x > 2147483647LL)
-        throw IOError(path + ":" + std::to_string(lineno) + ": '" + tok + "' is not a vertex index");
+        throw IOError(path + ":" + std::to_string(lineno) + ": '" + tok +
+                      "' is not a vertex index");
       v.push_back(static_cast<int>(x));
     }
   }
