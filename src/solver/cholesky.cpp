@@ -3,6 +3,7 @@
 #include "meshemd/core/errors.h"
 #include "meshemd/solver/blas_threads.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <thread>
 
@@ -31,23 +32,23 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
     m_factorizationIsOk = false;
     return true;
   }
-  // Solves for the columns of B with a private cholmod_common (thread-safe against other such
-  // calls: the factor is only read). Returns false on failure.
-  bool solve_private(const Eigen::MatrixXd& B, Eigen::MatrixXd& X) const {
+  // Solves for `cols` columns starting at B (column-major, `rows` each) into X, with a private
+  // cholmod_common (safe against other such calls at once: the factor is only read).
+  bool solve_private(const double* B, double* X, Eigen::Index rows, Eigen::Index cols) const {
     cholmod_common c;
     cholmod_start(&c);
     cholmod_dense b;
-    b.nrow = static_cast<size_t>(B.rows());
-    b.ncol = static_cast<size_t>(B.cols());
+    b.nrow = static_cast<size_t>(rows);
+    b.ncol = static_cast<size_t>(cols);
     b.nzmax = b.nrow * b.ncol;
     b.d = b.nrow;
-    b.x = const_cast<double*>(B.data());
+    b.x = const_cast<double*>(B);
     b.z = nullptr;
     b.xtype = CHOLMOD_REAL;
     b.dtype = CHOLMOD_DOUBLE;
     cholmod_dense* x = cholmod_solve(CHOLMOD_A, m_cholmodFactor, &b, &c);
     const bool ok = x != nullptr && c.status == CHOLMOD_OK;
-    if (ok) X = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(x->x), B.rows(), B.cols());
+    if (ok) std::copy_n(static_cast<const double*>(x->x), rows * cols, X);
     if (x) cholmod_free_dense(&x, &c);
     cholmod_finish(&c);
     return ok;
@@ -165,28 +166,24 @@ Eigen::MatrixXd CholeskySolver::solve_two_threads(const Eigen::MatrixXd& B) cons
   if (B.cols() < 16) return solve(B);
   if (!impl_->factorized) throw SolverError("Cholesky: solve() before a successful factorize()");
   if (B.rows() != impl_->n) throw SolverError("Cholesky: right-hand side has the wrong size");
-  const Eigen::Index half = B.cols() / 2;
-  const Eigen::MatrixXd B1 = B.leftCols(half), B2 = B.rightCols(B.cols() - half);
-  Eigen::MatrixXd X1, X2;
+  const Eigen::Index rows = B.rows(), half = B.cols() / 2, rest = B.cols() - half;
+  Eigen::MatrixXd X(rows, B.cols());
   bool ok1 = false, ok2 = false;
   {
     const ScopedBlasThreads one_each(1);
     std::thread worker([&] {
       const ScopedBlasThreads one(1);
       const ScopedNoOpenMP serial_openmp;
-      ok2 = impl_->solver.solve_private(B2, X2);
+      ok2 = impl_->solver.solve_private(B.data() + half * rows, X.data() + half * rows, rows, rest);
     });
     {
       const ScopedNoOpenMP serial_openmp;
-      ok1 = impl_->solver.solve_private(B1, X1);
+      ok1 = impl_->solver.solve_private(B.data(), X.data(), rows, half);
     }
     worker.join();
   }
   solves_ += 2;
   if (!ok1 || !ok2) throw SolverError("Cholesky: solve failed");
-  Eigen::MatrixXd X(B.rows(), B.cols());
-  X.leftCols(half) = X1;
-  X.rightCols(B.cols() - half) = X2;
   if (!X.allFinite()) throw SolverError("Cholesky: solution is not finite");
   return X;
 #else
