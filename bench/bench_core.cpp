@@ -128,8 +128,25 @@ void BM_SecondFilter(benchmark::State& state) {
   state.counters["cg_iterations"] = filter->reconstructor().last_stats().cg_iterations;
 }
 
+// One FPMD level's envelope system A = L_w^T L_w + λ² D_G (edge-aware weights, Eq. 13-15)
+// on armadillo Loop x2 (416,002 vertices), built from the signal.
+void BM_FpmdLevelSystem(benchmark::State& state) {
+  static const Mesh m = loop_subdivide(read_mesh(std::string(MESHEMD_DATA_DIR) + "/armadillo.off").mesh, 2);
+  static const SurfaceOperators ops = build_surface_operators(m);
+  static const Eigen::VectorXd s = mean_curvature_signal(ops, m.V);
+  static const std::vector<int> feat = detect_features(m, ops.topology);
+  std::vector<char> is_feature(static_cast<size_t>(m.num_vertices()), 0);
+  for (int v : feat) is_feature[static_cast<size_t>(v)] = 1;
+  FpmdOptions o;
+  o.t = 0.6;
+  o.tau = 0.6;
+  for (auto _ : state) benchmark::DoNotOptimize(fpmd_envelope_system(ops, s, is_feature, o).A.nonZeros());
+  state.counters["vertices"] = m.num_vertices();
+}
+
 }  // namespace
 
+BENCHMARK(BM_FpmdLevelSystem)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SecondFilter)->ArgsProduct({{0, 1, 2}, {1, 2}, {11, 13}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FactorizeOrdering)->ArgsProduct({{2}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Emd)->Arg(3)->Arg(4)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
