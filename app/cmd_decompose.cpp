@@ -65,7 +65,7 @@ Runner register_decompose(CLI::App& app) {
       write_mesh(o->output, mesh, wo);
       if (!o->meshes.empty()) {
         timer.start("reconstruct");
-        const SurfaceReconstructor rec(mesh, ops, ro);
+        const SurfaceReconstructor rec(mesh, ops, ro, d.analysis.get());
         auto write_signal_mesh = [&](const Eigen::VectorXd& sig, const std::string& name) {
           WriteOptions mw = wo;
           mw.fields = {{"signal", sig}};

@@ -86,8 +86,14 @@ int main(int argc, char** argv) {
   ReconstructionOptions ro;
   int repeat = 3;
   std::string mode = "optimised";
-  for (int a = 3; a + 1 < argc; ++a) {
+  bool share_analysis = true;
+  for (int a = 3; a < argc; ++a) {
     const std::string s = argv[a];
+    if (s == "--own-analysis") {  // the reconstruction analyses M itself (for A/B runs)
+      share_analysis = false;
+      continue;
+    }
+    if (a + 1 >= argc) break;
     if (s == "--mode") {
       mode = argv[++a];
       continue;
@@ -129,7 +135,7 @@ int main(int argc, char** argv) {
         d = fpmd(ops, s, feat, fo);
       }
       const double t3 = now();
-      const SurfaceReconstructor rec(mesh, ops, ro);
+      const SurfaceReconstructor rec(mesh, ops, ro, share_analysis ? d.analysis.get() : nullptr);
       const Eigen::MatrixXd V = rec.reconstruct(d.residue, ReconstructionTarget::Delta);
       const double t4 = now();
       levels = static_cast<int>(d.imfs.size());

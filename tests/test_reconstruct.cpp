@@ -219,3 +219,28 @@ TEST(Reconstruct, RejectsBadInput) {
   nan[0] = std::nan("");
   EXPECT_THROW(rec.reconstruct(nan, ReconstructionTarget::Paper), InvalidInput);
 }
+
+TEST(Reconstruct, TheDecompositionsAnalysisServesTheReconstruction) {
+  // EMD and FPMD keep their envelopes' symbolic analysis (2-ring pattern of L^T L); a
+  // reconstructor given it copies it instead of analysing M, with the same result.
+  for (const std::string name : {"fandisk.off", "lion.off"}) {
+    const Case c = make(test::load(name));
+    const Eigen::VectorXd s = mean_curvature_signal(c.ops, c.mesh.V);
+    const Decomposition emd_d = emd(c.ops, s);
+    const Decomposition fpmd_d = fpmd(c.ops, s, {});
+    for (const Decomposition* d : {&emd_d, &fpmd_d}) {
+      ASSERT_TRUE(d->analysis) << name;
+      const SurfaceReconstructor own(c.mesh, c.ops), shared(c.mesh, c.ops, {}, d->analysis.get());
+      EXPECT_EQ(own.analyses(), 1);
+      EXPECT_EQ(shared.analyses(), 0) << name << " " << d->method;  // the pattern matched
+      const Eigen::MatrixXd a = own.reconstruct(d->residue, ReconstructionTarget::Delta);
+      const Eigen::MatrixXd b = shared.reconstruct(d->residue, ReconstructionTarget::Delta);
+      EXPECT_LT((a - b).cwiseAbs().maxCoeff() / c.ops.mean_edge_length, 1e-9) << name << " " << d->method;
+    }
+  }
+  // A pattern that is not M's is ignored (analysed afresh).
+  const Case small = make(icosphere(2)), other = make(icosphere(3));
+  const Decomposition d = emd(other.ops, mean_curvature_signal(other.ops, other.mesh.V));
+  const SurfaceReconstructor r(small.mesh, small.ops, {}, d.analysis.get());
+  EXPECT_EQ(r.analyses(), 1);
+}

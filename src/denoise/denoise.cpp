@@ -101,7 +101,7 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std
     so.boundary_rows = o.reconstruction.boundary_rows;
     const Eigen::VectorXd s = mean_curvature_signal(ops, res.mesh.V, so);
     res.decomposition = fpmd(ops, s, res.features, o.fpmd);
-    const SurfaceReconstructor rec(res.mesh, ops, o.reconstruction);
+    const SurfaceReconstructor rec(res.mesh, ops, o.reconstruction, res.decomposition.analysis.get());
     const Eigen::VectorXd& r = res.decomposition.residue;
     // n': the feature-aware update of the filtered normals (or the mesh's normals).
     const Eigen::MatrixXd N = o.update_normals ? updated_normals(res.mesh, ops.topology, Nf, is_feature) : ops.normals;

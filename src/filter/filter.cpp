@@ -115,7 +115,8 @@ Eigen::VectorXd detail(const Decomposition& d, int k) {
 
 SurfaceFilter::SurfaceFilter(const Mesh& mesh, const SurfaceOperators& ops, Decomposition decomposition,
                              const ReconstructionOptions& options)
-    : decomposition_(std::move(decomposition)), reconstructor_(mesh, ops, options) {}
+    : decomposition_(std::move(decomposition)),
+      reconstructor_(mesh, ops, options, decomposition_.analysis.get()) {}
 
 Eigen::MatrixXd SurfaceFilter::apply(const std::vector<double>& gains, ReconstructionTarget target) const {
   return reconstructor_.reconstruct(apply_gains(decomposition_, gains), target);

@@ -29,7 +29,7 @@ std::string ReconstructionOptions::validate() const {
 }
 
 SurfaceReconstructor::SurfaceReconstructor(const Mesh& mesh, const SurfaceOperators& ops,
-                                           const ReconstructionOptions& options)
+                                           const ReconstructionOptions& options, const SharedAnalysis* shared)
     : options_(options), V_(mesh.V), N_(ops.normals), L_(ops.L),
       solver_(CholeskySolver::ordering_or_env(Ordering::Amd)) {
   if (const std::string why = options.validate(); !why.empty()) throw InvalidInput(why);
@@ -53,7 +53,12 @@ SurfaceReconstructor::SurfaceReconstructor(const Mesh& mesh, const SurfaceOperat
   Dm.setIdentity();
   Dm.diagonal() = D_;
   const Eigen::SparseMatrix<double> M = Lt_ * L_ + Dm;
-  solver_.compute(M);
+  if (shared && shared->matches(M) && CholeskySolver::can_copy_analysis()) {
+    solver_.copy_analysis(shared->solver);
+    solver_.factorize(M);
+  } else {
+    solver_.compute(M);
+  }
 
   // Woodbury: the directions removed by the boundary projectors, and C = I - U^T M^{-1} U with
   // (U^T M^{-1} U)_kl = (l_k^T M^{-1} l_l)(e_k . e_l).

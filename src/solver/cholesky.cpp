@@ -26,6 +26,11 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
     if (m_cholmodFactor) cholmod_free_factor(&m_cholmodFactor, &cholmod());
     m_cholmodFactor = cholmod_copy_factor(other.m_cholmodFactor, &cholmod());
     if (!m_cholmodFactor) return false;
+    // Only the analysis is wanted: drop numeric values the source may already hold.
+    if (m_cholmodFactor->xtype != CHOLMOD_PATTERN &&
+        !cholmod_change_factor(CHOLMOD_PATTERN, m_cholmodFactor->is_ll, m_cholmodFactor->is_super, false,
+                               m_cholmodFactor->is_monotonic, m_cholmodFactor, &cholmod()))
+      return false;
     m_isInitialized = true;
     m_info = Eigen::Success;
     m_analysisIsOk = true;
@@ -189,6 +194,14 @@ Eigen::MatrixXd CholeskySolver::solve_two_threads(const Eigen::MatrixXd& B) cons
 #else
   return solve(B);
 #endif
+}
+
+bool SharedAnalysis::matches(const Eigen::SparseMatrix<double>& A) const {
+  if (!A.isCompressed() || static_cast<size_t>(A.outerSize()) + 1 != outer.size() ||
+      static_cast<size_t>(A.nonZeros()) != inner.size() || A.rows() != A.cols())
+    return false;
+  return std::equal(outer.begin(), outer.end(), A.outerIndexPtr()) &&
+         std::equal(inner.begin(), inner.end(), A.innerIndexPtr());
 }
 
 bool CholeskySolver::can_copy_analysis() {

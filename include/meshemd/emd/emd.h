@@ -3,12 +3,14 @@
 /// Empirical Mode Decomposition of a per-vertex function (paper §4.1, Algorithm 1; SPEC §3),
 /// after Wang et al. 2012 (the paper's ref. [34]): g = sum_k f_k + r_N.
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "meshemd/operators/surface_operators.h"
+#include "meshemd/solver/cholesky.h"
 
 namespace meshemd {
 
@@ -49,6 +51,9 @@ struct Decomposition {
   Eigen::VectorXd residue;            ///< r_K = g - sum f_k
   std::vector<ImfStats> stats;        ///< one per IMF
   std::string stop_reason;            ///< why extraction stopped
+  /// The envelopes' symbolic analysis (2-ring pattern), which a SurfaceReconstructor of the
+  /// same mesh copies instead of analysing M again; null when not available.
+  std::shared_ptr<const SharedAnalysis> analysis;
 };
 
 /// Called after each sifting iteration: (imf index from 1, iteration from 1, SD).

@@ -86,8 +86,10 @@ class SurfaceReconstructor {
   /// 41-77 ms vs 70-140 ms at 6-10k; the 3-column solve is slower with AMD (0.31 vs 0.22 s at
   /// 164k), which matters for many filters on one large mesh (MESHEMD_ORDERING=metis).
   /// \throw InvalidInput for bad options, SolverError if the factorisation fails.
+  /// `shared`: a symbolic analysis of M's pattern to copy instead of analysing (the
+  /// decomposition's, Decomposition::analysis); ignored unless its pattern is M's.
   SurfaceReconstructor(const Mesh& mesh, const SurfaceOperators& ops,
-                       const ReconstructionOptions& options = {});
+                       const ReconstructionOptions& options = {}, const SharedAnalysis* shared = nullptr);
 
   /// The signal s of the mesh, as the reconstruction sees it (same boundary rows).
   const Eigen::VectorXd& signal() const { return signal_; }
@@ -100,6 +102,7 @@ class SurfaceReconstructor {
 
   const ReconstructionOptions& options() const { return options_; }
   std::int64_t factorizations() const { return solver_.factorizations(); }
+  std::int64_t analyses() const { return solver_.analyses(); }
   std::int64_t solves() const { return solver_.solves(); }
   const ReconstructionStats& last_stats() const { return stats_; }
 

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Sparse>
@@ -69,6 +70,16 @@ class CholeskySolver {
   Ordering ordering_ = Ordering::Default;
   std::int64_t analyses_ = 0, factorizations_ = 0;
   mutable std::int64_t solves_ = 0;
+};
+
+/// The symbolic analysis of one sparsity pattern, kept so that a later solver of the same
+/// pattern copies it instead of analysing again (the reconstruction after the envelopes: both
+/// are on the 2-ring pattern of L^T L).
+struct SharedAnalysis {
+  CholeskySolver solver;                       ///< analysed; no numeric factor
+  std::vector<int> outer, inner;               ///< the analysed pattern (compressed columns)
+  /// Whether A (compressed) has exactly the analysed pattern.
+  bool matches(const Eigen::SparseMatrix<double>& A) const;
 };
 
 }  // namespace meshemd
