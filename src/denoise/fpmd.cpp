@@ -155,7 +155,7 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
   d.stop_reason = "extracted the requested " + std::to_string(o.levels) + " levels";
   d.residue = g;
   for (const auto& f : d.imfs) d.residue -= f;
-  if (envelopes) d.analysis = envelopes->share_analysis();
+  if (envelopes) d.analysis = envelopes->release_analysis();
   return d;
 }
 

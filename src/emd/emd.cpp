@@ -91,7 +91,7 @@ Decomposition emd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const E
   // Residue as g - sum f_k, so that the decomposition sums back to g up to rounding.
   d.residue = g;
   for (const auto& f : d.imfs) d.residue -= f;
-  d.analysis = envelopes.share_analysis();
+  d.analysis = envelopes.release_analysis();
   return d;
 }
 

@@ -80,10 +80,12 @@ Eigen::VectorXd ConstrainedQuadraticSolver::solve(const Eigen::VectorXd& b, cons
   return factor_and_solve(solver_, work_, fixed, values);
 }
 
-std::shared_ptr<const SharedAnalysis> ConstrainedQuadraticSolver::share_analysis() const {
+std::shared_ptr<const SharedAnalysis> ConstrainedQuadraticSolver::release_analysis() {
+  second_.reset();
+  second_current_ = false;
   if (!reuse_analysis_ || !CholeskySolver::can_copy_analysis()) return nullptr;
-  auto sa = std::make_shared<SharedAnalysis>(SharedAnalysis{CholeskySolver(solver_.ordering()), {}, {}});
-  sa->solver.copy_analysis(solver_);
+  solver_.keep_analysis_only();
+  auto sa = std::make_shared<SharedAnalysis>(SharedAnalysis{std::move(solver_), {}, {}});
   sa->outer.assign(A_.outerIndexPtr(), A_.outerIndexPtr() + A_.outerSize() + 1);
   sa->inner.assign(A_.innerIndexPtr(), A_.innerIndexPtr() + A_.nonZeros());
   return sa;

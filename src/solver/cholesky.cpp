@@ -27,15 +27,20 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
     m_cholmodFactor = cholmod_copy_factor(other.m_cholmodFactor, &cholmod());
     if (!m_cholmodFactor) return false;
     // Only the analysis is wanted: drop numeric values the source may already hold.
-    if (m_cholmodFactor->xtype != CHOLMOD_PATTERN &&
-        !cholmod_change_factor(CHOLMOD_PATTERN, m_cholmodFactor->is_ll, m_cholmodFactor->is_super, false,
-                               m_cholmodFactor->is_monotonic, m_cholmodFactor, &cholmod()))
-      return false;
+    if (!drop_numeric()) return false;
     m_isInitialized = true;
     m_info = Eigen::Success;
     m_analysisIsOk = true;
     m_factorizationIsOk = false;
     return true;
+  }
+  // Turns the factor back into its symbolic analysis (frees the numeric values).
+  bool drop_numeric() {
+    if (!m_cholmodFactor) return false;
+    m_factorizationIsOk = false;
+    if (m_cholmodFactor->xtype == CHOLMOD_PATTERN) return true;
+    return cholmod_change_factor(CHOLMOD_PATTERN, m_cholmodFactor->is_ll, m_cholmodFactor->is_super, false,
+                                 m_cholmodFactor->is_monotonic, m_cholmodFactor, &cholmod()) != 0;
   }
   // Solves for `cols` columns starting at B (column-major, `rows` each) into X, with a private
   // cholmod_common (safe against other such calls at once: the factor is only read).
@@ -130,6 +135,14 @@ void CholeskySolver::copy_analysis(const CholeskySolver& other) {
   impl_->analyzed = true;
   impl_->factorized = false;
   impl_->n = other.impl_->n;
+}
+
+void CholeskySolver::keep_analysis_only() {
+  if (!impl_->analyzed) return;
+#ifdef MESHEMD_WITH_CHOLMOD
+  if (!impl_->solver.drop_numeric()) throw SolverError("Cholesky: dropping the numeric factor failed");
+#endif
+  impl_->factorized = false;
 }
 
 void CholeskySolver::factorize(const Eigen::SparseMatrix<double>& A) {

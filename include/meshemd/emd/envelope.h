@@ -49,9 +49,10 @@ class ConstrainedQuadraticSolver {
                                                          const std::vector<char>& fixed_b,
                                                          const Eigen::VectorXd& values_b, bool parallel);
   const Eigen::SparseMatrix<double>& matrix() const { return A_; }
-  /// A copy of the symbolic analysis of A's pattern, for another solver of that pattern (null
-  /// without CHOLMOD or when every solve analyses afresh).
-  std::shared_ptr<const SharedAnalysis> share_analysis() const;
+  /// Hands the symbolic analysis of A's pattern over to another solver of that pattern and
+  /// frees both numeric factors (no copy of a factor): the last call on this solver, which
+  /// cannot solve afterwards. Null without CHOLMOD or when every solve analyses afresh.
+  std::shared_ptr<const SharedAnalysis> release_analysis();
   /// Numeric factorisations and symbolic analyses done so far (both solvers).
   std::int64_t factorizations() const { return solver_.factorizations() + (second_ ? second_->factorizations() : 0); }
   std::int64_t analyses() const { return solver_.analyses() + (second_ ? second_->analyses() : 0); }
@@ -104,7 +105,8 @@ class ThinPlateInterpolator {
 
   /// The energy matrix Q (#V by #V, symmetric positive semidefinite).
   const Eigen::SparseMatrix<double>& energy_matrix() const { return solver_.matrix(); }
-  std::shared_ptr<const SharedAnalysis> share_analysis() const { return solver_.share_analysis(); }
+  /// See ConstrainedQuadraticSolver::release_analysis (the last call on the interpolator).
+  std::shared_ptr<const SharedAnalysis> release_analysis() { return solver_.release_analysis(); }
   std::int64_t factorizations() const { return solver_.factorizations(); }
   std::int64_t analyses() const { return solver_.analyses(); }
 

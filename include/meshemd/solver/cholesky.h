@@ -40,6 +40,8 @@ class CholeskySolver {
   /// only; the fallback analyses each solver itself). The orderings of the two solvers must
   /// agree for the counters to mean anything; the copy itself does not count as an analysis.
   void copy_analysis(const CholeskySolver& other);
+  /// Frees the numeric factor and keeps the symbolic analysis (factorize() works again).
+  void keep_analysis_only();
   /// Whether copy_analysis() is available (CHOLMOD builds).
   static bool can_copy_analysis();
   /// Numeric factorisation of A, which must have the pattern given to analyze().
