@@ -163,8 +163,8 @@ Runner register_denoise(CLI::App& app) {
       ->check(CLI::IsMember({"fpmd", "bilateral", "laplacian-features"}))->capture_default_str();
   // The preset replaces the FPMD defaults as soon as it is parsed; options given explicitly
   // are assigned after the parse, so they override the preset wherever they stand.
-  cmd->add_option("--preset", o->preset, "cad (sharp features, the defaults) or scan (organic: no features, gentler vertex update)")
-      ->check(CLI::IsMember({"cad", "scan"}))
+  cmd->add_option("--preset", o->preset, "cad (sharp features, the defaults), flat (piecewise-planar CAD: smoother normals for the vertex update) or scan (organic: no features, gentler vertex update)")
+      ->check(CLI::IsMember({"cad", "flat", "scan"}))
       ->trigger_on_parse()
       ->each([o](const std::string& name) {
         o->d = denoise_preset(parse_denoise_preset(name));
@@ -183,6 +183,7 @@ Runner register_denoise(CLI::App& app) {
       ->check(CLI::IsMember({"paper", "delta"}))->capture_default_str();
   cmd->add_option("--vertex-update", o->d.vertex_update_iterations, "Steps fitting the faces to filtered normals after the reconstruction")->capture_default_str();
   cmd->add_option("--vertex-update-normals", o->d.vertex_update_normal_iterations, "Bilateral normal passes for the vertex update")->capture_default_str();
+  cmd->add_option("--vertex-update-sigma", o->d.vertex_update_normal_sigma, "Range width of the bilateral normal filter for the vertex update")->capture_default_str();
   cmd->add_option("--normal-sigma", o->d.feature_options.normal_sigma, "Range width of the bilateral normal filter")->capture_default_str();
   cmd->add_option("--normal-iterations", o->d.feature_options.normal_iterations, "Bilateral normal passes (features, normal update)")->capture_default_str();
   cmd->add_flag("--no-normal-update", o->no_normal_update, "Reconstruct with the noisy normals");
@@ -220,6 +221,7 @@ Runner register_denoise(CLI::App& app) {
                          {"features", o->features}, {"preset", o->preset},
                          {"vertex_update", o->d.vertex_update_iterations},
                          {"vertex_update_normal_iterations", o->d.vertex_update_normal_iterations},
+                         {"vertex_update_sigma", o->d.vertex_update_normal_sigma},
                          {"normal_iterations", o->d.feature_options.normal_iterations},
                          {"normal_sigma", o->d.feature_options.normal_sigma}};
     } else if (o->method == "bilateral") {

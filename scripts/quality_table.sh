@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Denoising quality table (issue: FPMD and denoising): noisy input, ours (FPMD with and without
-# features, the scan preset, and without the vertex update), bilateral (σ_c = 0.4ρ, σ_s = 0.025ρ and 0.05ρ, 3 iterations), Laplacian with
+# features, the flat and scan presets, and without the vertex update), bilateral (σ_c = 0.4ρ, σ_s = 0.025ρ and 0.05ρ, 3 iterations), Laplacian with
 # features (weight 10), MeshDenoiser (meshsdfilter-tools, SPEC §10 options) and
 # OpenMesh-Smoothing 10, on CAD meshes at K = 0.05..0.3 and organic meshes at K = 0.1, 0.2,
 # seeds 1-3. Prints a Markdown table of means over seeds (Ea degrees, Ev x 1e3, max x 1e3,
@@ -47,6 +47,7 @@ run_mesh() {  # run_mesh MESH "K..."
     t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/ours.off" -q; measure "$m" "$k" "$s" ours "$w/ours.off" "$t0"
     t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/ours_nf.off" --features none -q; measure "$m" "$k" "$s" ours-no-features "$w/ours_nf.off" "$t0"
     t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/ours_scan.off" --preset scan -q; measure "$m" "$k" "$s" ours-scan "$w/ours_scan.off" "$t0"
+    t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/ours_flat.off" --preset flat -q; measure "$m" "$k" "$s" ours-flat "$w/ours_flat.off" "$t0"
     # The paper's pipeline alone (no vertex update), with the previous session's mu = 1.
     t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/ours_paper.off" --vertex-update 0 --mu 1 -q
     measure "$m" "$k" "$s" ours-no-vertex-update "$w/ours_paper.off" "$t0"

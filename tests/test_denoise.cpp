@@ -4,6 +4,8 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cstdio>
+#include <string>
+#include <utility>
 
 #include "meshemd/denoise/denoise.h"
 #include "meshemd/metrics/compare.h"
@@ -199,6 +201,26 @@ TEST(Denoise, ScanPresetOnBunnyBeatsTheNoisyInputAndBilateral) {
   EXPECT_LT(q1.ev, qb.ev);
   EXPECT_LT(q1.ev, q0.ev);
   EXPECT_THROW(parse_denoise_preset("organic"), InvalidInput);
+}
+
+// On piecewise-planar models the flat preset's smoother vertex-update normals remove the
+// low-frequency waviness the cad preset leaves on the faces (docs/denoise.md: about 3x lower Ea).
+TEST(Denoise, FlatPresetFlattensPlanarModelsBetterThanCad) {
+  EXPECT_EQ(parse_denoise_preset("flat"), DenoisePreset::Flat);
+  for (const auto& [name, clean] : {std::pair<std::string, Mesh>{"octahedron", subdivided_octahedron()},
+                                    std::pair<std::string, Mesh>{"cube", subdivided_cube()}}) {
+    NoiseOptions no;
+    no.sigma = 0.1;
+    no.seed = 1;
+    const Mesh noisy = add_gaussian_noise(clean, no);
+    const QualityMetrics qc = compare_meshes(denoise_fpmd(noisy, denoise_preset(DenoisePreset::Cad)).mesh, clean);
+    const QualityMetrics qf = compare_meshes(denoise_fpmd(noisy, denoise_preset(DenoisePreset::Flat)).mesh, clean);
+    std::printf("  %s K 0.1 Ea/Ev*1e3: cad %.3f/%.4f  flat %.3f/%.4f\n", name.c_str(), qc.ea_degrees, qc.ev * 1e3,
+                qf.ea_degrees, qf.ev * 1e3);
+    EXPECT_LT(qf.ea_degrees, 0.6 * qc.ea_degrees) << name;
+    EXPECT_LT(qf.ev, qc.ev) << name;
+    EXPECT_EQ(qf.flipped_faces, 0.0) << name;
+  }
 }
 
 TEST(Metrics, CompareOfAMeshWithItselfIsZeroAndNoiseIsMeasured) {

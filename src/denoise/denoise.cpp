@@ -17,11 +17,18 @@ std::string DenoiseOptions::validate() const {
   if (passes < 1) return "passes must be at least 1";
   if (vertex_update_iterations < 0 || vertex_update_normal_iterations < 0)
     return "vertex update iterations must be >= 0";
+  if (!(vertex_update_normal_sigma > 0) || !std::isfinite(vertex_update_normal_sigma))
+    return "vertex update normal sigma must be positive";
   return {};
 }
 
 DenoiseOptions denoise_preset(DenoisePreset p) {
   DenoiseOptions o;
+  if (p == DenoisePreset::Flat) {
+    o.vertex_update_normal_iterations = 80;
+    o.vertex_update_normal_sigma = 0.3;
+    o.vertex_update_iterations = 80;
+  }
   if (p == DenoisePreset::Scan) {
     o.features = FeatureSource::None;
     o.vertex_update_iterations = 5;
@@ -32,8 +39,9 @@ DenoiseOptions denoise_preset(DenoisePreset p) {
 
 DenoisePreset parse_denoise_preset(const std::string& name) {
   if (name == "cad") return DenoisePreset::Cad;
+  if (name == "flat") return DenoisePreset::Flat;
   if (name == "scan") return DenoisePreset::Scan;
-  throw InvalidInput("unknown denoise preset '" + name + "' (cad or scan)");
+  throw InvalidInput("unknown denoise preset '" + name + "' (cad, flat or scan)");
 }
 
 namespace {
@@ -114,7 +122,7 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std
     res.mesh.V = rec.solve_targets(targets);
     if (o.vertex_update_iterations > 0) {
       const Eigen::MatrixXd Nv = filtered_face_normals(res.mesh, ops.topology, o.vertex_update_normal_iterations,
-                                                       o.feature_options.normal_sigma);
+                                                       o.vertex_update_normal_sigma);
       fit_vertices_to_normals(res.mesh, ops.topology, Nv, o.vertex_update_iterations);
     }
   }

@@ -43,16 +43,21 @@ struct DenoiseOptions {
   /// Vertex update after the reconstruction (not in the paper): this many steps fitting the
   /// faces to normals filtered again on the reconstructed mesh (fit_vertices_to_normals).
   int vertex_update_iterations = 20;
-  int vertex_update_normal_iterations = 10; ///< bilateral normal passes for those normals
+  int vertex_update_normal_iterations = 10; ///< normal filter passes for those normals
+  double vertex_update_normal_sigma = 0.35; ///< range width of the bilateral filter for them
   std::string validate() const;
 };
 
-/// Named parameter sets. `Cad`: the defaults above (sharp features detected). `Scan`: for
-/// organic, scanned surfaces without sharp features: no features, 5 vertex-update steps on
-/// normals filtered twice (measured on bunny00 and armadillo, docs/denoise.md).
-enum class DenoisePreset { Cad, Scan };
+/// Named parameter sets (measured in docs/denoise.md). `Cad`: the defaults above (sharp
+/// features detected). `Flat`: piecewise-planar CAD models (octahedron, cube): as `Cad`, with
+/// 80 vertex-update steps fitting normals filtered 80 times with range width 0.3, which
+/// flattens the low-frequency waviness the reconstruction leaves on planar faces (octahedron
+/// K = 0.1: 0.67° -> 0.21°) but bends curved patches (fandisk: 1.56° -> 2.9°). `Scan`: for organic,
+/// scanned surfaces without sharp features: no features, 5 vertex-update steps on normals
+/// filtered twice (bunny00, armadillo).
+enum class DenoisePreset { Cad, Flat, Scan };
 DenoiseOptions denoise_preset(DenoisePreset preset);
-/// "cad" or "scan"; throws InvalidInput otherwise.
+/// "cad", "flat" or "scan"; throws InvalidInput otherwise.
 DenoisePreset parse_denoise_preset(const std::string& name);
 
 struct DenoiseResult {
