@@ -183,7 +183,9 @@ Runner register_denoise(CLI::App& app) {
       ->check(CLI::IsMember({"paper", "delta"}))->capture_default_str();
   cmd->add_option("--vertex-update", o->d.vertex_update_iterations, "Steps fitting the faces to filtered normals after the reconstruction")->capture_default_str();
   cmd->add_option("--vertex-update-normals", o->d.vertex_update_normal_iterations, "Bilateral normal passes for the vertex update")->capture_default_str();
-  cmd->add_option("--vertex-update-sigma", o->d.vertex_update_normal_sigma, "Range width of the bilateral normal filter for the vertex update")->capture_default_str();
+  cmd->add_option("--vertex-update-sigma", o->d.vertex_update_normal_sigma, "Range width of the vertex update's normal filter (its upper bound with --vertex-update-sigma-scale > 0)")->capture_default_str();
+  cmd->add_option("--vertex-update-sigma-scale", o->d.vertex_update_sigma_scale, "Vertex-update range width = this x the median normal difference of the reconstruction (0: fixed --vertex-update-sigma)")->capture_default_str();
+  cmd->add_option("--vertex-update-sigma-floor", o->d.vertex_update_sigma_floor, "Smallest range width with --vertex-update-sigma-scale")->capture_default_str();
   cmd->add_option("--normal-sigma", o->d.feature_options.normal_sigma, "Range width of the bilateral normal filter")->capture_default_str();
   cmd->add_option("--normal-iterations", o->d.feature_options.normal_iterations, "Bilateral normal passes (features, normal update)")->capture_default_str();
   cmd->add_flag("--no-normal-update", o->no_normal_update, "Reconstruct with the noisy normals");
@@ -214,6 +216,7 @@ Runner register_denoise(CLI::App& app) {
       const DenoiseResult res = denoise_fpmd(file.mesh, o->d, given);
       out = res.mesh;
       r["feature_vertices"] = res.features.size();
+      r["vertex_update_sigma_used"] = res.vertex_update_sigma;
       r["decomposition"] = decomposition_json(res.decomposition);
       r["parameters"] = {{"method", "fpmd"}, {"levels", o->d.fpmd.levels}, {"t", o->d.fpmd.t}, {"tau", o->d.fpmd.tau},
                          {"lambda", o->d.fpmd.lambda}, {"mu", o->d.reconstruction.mu}, {"nu", o->d.reconstruction.nu},
@@ -222,6 +225,8 @@ Runner register_denoise(CLI::App& app) {
                          {"vertex_update", o->d.vertex_update_iterations},
                          {"vertex_update_normal_iterations", o->d.vertex_update_normal_iterations},
                          {"vertex_update_sigma", o->d.vertex_update_normal_sigma},
+                         {"vertex_update_sigma_scale", o->d.vertex_update_sigma_scale},
+                         {"vertex_update_sigma_floor", o->d.vertex_update_sigma_floor},
                          {"normal_iterations", o->d.feature_options.normal_iterations},
                          {"normal_sigma", o->d.feature_options.normal_sigma}};
     } else if (o->method == "bilateral") {

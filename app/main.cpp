@@ -29,7 +29,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // One line, like every other error (CLI11's own message adds a second "Run with --help").
+    std::fprintf(stderr, "meshemd: error: %s (see --help)\n", e.what());
+    return e.get_exit_code();
   }
   try {
     for (auto* sub : app.get_subcommands()) return runners.at(sub->get_name())();

@@ -162,6 +162,38 @@ TEST(Features, VotingFindsTheOctahedronEdgesUnderNoise) {
     }
 }
 
+// The noise measure behind the vertex update's adaptive range width: zero on a clean
+// piecewise-planar mesh (only the pairs across the 12 edges differ, far fewer than half), and
+// linear in small noise (|n_f - n_g| is first order in the vertex displacements).
+TEST(Features, MedianNormalDifferenceIsZeroWhenCleanAndLinearInSmallNoise) {
+  const Mesh clean = subdivided_octahedron();
+  const MeshTopology t = build_topology(clean);
+  EXPECT_LT(median_normal_difference(clean, t), 1e-12);
+  double m[2];
+  for (int k = 0; k < 2; ++k) {
+    NoiseOptions no;
+    no.sigma = 0.01 * (k + 1);
+    no.seed = 4;
+    m[k] = median_normal_difference(add_gaussian_noise(clean, no), t);
+  }
+  EXPECT_GT(m[0], 0.0);
+  EXPECT_NEAR(m[1] / m[0], 2.0, 0.1);
+  // The denoiser's adaptive width follows the noise left after the reconstruction, within
+  // [floor, cap].
+  const Mesh fandisk = test::load("fandisk.off");
+  double used[2];
+  for (int k = 0; k < 2; ++k) {
+    NoiseOptions no;
+    no.sigma = k == 0 ? 0.05 : 0.2;
+    no.seed = 1;
+    used[k] = denoise_fpmd(add_gaussian_noise(fandisk, no), DenoiseOptions()).vertex_update_sigma;
+  }
+  const DenoiseOptions d;
+  EXPECT_GE(used[0], d.vertex_update_sigma_floor);
+  EXPECT_LT(used[0], used[1]);
+  EXPECT_LE(used[1], d.vertex_update_normal_sigma);
+}
+
 TEST(Denoise, LowersEaAndEvBelowTheNoisyInputAndBilateral) {
   std::vector<std::pair<std::string, Mesh>> meshes = {
       {"fandisk", test::load("fandisk.off")}, {"octahedron", subdivided_octahedron()}, {"cube", subdivided_cube()}};

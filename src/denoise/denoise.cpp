@@ -1,5 +1,6 @@
 #include "meshemd/denoise/denoise.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "meshemd/core/errors.h"
@@ -19,6 +20,10 @@ std::string DenoiseOptions::validate() const {
     return "vertex update iterations must be >= 0";
   if (!(vertex_update_normal_sigma > 0) || !std::isfinite(vertex_update_normal_sigma))
     return "vertex update normal sigma must be positive";
+  if (!(vertex_update_sigma_scale >= 0) || !std::isfinite(vertex_update_sigma_scale))
+    return "vertex update sigma scale must be >= 0";
+  if (!(vertex_update_sigma_floor > 0) || !std::isfinite(vertex_update_sigma_floor))
+    return "vertex update sigma floor must be positive";
   return {};
 }
 
@@ -28,8 +33,10 @@ DenoiseOptions denoise_preset(DenoisePreset p) {
     o.vertex_update_normal_iterations = 80;
     o.vertex_update_normal_sigma = 0.3;
     o.vertex_update_iterations = 80;
+    o.vertex_update_sigma_scale = 0;  // fixed width: the adaptive one, measured, no better here
   }
   if (p == DenoisePreset::Scan) {
+    o.vertex_update_sigma_scale = 0;
     o.features = FeatureSource::None;
     o.vertex_update_iterations = 5;
     o.vertex_update_normal_iterations = 2;
@@ -121,8 +128,13 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std
                  (ops.normals.array().colwise() * s.array()).matrix();
     res.mesh.V = rec.solve_targets(targets);
     if (o.vertex_update_iterations > 0) {
-      const Eigen::MatrixXd Nv = filtered_face_normals(res.mesh, ops.topology, o.vertex_update_normal_iterations,
-                                                       o.vertex_update_normal_sigma);
+      const double sigma = o.vertex_update_sigma_scale > 0
+                               ? std::clamp(o.vertex_update_sigma_scale * median_normal_difference(res.mesh, ops.topology),
+                                            std::min(o.vertex_update_sigma_floor, o.vertex_update_normal_sigma),
+                                            o.vertex_update_normal_sigma)
+                               : o.vertex_update_normal_sigma;
+      res.vertex_update_sigma = sigma;
+      const Eigen::MatrixXd Nv = filtered_face_normals(res.mesh, ops.topology, o.vertex_update_normal_iterations, sigma);
       fit_vertices_to_normals(res.mesh, ops.topology, Nv, o.vertex_update_iterations);
     }
   }

@@ -109,6 +109,21 @@ Eigen::MatrixXd filtered_face_normals(const Mesh& mesh, const MeshTopology& t, i
   return N;
 }
 
+double median_normal_difference(const Mesh& mesh, const MeshTopology& t) {
+  const Eigen::MatrixXd N = face_normals(mesh);
+  std::vector<double> d;
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k)
+      for (int g : t.faces_of(mesh.F(f, k)))
+        // A pair sharing an edge is met twice (once per shared vertex): counted twice, as in
+        // the filter's neighbourhoods.
+        if (g > f) d.push_back((N.row(f) - N.row(g)).norm());
+  if (d.empty()) return 0.0;
+  const auto mid = d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2);
+  std::nth_element(d.begin(), mid, d.end());
+  return *mid;
+}
+
 std::vector<int> detect_features(const Mesh& mesh, const MeshTopology& t, const FeatureOptions& o) {
   if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
   if (o.method == FeatureMethod::Dihedral) return dihedral_features(mesh, t, o.dihedral_degrees);

@@ -44,17 +44,25 @@ struct DenoiseOptions {
   /// faces to normals filtered again on the reconstructed mesh (fit_vertices_to_normals).
   int vertex_update_iterations = 20;
   int vertex_update_normal_iterations = 10; ///< normal filter passes for those normals
-  double vertex_update_normal_sigma = 0.35; ///< range width of the bilateral filter for them
+  /// Range width of the bilateral filter for those normals: scale x the median normal
+  /// difference of the reconstructed mesh (median_normal_difference, a measure of the noise
+  /// left), clamped to [floor, vertex_update_normal_sigma]; with scale 0, the fixed
+  /// vertex_update_normal_sigma. Fandisk (means of seeds 1-3, docs/denoise.md): K = 0.05
+  /// 1.27°/0.35e-3 with the fixed 0.35, 0.94°/0.21e-3 with the adaptive width.
+  double vertex_update_normal_sigma = 0.35;
+  double vertex_update_sigma_scale = 2.0;
+  double vertex_update_sigma_floor = 0.1;
   std::string validate() const;
 };
 
 /// Named parameter sets (measured in docs/denoise.md). `Cad`: the defaults above (sharp
 /// features detected). `Flat`: piecewise-planar CAD models (octahedron, cube): as `Cad`, with
-/// 80 vertex-update steps fitting normals filtered 80 times with range width 0.3, which
+/// 80 vertex-update steps fitting normals filtered 80 times with the fixed range width 0.3, which
 /// flattens the low-frequency waviness the reconstruction leaves on planar faces (octahedron
-/// K = 0.1: 0.67° -> 0.21°) but bends curved patches (fandisk: 1.56° -> 2.9°). `Scan`: for organic,
+/// K = 0.1: 0.72° with `Cad`, 0.21° with `Flat`) but bends curved patches (fandisk: 1.41° ->
+/// 4.3°). `Scan`: for organic,
 /// scanned surfaces without sharp features: no features, 5 vertex-update steps on normals
-/// filtered twice (bunny00, armadillo).
+/// filtered twice with the fixed range width 0.35 (bunny00, armadillo).
 enum class DenoisePreset { Cad, Flat, Scan };
 DenoiseOptions denoise_preset(DenoisePreset preset);
 /// "cad", "flat" or "scan"; throws InvalidInput otherwise.
@@ -64,6 +72,7 @@ struct DenoiseResult {
   Mesh mesh;
   std::vector<int> features;      ///< the feature vertices used
   Decomposition decomposition;    ///< of the last pass
+  double vertex_update_sigma = 0;  ///< range width the vertex update's normal filter used (last pass)
 };
 
 /// FPMD of the signal, reconstruction from the residue r_N. `given_features` is used when

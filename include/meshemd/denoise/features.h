@@ -63,6 +63,11 @@ std::vector<int> dihedral_features(const Mesh& mesh, const MeshTopology& topolog
 Eigen::MatrixXd filtered_face_normals(const Mesh& mesh, const MeshTopology& topology, int iterations,
                                       double sigma);
 
+/// Median of |n_f - n_g| over the pairs of faces sharing a vertex: a robust measure of the
+/// normal noise (flat and smooth regions dominate the median, sharp edges do not). 0 for a
+/// mesh without such pairs.
+double median_normal_difference(const Mesh& mesh, const MeshTopology& topology);
+
 /// Reads / writes a vertex index list (one per line, '#' comments).
 std::vector<int> read_vertex_list(const std::string& path);
 void write_vertex_list(const std::string& path, const std::vector<int>& vertices);
