@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cstdint>
 #include <stdexcept>
 #include <vector>
 
@@ -14,8 +15,8 @@ using namespace meshemd;
 
 namespace {
 // L^T L + mu^2 I of an icosphere: the 2-ring pattern of every envelope and reconstruction.
-Eigen::SparseMatrix<double> two_ring_system(double mu2) {
-  const Mesh m = icosphere(3);
+Eigen::SparseMatrix<double> two_ring_system(double mu2, int subdivisions = 3) {
+  const Mesh m = icosphere(subdivisions);
   const SurfaceOperators ops = build_surface_operators(m);
   Eigen::SparseMatrix<double> I(m.num_vertices(), m.num_vertices());
   I.setIdentity();
@@ -34,6 +35,40 @@ TEST(Cholesky, SolvesMatchADenseFactorisationInOneOrTwoThreads) {
     EXPECT_LT((X1 - Xd).norm() / Xd.norm(), 1e-10);
     EXPECT_LT((X2 - X1).norm() / X1.norm(), 1e-14);  // the same arithmetic, split by columns
     EXPECT_LT((A * X2 - B).norm() / B.norm(), 1e-10);
+  }
+}
+
+// B^T A^{-1} B from sparse triangular solves (the Woodbury capacitance of the reconstruction)
+// against dense solves: on a small system (CHOLMOD picks a simplicial LDL' factor) and on a
+// 10k one (supernodal), with columns of B as sparse as the reconstruction's (a few entries).
+TEST(Cholesky, InverseGramMatchesDenseSolves) {
+  for (int sub : {3, 5}) {
+    const Eigen::SparseMatrix<double> A = two_ring_system(0.01, sub);
+    const Eigen::Index n = A.rows(), m = 50;
+    std::vector<Eigen::Triplet<double>> trip;
+    for (Eigen::Index k = 0; k < m; ++k)
+      for (Eigen::Index j = 0; j < 4; ++j)
+        trip.emplace_back(static_cast<int>((k * 97 + j * 13) % n), static_cast<int>(k), 1.0 + 0.1 * static_cast<double>(j));
+    trip.emplace_back(0, 3, -2.0);  // two columns sharing a row
+    Eigen::SparseMatrix<double> B(n, m);
+    B.setFromTriplets(trip.begin(), trip.end());
+    for (Ordering o : {Ordering::Amd, Ordering::Metis}) {
+      CholeskySolver s(o);
+      s.compute(A);
+      const Eigen::MatrixXd Bd = Eigen::MatrixXd(B);
+      const Eigen::MatrixXd ref = Bd.transpose() * (sub == 3 ? Eigen::MatrixXd(Eigen::MatrixXd(A).llt().solve(Bd)) : s.solve(Bd));
+      const std::int64_t before = s.solves();
+      const Eigen::MatrixXd G = s.inverse_gram(B);
+      // With CHOLMOD the sparse path itself ran (one call), not the dense fallback (2 per block).
+      if (CholeskySolver::backend() == "cholmod") {
+        EXPECT_EQ(s.solves() - before, 1) << sub;
+      }
+      EXPECT_LT((G - ref).norm() / ref.norm(), 1e-10) << sub;
+      EXPECT_LT((G - G.transpose()).norm() / G.norm(), 1e-14) << sub;
+      // The solver's own factor is untouched: a dense solve still works and agrees.
+      const Eigen::VectorXd b = Eigen::VectorXd::Random(n);
+      EXPECT_LT((A * s.solve(b) - b).norm() / b.norm(), 1e-9) << sub;
+    }
   }
 }
 

@@ -115,8 +115,8 @@ double median_normal_difference(const Mesh& mesh, const MeshTopology& t) {
   for (int f = 0; f < mesh.num_faces(); ++f)
     for (int k = 0; k < 3; ++k)
       for (int g : t.faces_of(mesh.F(f, k)))
-        // A pair sharing an edge is met twice (once per shared vertex): counted twice, as in
-        // the filter's neighbourhoods.
+        // A pair sharing an edge is met twice (once per shared vertex), so edge neighbours
+        // count double: the closest pairs weigh most.
         if (g > f) d.push_back((N.row(f) - N.row(g)).norm());
   if (d.empty()) return 0.0;
   const auto mid = d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2);

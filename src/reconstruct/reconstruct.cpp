@@ -85,15 +85,7 @@ void SurfaceReconstructor::build_capacitance() const {
         trip.emplace_back(static_cast<int>(it.row()), static_cast<int>(k), it.value());
     Eigen::SparseMatrix<double> Lam(n, m);  // column k = l_{i_k}, the i_k-th row of L
     Lam.setFromTriplets(trip.begin(), trip.end());
-    Eigen::MatrixXd G(m, m);
-    // Columns in blocks of about 32 MB of right-hand sides (at least 32 columns, so that the
-    // supernodal solve stays compute-bound), split between two threads.
-    const Eigen::Index block = std::min<Eigen::Index>(m, std::max<Eigen::Index>(32, (Eigen::Index(1) << 22) / std::max<Eigen::Index>(n, 1)));
-    for (Eigen::Index k0 = 0; k0 < m; k0 += block) {
-      const Eigen::Index b = std::min(block, m - k0);
-      const Eigen::MatrixXd Z = solver_.solve_two_threads(Eigen::MatrixXd(Lam.middleCols(k0, b)));
-      G.middleCols(k0, b) = Lam.transpose() * Z;
-    }
+    const Eigen::MatrixXd G = solver_.inverse_gram(Lam);
     const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(m, m) - (G.array() * (dir_ * dir_.transpose()).array()).matrix();
     capacitance_.compute(0.5 * (C + C.transpose()));
     woodbury_ = capacitance_.info() == Eigen::Success;

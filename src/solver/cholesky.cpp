@@ -2,8 +2,11 @@
 
 #include "meshemd/core/errors.h"
 #include "meshemd/solver/blas_threads.h"
+#include "meshemd/util/parallel.h"
 
 #include <algorithm>
+#include <atomic>
+#include <utility>
 #include <cstdlib>
 #include <thread>
 
@@ -60,6 +63,90 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
     const bool ok = x != nullptr && c.status == CHOLMOD_OK;
     if (ok) std::copy_n(static_cast<const double*>(x->x), rows * cols, X);
     if (x) cholmod_free_dense(&x, &c);
+    cholmod_finish(&c);
+    return ok;
+  }
+  // G = B^T A^{-1} B for a sparse B: with A = P^T L L^T P, G = Y^T Y for Y = L^{-1} P B, and
+  // each column of Y is a triangular solve with a sparse right-hand side (cholmod_solve2 with
+  // Bset) that visits only the column's reach in the elimination tree. CHOLMOD does such
+  // solves on simplicial LL' factors only, so they run on a converted copy (the solver's own
+  // supernodal factor stays as it is). The columns are split between the cores, each chunk
+  // with its own cholmod_common and workspace (the copy is only read).
+  bool inverse_gram(const Eigen::SparseMatrix<double>& B, Eigen::MatrixXd& G) const {
+    if (!m_cholmodFactor || m_cholmodFactor->xtype != CHOLMOD_REAL) return false;
+    cholmod_common c;
+    cholmod_start(&c);
+    cholmod_factor* L = cholmod_copy_factor(m_cholmodFactor, &c);
+    bool ok = L != nullptr &&
+              cholmod_change_factor(CHOLMOD_REAL, true, false, false, false, L, &c) != 0 && c.status == CHOLMOD_OK;
+    const int n = ok ? static_cast<int>(L->n) : 0;
+    const auto m = static_cast<int>(B.cols());
+    std::vector<int> iperm(static_cast<size_t>(n));
+    const int* perm = ok ? static_cast<const int*>(L->Perm) : nullptr;
+    for (int k = 0; k < n; ++k) iperm[static_cast<size_t>(perm ? perm[k] : k)] = k;
+    std::vector<std::vector<std::pair<int, double>>> cols(static_cast<size_t>(m));
+    std::atomic<bool> all_ok{ok};
+    if (ok)
+      parallel_chunks(
+          m,
+          [&](std::int64_t k0, std::int64_t k1) {
+            cholmod_common cc;
+            cholmod_start(&cc);
+            cholmod_dense* b = cholmod_zeros(static_cast<size_t>(n), 1, CHOLMOD_REAL, &cc);
+            cholmod_sparse* bset = cholmod_allocate_sparse(static_cast<size_t>(n), 1, static_cast<size_t>(n), 0, 1, 0,
+                                                           CHOLMOD_PATTERN, &cc);
+            cholmod_dense *X = nullptr, *Yw = nullptr, *E = nullptr;
+            cholmod_sparse* Xset = nullptr;
+            bool chunk_ok = b != nullptr && bset != nullptr;
+            for (auto k = static_cast<int>(k0); chunk_ok && k < static_cast<int>(k1); ++k) {
+              auto* bx = static_cast<double*>(b->x);
+              auto* bi = static_cast<int*>(bset->i);
+              int cnt = 0;
+              for (Eigen::SparseMatrix<double>::InnerIterator it(B, k); it; ++it) {
+                const int r = iperm[static_cast<size_t>(it.row())];
+                bx[r] = it.value();
+                bi[cnt++] = r;
+              }
+              static_cast<int*>(bset->p)[0] = 0;
+              static_cast<int*>(bset->p)[1] = cnt;
+              if (cnt > 0) {
+                chunk_ok = cholmod_solve2(CHOLMOD_L, L, b, bset, &X, &Xset, &Yw, &E, &cc) != 0 && cc.status == CHOLMOD_OK;
+                if (chunk_ok) {
+                  const auto* xi = static_cast<const int*>(Xset->i);
+                  const int xn = static_cast<const int*>(Xset->p)[1];
+                  const auto* xx = static_cast<const double*>(X->x);
+                  auto& col = cols[static_cast<size_t>(k)];
+                  col.reserve(static_cast<size_t>(xn));
+                  for (int q = 0; q < xn; ++q) col.emplace_back(xi[q], xx[xi[q]]);
+                }
+              }
+              for (int q = 0; q < cnt; ++q) bx[bi[q]] = 0.0;
+            }
+            cholmod_free_dense(&X, &cc);
+            cholmod_free_dense(&Yw, &cc);
+            cholmod_free_dense(&E, &cc);
+            cholmod_free_sparse(&Xset, &cc);
+            cholmod_free_sparse(&bset, &cc);
+            cholmod_free_dense(&b, &cc);
+            cholmod_finish(&cc);
+            if (!chunk_ok) all_ok = false;
+          },
+          0, 16);
+    ok = all_ok;
+    if (ok) {
+      std::vector<Eigen::Triplet<double>> trip;
+      for (int k = 0; k < m; ++k)
+        for (const auto& [i, v] : cols[static_cast<size_t>(k)]) trip.emplace_back(i, k, v);
+      Eigen::SparseMatrix<double> Y(n, m);
+      Y.setFromTriplets(trip.begin(), trip.end());
+      const Eigen::SparseMatrix<double> Yt = Y.transpose();
+      G.resize(m, m);
+      // Column blocks of G = Y^T Y, also on both cores.
+      parallel_chunks(
+          m, [&](std::int64_t k0, std::int64_t k1) { G.middleCols(k0, k1 - k0) = Eigen::MatrixXd(Yt * Y.middleCols(k0, k1 - k0)); },
+          0, 16);
+    }
+    cholmod_free_factor(&L, &c);
     cholmod_finish(&c);
     return ok;
   }
@@ -207,6 +294,31 @@ Eigen::MatrixXd CholeskySolver::solve_two_threads(const Eigen::MatrixXd& B) cons
 #else
   return solve(B);
 #endif
+}
+
+Eigen::MatrixXd CholeskySolver::inverse_gram(const Eigen::SparseMatrix<double>& B) const {
+  if (!impl_->factorized) throw SolverError("Cholesky: inverse_gram() before a successful factorize()");
+  if (B.rows() != impl_->n) throw SolverError("Cholesky: right-hand side has the wrong size");
+  Eigen::MatrixXd G;
+#ifdef MESHEMD_WITH_CHOLMOD
+  if (impl_->solver.inverse_gram(B, G)) {
+    ++solves_;
+    if (!G.allFinite()) throw SolverError("Cholesky: solution is not finite");
+    return G;
+  }
+#endif
+  // Dense right-hand sides in blocks of about 32 MB (at least 32 columns, so that the
+  // supernodal solve stays compute-bound), split between two threads.
+  const Eigen::Index n = B.rows(), m = B.cols();
+  G.resize(m, m);
+  const Eigen::Index block =
+      std::min<Eigen::Index>(m, std::max<Eigen::Index>(32, (Eigen::Index(1) << 22) / std::max<Eigen::Index>(n, 1)));
+  for (Eigen::Index k0 = 0; k0 < m; k0 += block) {
+    const Eigen::Index w = std::min(block, m - k0);
+    const Eigen::MatrixXd Z = solve_two_threads(Eigen::MatrixXd(B.middleCols(k0, w)));
+    G.middleCols(k0, w) = B.transpose() * Z;
+  }
+  return G;
 }
 
 bool SharedAnalysis::matches(const Eigen::SparseMatrix<double>& A) const {

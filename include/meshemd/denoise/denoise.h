@@ -21,7 +21,7 @@ enum class FeatureSource { Auto, None, Given };
 /// feature constraints that hold: residue correlation with the clean signal 0.92 instead of
 /// 0.81), weight floor 0.03, μ = 3 (with μ = 0.1 low-frequency errors of the residue move the
 /// whole surface), and 20 vertex-update steps after the reconstruction (not in the paper:
-/// fandisk K = 0.1 4.46°/0.80e-3 without, 1.55°/0.45e-3 with).
+/// fandisk K = 0.1 4.46°/0.80e-3 without, 1.41°/0.33e-3 with, means of seeds 1-3).
 struct DenoiseOptions {
   DenoiseOptions() {
     fpmd.tau = 0.3;
@@ -55,14 +55,14 @@ struct DenoiseOptions {
   std::string validate() const;
 };
 
-/// Named parameter sets (measured in docs/denoise.md). `Cad`: the defaults above (sharp
-/// features detected). `Flat`: piecewise-planar CAD models (octahedron, cube): as `Cad`, with
-/// 80 vertex-update steps fitting normals filtered 80 times with the fixed range width 0.3, which
-/// flattens the low-frequency waviness the reconstruction leaves on planar faces (octahedron
-/// K = 0.1: 0.72° with `Cad`, 0.21° with `Flat`) but bends curved patches (fandisk: 1.41° ->
-/// 4.3°). `Scan`: for organic,
-/// scanned surfaces without sharp features: no features, 5 vertex-update steps on normals
-/// filtered twice with the fixed range width 0.35 (bunny00, armadillo).
+/// Named parameter sets (measured in docs/denoise.md, means of seeds 1-3 at K = 0.1).
+/// `Cad`: the defaults above (sharp features detected). `Flat`: piecewise-planar CAD models
+/// (octahedron, cube): as `Cad`, with 80 vertex-update steps fitting normals filtered 80 times
+/// with the fixed range width 0.3, which flattens the low-frequency waviness the
+/// reconstruction leaves on planar faces (octahedron 0.72° with `Cad`, 0.21° with `Flat`) but
+/// bends curved patches (fandisk 1.41° -> 4.3°). `Scan`: organic, scanned surfaces without
+/// sharp features: no features, 5 vertex-update steps on normals filtered twice with the fixed
+/// range width 0.35 (bunny00, armadillo).
 enum class DenoisePreset { Cad, Flat, Scan };
 DenoiseOptions denoise_preset(DenoisePreset preset);
 /// "cad", "flat" or "scan"; throws InvalidInput otherwise.

@@ -16,7 +16,8 @@
 /// M (one column u = l_i e^T per direction e that P_i removes, l_i the i-th row of L). Up to
 /// `max_woodbury_directions` directions, the second reconstruction on a mesh (the first, up to
 /// `woodbury_first_call_directions`) forms the capacitance matrix C = I - U^T M^{-1} U
-/// (blocked multi-column solves in two threads) and from then on applies the Woodbury identity
+/// (CholeskySolver::inverse_gram: U^T M^{-1} U = Y^T Y from sparse triangular solves that visit
+/// only each column's elimination-tree reach) and from then on applies the Woodbury identity
 /// A^{-1} = M^{-1} + M^{-1} U C^{-1} U^T M^{-1}: two 3-column solves (0.05-0.13 s instead of
 /// 1.4-2.5 s of CG). The first reconstruction, and meshes with more directions, use conjugate
 /// gradients preconditioned with M^{-1} on the space of #V by 3 matrices (which also refines

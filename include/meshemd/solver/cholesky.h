@@ -57,6 +57,10 @@ class CholeskySolver {
   /// without CHOLMOD.
   Eigen::MatrixXd solve_two_threads(const Eigen::MatrixXd& B) const;
 
+  /// B^T A^{-1} B (dense, m x m) for a sparse n x m B. With CHOLMOD: Y^T Y for Y = L^{-1} P B,
+  /// one sparse triangular solve per column that visits only the column's elimination-tree
+  /// reach (on a simplicial copy of the factor); otherwise dense solves of B's columns.
+  Eigen::MatrixXd inverse_gram(const Eigen::SparseMatrix<double>& B) const;
   bool factorized() const;
   int rows() const;
   Ordering ordering() const { return ordering_; }
