@@ -1,5 +1,6 @@
-// meshemd decompose IN -o OUT.ply --method emd|coords: EMD of the signal (Algorithm 1), or of
-// the coordinates (the baseline of ref. [34]); with --meshes DIR, the meshes of Fig. 3.
+// meshemd decompose IN -o OUT.ply --method emd|fpmd|coords: EMD of the signal (Algorithm 1),
+// its feature-preserving decomposition (FPMD, Algorithm 2), or EMD of the coordinates (the
+// baseline of ref. [34]); with --meshes DIR, the meshes of Fig. 3.
 #include <filesystem>
 #include <memory>
 
@@ -7,6 +8,8 @@
 #include "commands.h"
 #include "meshemd/core/errors.h"
 #include "meshemd/core/signal.h"
+#include "meshemd/denoise/features.h"
+#include "meshemd/denoise/fpmd.h"
 #include "meshemd/emd/coordinates.h"
 #include "meshemd/filter/filter.h"
 
@@ -14,8 +17,9 @@ namespace meshemd::cli {
 
 Runner register_decompose(CLI::App& app) {
   struct Opts {
-    std::string input, output, method = "emd", meshes;
+    std::string input, output, method = "emd", meshes, features = "auto";
     EmdOptions emd;
+    FpmdOptions fpmd;
     ReconstructionFlags rec;
     CommonOptions common;
   };
@@ -23,8 +27,14 @@ Runner register_decompose(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("decompose", "Decompose the signal into IMFs + residue (Algorithm 1)");
   cmd->add_option("input", o->input, "Input mesh")->required();
   cmd->add_option("-o,--output", o->output, "Output .ply with fields signal, imf1..K, residue")->required();
-  cmd->add_option("--method", o->method, "emd: EMD of the signal s; coords: EMD of x, y, z (ref. [34])")
-      ->check(CLI::IsMember({"emd", "coords"}))->capture_default_str();
+  cmd->add_option("--method", o->method,
+                  "emd: EMD of the signal s; fpmd: feature-preserving decomposition of s (Algorithm 2); "
+                  "coords: EMD of x, y, z (ref. [34])")
+      ->check(CLI::IsMember({"emd", "fpmd", "coords"}))->capture_default_str();
+  cmd->add_option("--t", o->fpmd.t, "fpmd: t, extremum fraction of the k-ring")->capture_default_str();
+  cmd->add_option("--tau", o->fpmd.tau, "fpmd: τ, feature enforcement of the edge-aware weights")->capture_default_str();
+  cmd->add_option("--lambda", o->fpmd.lambda, "fpmd: λ, weight of the feature soft constraints")->capture_default_str();
+  cmd->add_option("--features", o->features, "fpmd: auto (detect), none, or a vertex-list FILE")->capture_default_str();
   cmd->add_option("--meshes", o->meshes,
                   "Folder for the meshes of each IMF plus the residue, and of the residue (Fig. 3)");
   add_emd_options(cmd, o->emd);
@@ -35,6 +45,8 @@ Runner register_decompose(CLI::App& app) {
     if (!o->meshes.empty() && !std::filesystem::is_directory(o->meshes))
       throw IOError(o->meshes + ": folder does not exist");
     if (const std::string why = o->emd.validate(); !why.empty()) throw InvalidInput(why);
+    o->fpmd.levels = o->emd.levels;
+    if (const std::string why = o->fpmd.validate(); !why.empty()) throw InvalidInput(why);
     const ReconstructionOptions ro = o->rec.parsed_options();
     const ReconstructionTarget target = o->rec.parsed_target();
     StageTimer timer = make_timer(o->common);
@@ -51,16 +63,49 @@ Runner register_decompose(CLI::App& app) {
     r["output"] = o->output;
     r["parameters"] = {{"method", o->method}, {"levels", o->emd.levels}, {"sd", o->emd.sd_threshold},
                        {"max_sift", o->emd.max_sift}, {"reconstruction", o->rec.json()}};
+    if (o->method == "fpmd")
+      r["parameters"].update({{"t", o->fpmd.t}, {"tau", o->fpmd.tau}, {"lambda", o->fpmd.lambda}, {"features", o->features}});
     const std::string stem = stem_of(o->input);
-    if (o->method == "emd") {
+    if (o->method == "emd" || o->method == "fpmd") {
       timer.start("signal");
       const Eigen::VectorXd s = mean_curvature_signal(ops, mesh.V, so);
-      timer.start("emd");
-      const Decomposition d = emd(ops, s, o->emd, emd_progress(timer));
+      Decomposition d;
+      std::vector<int> features;
+      if (o->method == "emd") {
+        timer.start("emd");
+        d = emd(ops, s, o->emd, emd_progress(timer));
+      } else {
+        // The envelopes' symbolic analysis needs only the connectivity: it runs while the
+        // features are detected.
+        auto analysis = analyse_fpmd_pattern_async(ops);
+        timer.start("features");
+        if (o->features == "auto") features = detect_features(mesh, ops.topology);
+        else if (o->features != "none") {
+          features = read_vertex_list(o->features);
+          for (int v : features)
+            if (v < 0 || v >= mesh.num_vertices())
+              throw InvalidInput(o->features + ": feature vertex " + std::to_string(v) + " is out of range");
+        }
+        const std::shared_ptr<const SharedAnalysis> shared = analysis.get();
+        timer.start("fpmd");
+        const StageTimer* tp = &timer;
+        d = fpmd(ops, s, features, o->fpmd,
+                 timer.showing() ? FpmdProgress([tp](int k, int mx, int mn) {
+                   tp->note("level " + std::to_string(k) + ": " + std::to_string(mx) + " maxima, " + std::to_string(mn) + " minima");
+                 })
+                                 : FpmdProgress(),
+                 shared.get());
+        r["feature_vertices"] = features.size();
+      }
       timer.start("write");
       wo.fields = {{"signal", s}};
       for (size_t k = 0; k < d.imfs.size(); ++k) wo.fields.push_back({"imf" + std::to_string(k + 1), d.imfs[k]});
       wo.fields.push_back({"residue", d.residue});
+      if (o->method == "fpmd") {
+        Eigen::VectorXd mark = Eigen::VectorXd::Zero(mesh.num_vertices());
+        for (int v : features) mark[v] = 1;
+        wo.fields.push_back({"feature", mark});
+      }
       wo.color_field = "signal";
       write_mesh(o->output, mesh, wo);
       if (!o->meshes.empty()) {

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job on the embedded default mesh: fandisk from CGAL's data set (installed by
 # scripts/setup.sh). Usage: main_job.sh MESHEMD_BINARY DATA_DIR OUT_DIR
-# Grows with the project into decompose -> filter -> denoise.
+# info -> signal -> reconstruct -> decompose (EMD, FPMD) -> filter -> noise -> denoise -> compare.
 set -euo pipefail
 bin=$1 data=$2 out=$3
 mesh="$data/fandisk.off"
@@ -16,6 +16,11 @@ mkdir -p "$out"
 # EMD of the signal into 3 IMFs + residue, with the meshes of each IMF + residue (Fig. 3).
 mkdir -p "$out/fandisk_levels"
 "$bin" decompose "$mesh" -o "$out/fandisk_emd.ply" --meshes "$out/fandisk_levels" --json > "$out/decompose.json"
+# The feature-preserving decomposition (FPMD, Algorithm 2; the paper's Fig. 5 parameters for
+# CAD): levels, residue and the detected feature vertices as fields, residue mesh in the folder.
+mkdir -p "$out/fandisk_fpmd_levels"
+"$bin" decompose "$mesh" -o "$out/fandisk_fpmd.ply" --method fpmd --tau 0.3 --meshes "$out/fandisk_fpmd_levels" \
+  --json > "$out/decompose_fpmd.json"
 # Filters from one decomposition and one factorisation: band enhancement and low-pass.
 "$bin" filter "$mesh" -o "$out/fandisk_filtered.ply" --preset band-enhancement --preset low-pass \
   --json > "$out/filter.json"

@@ -47,8 +47,9 @@ check bad_features "cannot open vertex list" -- "$MESHEMD" denoise "$out/ok.off"
 check bad_vertex_update "vertex update iterations" -- "$MESHEMD" denoise "$out/ok.off" -o "$out/x18.off" --vertex-update -1
 check bad_vu_sigma_scale "sigma scale must be >= 0" -- "$MESHEMD" denoise "$out/ok.off" -o "$out/x18b.off" --vertex-update-sigma-scale -1
 check bad_preset "preset" -- "$MESHEMD" denoise "$out/ok.off" -o "$out/x18c.off" --preset round
+check bad_fpmd_features "out of range" -- "$MESHEMD" decompose "$out/ok.off" -o "$out/x18d.ply" --method fpmd --features "$out/region.txt"
 check compare_conn "connectivity differs" -- "$MESHEMD" compare "$out/ok.off" "$out/tri.off"
-for x in x1.ply x2.ply x3.off x5.off x6.off x7.xyz x8.off x9.off x10.off x11.off x12.off x13.ply x14.off x15.off x16.off x17.off x18.off x18b.off x18c.off; do
+for x in x1.ply x2.ply x3.off x5.off x6.off x7.xyz x8.off x9.off x10.off x11.off x12.off x13.ply x14.off x15.off x16.off x17.off x18.off x18b.off x18c.off x18d.ply; do
   if [ -e "$out/$x" ]; then failed=$((failed + 1)); echo "FAIL: $x was written"; else passed=$((passed + 1)); fi
 done
 if ls "$out" | grep -q '\.tmp\.'; then failed=$((failed + 1)); echo "FAIL: temporary left"; else passed=$((passed + 1)); fi

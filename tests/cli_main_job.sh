@@ -29,6 +29,13 @@ for f in fandisk_imf1 fandisk_imf2 fandisk_imf3 fandisk_residue; do
 done
 [ -s "$out/fandisk_filtered_1.ply" ] && [ -s "$out/fandisk_filtered_2.ply" ] || fail "missing filter outputs"
 grep -q '"sifting_iterations"' "$out/decompose.json" || fail "decompose report lacks IMF statistics"
+# FPMD decomposition: levels, residue and the feature field; features found on fandisk.
+for f in imf1 imf2 imf3 residue feature; do
+  grep -q "property double $f" "$out/fandisk_fpmd.ply" || fail "FPMD decomposition lacks $f"
+done
+[ -s "$out/fandisk_fpmd_levels/fandisk_residue.ply" ] || fail "missing FPMD residue mesh"
+nf=$(sed -n 's/.*"feature_vertices": \([0-9]*\).*/\1/p' "$out/decompose_fpmd.json")
+[ "${nf:-0}" -gt 100 ] || fail "FPMD found ${nf:-no} feature vertices on fandisk"
 # Denoising lowers Ea below the noisy input's.
 ea_noisy=$("$MESHEMD" compare "$out/fandisk_noisy.off" "$data/fandisk.off" --json | sed -n 's/.*"ea_degrees": \([-0-9.e+]*\).*/\1/p')
 ea_dn=$(sed -n 's/.*"ea_degrees": \([-0-9.e+]*\).*/\1/p' "$out/compare.json")
