@@ -75,9 +75,6 @@ Runner register_decompose(CLI::App& app) {
         timer.start("emd");
         d = emd(ops, s, o->emd, emd_progress(timer));
       } else {
-        // The envelopes' symbolic analysis needs only the connectivity: it runs while the
-        // features are detected.
-        auto analysis = analyse_fpmd_pattern_async(ops);
         timer.start("features");
         if (o->features == "auto") features = detect_features(mesh, ops.topology);
         else if (o->features != "none") {
@@ -86,15 +83,13 @@ Runner register_decompose(CLI::App& app) {
             if (v < 0 || v >= mesh.num_vertices())
               throw InvalidInput(o->features + ": feature vertex " + std::to_string(v) + " is out of range");
         }
-        const std::shared_ptr<const SharedAnalysis> shared = analysis.get();
         timer.start("fpmd");
         const StageTimer* tp = &timer;
         d = fpmd(ops, s, features, o->fpmd,
                  timer.showing() ? FpmdProgress([tp](int k, int mx, int mn) {
                    tp->note("level " + std::to_string(k) + ": " + std::to_string(mx) + " maxima, " + std::to_string(mn) + " minima");
                  })
-                                 : FpmdProgress(),
-                 shared.get());
+                                 : FpmdProgress());
         r["feature_vertices"] = features.size();
       }
       timer.start("write");

@@ -14,8 +14,6 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <future>
-#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -133,13 +131,8 @@ int main(int argc, char** argv) {
       if (method == "emd") {
         d = emd(ops, s, eo);
       } else {
-        // The envelopes' analysis overlaps the feature detection (not in the naive mode, which
-        // analyses every system itself).
-        std::future<std::shared_ptr<const SharedAnalysis>> analysis;
-        if (fo.reuse_analysis) analysis = analyse_fpmd_pattern_async(ops);
         const std::vector<int> feat = detect_features(mesh, ops.topology);
-        const std::shared_ptr<const SharedAnalysis> shared = analysis.valid() ? analysis.get() : nullptr;
-        d = fpmd(ops, s, feat, fo, {}, shared.get());
+        d = fpmd(ops, s, feat, fo);
       }
       const double t3 = now();
       const SurfaceReconstructor rec(mesh, ops, ro, share_analysis ? d.analysis.get() : nullptr);

@@ -4,12 +4,10 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cstdio>
-#include <memory>
 #include <string>
 #include <utility>
 
 #include "meshemd/denoise/denoise.h"
-#include "meshemd/emd/envelope.h"
 #include "meshemd/metrics/compare.h"
 #include "meshemd/metrics/noise.h"
 #include "test_helpers.h"
@@ -65,25 +63,6 @@ TEST(Fpmd, FasterEnvelopeSolversDoNotChangeTheLevels) {
     worst = std::max({worst, (a.imfs[k] - b.imfs[k]).norm(), (a.imfs[k] - c.imfs[k]).norm()});
   std::printf("largest level difference optimised vs serial / naive %.2e (|g| %.2e)\n", worst, s.norm());
   EXPECT_LT(worst, 1e-10 * s.norm());
-}
-
-// The analysis computed from the connectivity alone (before the features are known) has the
-// pattern of every level's real system, with features and zero weights, so fpmd() copies it;
-// and the levels are those of fpmd() analysing itself.
-TEST(Fpmd, TheConnectivityAnalysisServesEveryLevel) {
-  const NoisyFandisk fandisk;
-  const SurfaceOperators& ops = fandisk.ops;
-  const std::shared_ptr<const SharedAnalysis> shared = analyse_fpmd_pattern_async(ops).get();
-  if (!CholeskySolver::can_copy_analysis()) GTEST_SKIP() << "no CHOLMOD";
-  ASSERT_TRUE(shared);
-  std::vector<char> is_feature(static_cast<size_t>(ops.topology.num_vertices), 0);
-  for (int v : fandisk.features) is_feature[static_cast<size_t>(v)] = 1;
-  FpmdOptions o;
-  o.tau = 0.3;  // more zero-floored weights
-  EXPECT_TRUE(shared->matches(with_full_diagonal(fpmd_envelope_system(ops, fandisk.s, is_feature, o).A)));
-  const Decomposition a = fpmd(ops, fandisk.s, fandisk.features), b = fpmd(ops, fandisk.s, fandisk.features, {}, {}, shared.get());
-  ASSERT_EQ(a.imfs.size(), b.imfs.size());
-  for (size_t k = 0; k < a.imfs.size(); ++k) EXPECT_LT((a.imfs[k] - b.imfs[k]).norm(), 1e-12 * fandisk.s.norm());
 }
 
 TEST(Fpmd, WithoutFeaturesAndLargeTauTheEnvelopeIsTheUniformLeastSquaresInterpolant) {

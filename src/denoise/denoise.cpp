@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <future>
-#include <memory>
 
 #include "meshemd/core/errors.h"
 #include "meshemd/core/signal.h"
@@ -101,13 +99,8 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std
     }
   };
   mark_features();
-  // The envelopes' symbolic analysis depends on the connectivity only: one for every pass,
-  // computed while the first pass filters normals and detects features.
-  std::shared_ptr<const SharedAnalysis> analysis;
   for (int pass = 0; pass < o.passes; ++pass) {
     const SurfaceOperators ops = build_surface_operators(res.mesh);
-    std::future<std::shared_ptr<const SharedAnalysis>> pending;
-    if (pass == 0 && o.fpmd.reuse_analysis) pending = analyse_fpmd_pattern_async(ops);
     // Filtered face normals: for the feature detector (first pass) and the normal update.
     const bool need_filtered = o.update_normals || (pass == 0 && o.features == FeatureSource::Auto);
     const Eigen::MatrixXd Nf = need_filtered ? filtered_face_normals(res.mesh, ops.topology, o.feature_options.normal_iterations,
@@ -122,8 +115,7 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std
     SignalOptions so;
     so.boundary_rows = o.reconstruction.boundary_rows;
     const Eigen::VectorXd s = mean_curvature_signal(ops, res.mesh.V, so);
-    if (pending.valid()) analysis = pending.get();
-    res.decomposition = fpmd(ops, s, res.features, o.fpmd, {}, analysis.get());
+    res.decomposition = fpmd(ops, s, res.features, o.fpmd);
     const SurfaceReconstructor rec(res.mesh, ops, o.reconstruction, res.decomposition.analysis.get());
     const Eigen::VectorXd& r = res.decomposition.residue;
     // n': the feature-aware update of the filtered normals (or the mesh's normals).

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <limits>
-#include <future>
 #include <memory>
 
 #include "meshemd/core/errors.h"
@@ -91,27 +90,8 @@ FpmdEnvelopeSystem fpmd_envelope_system(const SurfaceOperators& ops, const Eigen
   return sys;
 }
 
-std::shared_ptr<const SharedAnalysis> analyse_fpmd_pattern(const SurfaceOperators& ops) {
-  if (!CholeskySolver::can_copy_analysis()) return nullptr;
-  const int n = ops.topology.num_vertices;
-  // Any level's system has this pattern: L^T L + lambda^2 D_G on the 1-ring pattern of L.
-  const FpmdEnvelopeSystem sys =
-      fpmd_envelope_system(ops, Eigen::VectorXd::Zero(n), std::vector<char>(static_cast<size_t>(n), 0), FpmdOptions());
-  const Eigen::SparseMatrix<double> A = with_full_diagonal(sys.A);
-  auto shared = std::make_shared<SharedAnalysis>();
-  shared->solver = CholeskySolver(CholeskySolver::ordering_or_env(Ordering::Metis));
-  shared->solver.analyze(A);
-  shared->outer.assign(A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1);
-  shared->inner.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
-  return shared;
-}
-
-std::future<std::shared_ptr<const SharedAnalysis>> analyse_fpmd_pattern_async(const SurfaceOperators& ops) {
-  return std::async(std::launch::async, [&ops] { return analyse_fpmd_pattern(ops); });
-}
-
 Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const std::vector<int>& features,
-                   const FpmdOptions& o, const FpmdProgress& progress, const SharedAnalysis* analysis) {
+                   const FpmdOptions& o, const FpmdProgress& progress) {
   if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
   const MeshTopology& t = ops.topology;
   const int n = t.num_vertices;
@@ -137,7 +117,7 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
     drop_features(e.minima);
     const auto [A, b] = fpmd_envelope_system(ops, r, is_feature, o);
     if (!envelopes) {
-      envelopes = std::make_unique<ConstrainedQuadraticSolver>(A, o.reuse_analysis ? analysis : nullptr);
+      envelopes = std::make_unique<ConstrainedQuadraticSolver>(A);
       envelopes->set_reuse_analysis(o.reuse_analysis);
     } else {
       envelopes->set_matrix(A);

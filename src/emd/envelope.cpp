@@ -16,16 +16,11 @@ Eigen::SparseMatrix<double> with_full_diagonal(const Eigen::SparseMatrix<double>
   return out;
 }
 
-ConstrainedQuadraticSolver::ConstrainedQuadraticSolver(const Eigen::SparseMatrix<double>& A,
-                                                       const SharedAnalysis* analysis)
+ConstrainedQuadraticSolver::ConstrainedQuadraticSolver(const Eigen::SparseMatrix<double>& A)
     : A_(with_full_diagonal(A)), solver_(CholeskySolver::ordering_or_env(Ordering::Metis)) {
   work_.matrix = A_;
   diag_ = A_.diagonal();
-  if (analysis && CholeskySolver::can_copy_analysis() && analysis->solver.ordering() == solver_.ordering() &&
-      analysis->matches(work_.matrix))
-    solver_.copy_analysis(analysis->solver);
-  else
-    solver_.analyze(work_.matrix);
+  solver_.analyze(work_.matrix);
 }
 
 void ConstrainedQuadraticSolver::set_matrix(const Eigen::SparseMatrix<double>& A) {

@@ -17,8 +17,6 @@
 ///  - normal equations of the eliminated least-squares problem, (L^T L + lambda^2 D_G) on the
 ///    fixed pattern of L^T L: analysed once per mesh, one numeric factorisation per envelope.
 #include <functional>
-#include <future>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,7 +25,6 @@
 #include "meshemd/emd/emd.h"
 #include "meshemd/emd/extrema.h"
 #include "meshemd/operators/surface_operators.h"
-#include "meshemd/solver/cholesky.h"
 
 namespace meshemd {
 
@@ -49,19 +46,8 @@ struct FpmdOptions {
 using FpmdProgress = std::function<void(int, int, int)>;
 
 /// \param features feature vertices G (may be empty). Returns method "fpmd"; imfs hold D_k.
-/// \param analysis the symbolic analysis of the envelope pattern (analyse_fpmd_pattern), copied
-/// instead of analysing; null: fpmd analyses it itself. The result does not depend on it.
 Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const std::vector<int>& features,
-                   const FpmdOptions& options = {}, const FpmdProgress& progress = {},
-                   const SharedAnalysis* analysis = nullptr);
-
-/// The symbolic analysis (METIS) of the pattern every FPMD envelope system of this mesh has:
-/// it depends on the connectivity only (edge-aware weights keep explicit zeros), so it can
-/// run before the features are known. The `_async` form runs it on a thread of its own, so
-/// that it overlaps the feature detection; pass `get().get()` to fpmd(). Null without
-/// CHOLMOD (nothing to share).
-std::shared_ptr<const SharedAnalysis> analyse_fpmd_pattern(const SurfaceOperators& ops);
-std::future<std::shared_ptr<const SharedAnalysis>> analyse_fpmd_pattern_async(const SurfaceOperators& ops);
+                   const FpmdOptions& options = {}, const FpmdProgress& progress = {});
 
 /// Edge-aware Laplacian of level g (exposed for tests): rows L_ii = sum_j w_ij, L_ij = -w_ij.
 Eigen::SparseMatrix<double> edge_aware_laplacian(const SurfaceOperators& ops, const Eigen::VectorXd& g,

@@ -31,9 +31,7 @@ class ConstrainedQuadraticSolver {
   /// refactorise many times, and on a 164k-vertex 2-ring system a refactorisation took
   /// 1.36-1.47 s with METIS, 1.38-1.68 s with CHOLMOD's default strategy (which tries AMD and
   /// METIS) and 2.08-2.57 s with AMD (BENCHMARKS.md, BM_FactorizeOrdering).
-  /// `analysis`: a symbolic analysis of A's pattern (with its full diagonal) to copy instead
-  /// of analysing; ignored when the pattern does not match or copies are not available.
-  explicit ConstrainedQuadraticSolver(const Eigen::SparseMatrix<double>& A, const SharedAnalysis* analysis = nullptr);
+  explicit ConstrainedQuadraticSolver(const Eigen::SparseMatrix<double>& A);
   /// false: every solve analyses its system afresh (the "naive" baseline of the benchmarks;
   /// the result is the same).
   void set_reuse_analysis(bool reuse) { reuse_analysis_ = reuse; }
