@@ -134,11 +134,22 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
           0, 16);
     ok = all_ok;
     if (ok) {
-      std::vector<Eigen::Triplet<double>> trip;
-      for (int k = 0; k < m; ++k)
-        for (const auto& [i, v] : cols[static_cast<size_t>(k)]) trip.emplace_back(i, k, v);
-      Eigen::SparseMatrix<double> Y(n, m);
-      Y.setFromTriplets(trip.begin(), trip.end());
+      // Y in compressed columns (row indices sorted), each column's buffer freed once copied.
+      std::vector<int> outer(static_cast<size_t>(m) + 1, 0), inner;
+      std::vector<double> values;
+      for (int k = 0; k < m; ++k) outer[static_cast<size_t>(k) + 1] = outer[static_cast<size_t>(k)] + static_cast<int>(cols[static_cast<size_t>(k)].size());
+      inner.reserve(static_cast<size_t>(outer.back()));
+      values.reserve(static_cast<size_t>(outer.back()));
+      for (auto& col : cols) {
+        std::sort(col.begin(), col.end());
+        for (const auto& [i, v] : col) {
+          inner.push_back(i);
+          values.push_back(v);
+        }
+        std::vector<std::pair<int, double>>().swap(col);
+      }
+      const Eigen::SparseMatrix<double> Y =
+          Eigen::Map<const Eigen::SparseMatrix<double>>(n, m, outer.back(), outer.data(), inner.data(), values.data());
       const Eigen::SparseMatrix<double> Yt = Y.transpose();
       G.resize(m, m);
       // Column blocks of G = Y^T Y, also on both cores.
