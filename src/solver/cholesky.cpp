@@ -6,9 +6,9 @@
 
 #include <algorithm>
 #include <atomic>
-#include <utility>
 #include <cstdlib>
 #include <thread>
+#include <utility>
 
 #ifdef MESHEMD_WITH_CHOLMOD
 #include <Eigen/CholmodSupport>
