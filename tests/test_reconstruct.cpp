@@ -115,7 +115,7 @@ TEST(Reconstruct, MatchesIndependentDenseLeastSquares) {
   for (BoundaryRows rows : {BoundaryRows::NormalPlane, BoundaryRows::NormalLine}) {
     ReconstructionOptions o;
     o.boundary_rows = rows;
-    o.woodbury_first_call_directions = 0;  // first call: CG, second: Woodbury
+    o.max_woodbury_directions = 0;  // CG with M^{-1} alone
     const SurfaceReconstructor rec(c.mesh, c.ops, o);
     const Eigen::VectorXd s_new = rec.signal() + 0.3 * Eigen::VectorXd::Random(c.mesh.num_vertices()) *
                                                      rec.signal().cwiseAbs().mean();
@@ -146,21 +146,25 @@ TEST(Reconstruct, MatchesIndependentDenseLeastSquares) {
     for (int i = 0; i < n; ++i)
       for (int d = 0; d < 3; ++d) err = std::max(err, std::abs(x[3 * i + d] - V(i, d)));
     EXPECT_LT(err / c.ops.mean_edge_length, 1e-8) << boundary_rows_name(rows);
-    EXPECT_GT(rec.last_stats().cg_iterations, 0);  // first call: PCG
-    // Second call: the Woodbury capacitance is built and the solve is exact at once.
-    const Eigen::MatrixXd Vw = rec.solve_targets(targets);
-    EXPECT_LE(rec.last_stats().cg_iterations, 2);
-    EXPECT_LT(rec.last_stats().relative_residual, 1e-12);
-    EXPECT_LT((Vw - V).cwiseAbs().maxCoeff() / c.ops.mean_edge_length, 1e-8) << boundary_rows_name(rows);
-    EXPECT_EQ(rec.factorizations(), 1);
-    // Default options: few directions, so the first call already uses the capacitance.
+    EXPECT_GT(rec.last_stats().cg_iterations, 2);  // PCG with M^{-1} needs many steps here
+    // Default options: after a few CG steps the Woodbury capacitance is built, and from then
+    // on the solve is exact at once.
     ReconstructionOptions d;
     d.boundary_rows = rows;
-    ASSERT_LE(static_cast<int>(c.ops.boundary_vertices.size()), d.woodbury_first_call_directions);
-    const SurfaceReconstructor first(c.mesh, c.ops, d);
-    const Eigen::MatrixXd Vf = first.solve_targets(targets);
-    EXPECT_LE(first.last_stats().cg_iterations, 2);
+    const SurfaceReconstructor wb(c.mesh, c.ops, d);
+    const Eigen::MatrixXd Vf = wb.solve_targets(targets);
+    EXPECT_LE(wb.last_stats().cg_iterations, d.woodbury_after_cg_iterations + 2);
     EXPECT_LT((Vf - V).cwiseAbs().maxCoeff() / c.ops.mean_edge_length, 1e-8) << boundary_rows_name(rows);
+    const Eigen::MatrixXd Vw = wb.solve_targets(targets);
+    EXPECT_LE(wb.last_stats().cg_iterations, 2);
+    EXPECT_LT(wb.last_stats().relative_residual, 1e-12);
+    EXPECT_LT((Vw - V).cwiseAbs().maxCoeff() / c.ops.mean_edge_length, 1e-8) << boundary_rows_name(rows);
+    EXPECT_EQ(wb.factorizations(), 1);
+    // Capacitance at the first solve: exact at once.
+    d.woodbury_after_cg_iterations = 0;
+    const SurfaceReconstructor first(c.mesh, c.ops, d);
+    EXPECT_LT((first.solve_targets(targets) - V).cwiseAbs().maxCoeff() / c.ops.mean_edge_length, 1e-8);
+    EXPECT_LE(first.last_stats().cg_iterations, 2);
   }
 }
 

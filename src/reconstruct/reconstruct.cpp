@@ -124,11 +124,14 @@ Eigen::MatrixXd SurfaceReconstructor::solve_targets(const Eigen::MatrixXd& targe
   Eigen::MatrixXd T = targets;
   project(T);
   const Eigen::MatrixXd rhs = Lt_ * T + D_.asDiagonal() * V_;
-  // The Woodbury capacitance pays for itself from the second reconstruction on, or at once
-  // when there are few directions.
+  // The Woodbury capacitance, once per reconstructor, when CG with M^{-1} alone is slow.
   const int dirs = static_cast<int>(dir_vertex_.size());
-  const int build_at = dirs <= options_.woodbury_first_call_directions ? 1 : 2;
-  if (++calls_ == build_at && dirs > 0 && dirs <= options_.max_woodbury_directions) build_capacitance();
+  const bool may_build = !capacitance_tried_ && dirs > 0 && dirs <= options_.max_woodbury_directions;
+  auto build_once = [this] {
+    capacitance_tried_ = true;
+    build_capacitance();
+  };
+  if (may_build && options_.woodbury_after_cg_iterations == 0) build_once();
   Eigen::MatrixXd X = precondition(rhs);
   stats_ = {};
 
@@ -158,6 +161,15 @@ Eigen::MatrixXd SurfaceReconstructor::solve_targets(const Eigen::MatrixXd& targe
     if (rel <= options_.cg_tolerance) {
       ++it;
       break;
+    }
+    if (!capacitance_tried_ && may_build && it + 1 >= options_.woodbury_after_cg_iterations) {
+      build_once();
+      if (woodbury_) {  // restart from X with the exact preconditioner
+        Z = precondition(R);
+        P = Z;
+        rz = (R.array() * Z.array()).sum();
+        continue;
+      }
     }
     Z = precondition(R);
     const double rz_new = (R.array() * Z.array()).sum();

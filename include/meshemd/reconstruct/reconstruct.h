@@ -13,15 +13,16 @@
 /// Pi = I and a reconstruction is one 3-column solve (a refinement step only when the
 /// residual is above `cg_tolerance`). With projected
 /// boundary rows the system matrix is A = M - L^T (I - Pi) L = M - U U^T, a low-rank change of
-/// M (one column u = l_i e^T per direction e that P_i removes, l_i the i-th row of L). Up to
-/// `max_woodbury_directions` directions, the second reconstruction on a mesh (the first, up to
-/// `woodbury_first_call_directions`) forms the capacitance matrix C = I - U^T M^{-1} U
-/// (CholeskySolver::inverse_gram: U^T M^{-1} U = Y^T Y from sparse triangular solves that visit
-/// only each column's elimination-tree reach) and from then on applies the Woodbury identity
-/// A^{-1} = M^{-1} + M^{-1} U C^{-1} U^T M^{-1}: two 3-column solves (0.05-0.13 s instead of
-/// 1.4-2.5 s of CG). The first reconstruction, and meshes with more directions, use conjugate
-/// gradients preconditioned with M^{-1} on the space of #V by 3 matrices (which also refines
-/// the Woodbury result). Still one factorisation per mesh.
+/// M (one column u = l_i e^T per direction e that P_i removes, l_i the i-th row of L). A solve
+/// is conjugate gradients on the space of #V by 3 matrices preconditioned with M^{-1}; when it
+/// has not converged after `woodbury_after_cg_iterations` steps (and there are at most
+/// `max_woodbury_directions` directions), the reconstructor forms the capacitance matrix
+/// C = I - U^T M^{-1} U once (CholeskySolver::inverse_gram: U^T M^{-1} U = Y^T Y from sparse
+/// triangular solves that visit only each column's elimination-tree reach) and from then on
+/// preconditions with the Woodbury identity A^{-1} = M^{-1} + M^{-1} U C^{-1} U^T M^{-1}, which
+/// is exact (two 3-column solves). Where the projection barely changes the system (a flat
+/// disk: CG converges in a few steps) the capacitance is never paid for. Still one
+/// factorisation per mesh.
 ///
 /// Targets d' (SPEC §5):
 ///   paper: d'_i = s'_i n_i                       (Eq. 16 as printed)
@@ -57,13 +58,13 @@ struct ReconstructionOptions {
   /// (e.g. mannequin-devil, 1e-10, whose degenerate triangles make M ill-conditioned).
   double cg_tolerance = 1e-11;
   int max_woodbury_directions = 4000;  ///< capacitance matrix up to this size (0: never)
-  /// Up to this many directions the capacitance is built at the first reconstruction already
-  /// (otherwise at the second; the first one runs CG). Measured on one reconstructor per mesh:
-  /// mannequin-devil subdivided (51,841 vertices, 128 directions) CG 2.29 s vs capacitance
-  /// 1.15 s + 0.09 s; lion subdivided (29,920 vertices, 410 directions), with the
-  /// capacitance's solves in two threads and the CLI's allocator policy (memory.h):
-  /// precompute + first reconstruction 0.63 s against 1.25 s with CG (meshemd_table1).
-  int woodbury_first_call_directions = 512;
+  /// CG steps with M^{-1} alone before the capacitance is built (0: at the first solve).
+  /// Measured (first reconstruction, one reconstructor per mesh): CG to convergence took
+  /// 1.25 s on lion-30k (410 directions) and 2.35 s on mannequin-52k (128) against 0.12-0.24 s
+  /// with the capacitance, while on a flat disk the direct solve is already converged and the
+  /// capacitance would cost 2.7 s (130k vertices, 512 directions) or 26 s (516k, 1024). With
+  /// one step: lion 0.215 s, mannequin-52k 0.154 s, disk-130k 0.08 s, disk-516k 0.56 s.
+  int woodbury_after_cg_iterations = 1;
   int cg_max_iterations = 2000;
   /// Fill-reducing ordering of M. AMD: cheapest analysis, for one or a few solves. METIS:
   /// dearer analysis, faster solves; for interactive sessions with many filters on one mesh
@@ -126,7 +127,7 @@ class SurfaceReconstructor {
   Eigen::MatrixXd dir_;                      // ... and the direction (rows)
   mutable Eigen::LLT<Eigen::MatrixXd> capacitance_;  // C = I - U^T M^{-1} U, built lazily
   mutable bool woodbury_ = false;
-  mutable int calls_ = 0;
+  mutable bool capacitance_tried_ = false;
   CholeskySolver solver_;
   mutable ReconstructionStats stats_;
 };
