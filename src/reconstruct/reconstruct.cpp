@@ -25,6 +25,8 @@ std::string ReconstructionOptions::validate() const {
   if (!(nu > 0) || !std::isfinite(nu)) return "nu must be a positive number";
   if (!(cg_tolerance > 0)) return "cg_tolerance must be positive";
   if (cg_max_iterations < 1) return "cg_max_iterations must be at least 1";
+  if (woodbury_after_cg_iterations < 0 || max_woodbury_directions < 0)
+    return "woodbury_after_cg_iterations and max_woodbury_directions must be >= 0";
   return {};
 }
 

@@ -21,7 +21,7 @@
 /// triangular solves that visit only each column's elimination-tree reach) and from then on
 /// preconditions with the Woodbury identity A^{-1} = M^{-1} + M^{-1} U C^{-1} U^T M^{-1}, which
 /// is exact (two 3-column solves). Where the projection barely changes the system (a flat
-/// disk: CG converges in a few steps) the capacitance is never paid for. Still one
+/// disk: the first direct solve has converged) the capacitance is never paid for. Still one
 /// factorisation per mesh.
 ///
 /// Targets d' (SPEC §5):
