@@ -148,8 +148,7 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
         }
         std::vector<std::pair<int, double>>().swap(col);
       }
-      const Eigen::SparseMatrix<double> Y =
-          Eigen::Map<const Eigen::SparseMatrix<double>>(n, m, outer.back(), outer.data(), inner.data(), values.data());
+      const Eigen::Map<const Eigen::SparseMatrix<double>> Y(n, m, outer.back(), outer.data(), inner.data(), values.data());
       const Eigen::SparseMatrix<double> Yt = Y.transpose();
       G.resize(m, m);
       // Column blocks of G = Y^T Y, also on both cores.
