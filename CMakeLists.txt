@@ -28,6 +28,15 @@ if(MESHEMD_WITH_CHOLMOD)
   find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
   find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
   find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+  # METIS itself (Debian libmetis-dev, the library CHOLMOD calls): lets the nested dissection
+  # order its two halves in parallel (solver/ordering.h). Without it CHOLMOD calls METIS alone.
+  find_path(METIS_INCLUDE_DIR metis.h)
+  find_library(METIS_LIBRARY metis)
+  if(METIS_INCLUDE_DIR AND METIS_LIBRARY)
+    set(MESHEMD_WITH_METIS ON)
+  else()
+    message(WARNING "METIS not found (libmetis-dev): orderings run on one thread")
+  endif()
 endif()
 
 add_library(meshemd_warnings INTERFACE)

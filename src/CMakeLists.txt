@@ -28,6 +28,8 @@ add_library(meshemd
   core/signal.cpp
   reconstruct/reconstruct.cpp
   solver/cholesky.cpp
+  solver/ordering.cpp
+  solver/gram.cpp
   solver/blas_threads.cpp
   generators/generators.cpp
   generators/subdivision.cpp
@@ -46,5 +48,10 @@ if(MESHEMD_WITH_CHOLMOD)
   target_compile_definitions(meshemd PRIVATE MESHEMD_WITH_CHOLMOD=1)
   target_include_directories(meshemd PRIVATE ${CHOLMOD_INCLUDE_DIR})
   target_link_libraries(meshemd PRIVATE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+  if(MESHEMD_WITH_METIS)
+    target_compile_definitions(meshemd PRIVATE MESHEMD_WITH_METIS=1)
+    target_include_directories(meshemd PRIVATE ${METIS_INCLUDE_DIR})
+    target_link_libraries(meshemd PRIVATE ${METIS_LIBRARY})
+  endif()
 endif()
 set_target_properties(meshemd PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -27,6 +27,8 @@
 #include "meshemd/reconstruct/reconstruct.h"
 #include "meshemd/solver/blas_threads.h"
 #include "meshemd/solver/cholesky.h"
+#include "meshemd/solver/gram.h"
+#include "meshemd/solver/ordering.h"
 #include "meshemd/util/colormap.h"
 #include "meshemd/util/memory.h"
 #include "meshemd/util/parallel.h"

@@ -8,6 +8,7 @@
 #include "meshemd/emd/envelope.h"
 #include "meshemd/emd/extrema.h"
 #include "meshemd/operators/kring.h"
+#include "meshemd/solver/gram.h"
 
 namespace meshemd {
 
@@ -79,14 +80,13 @@ FpmdEnvelopeSystem fpmd_envelope_system(const SurfaceOperators& ops, const Eigen
                                         const std::vector<char>& is_feature, const FpmdOptions& o) {
   const Eigen::Index n = g.size();
   const Eigen::SparseMatrix<double> L = edge_aware_laplacian(ops, g, is_feature, o);
-  FpmdEnvelopeSystem sys{L.transpose() * L, Eigen::VectorXd::Zero(n)};
-  Eigen::VectorXd dg = Eigen::VectorXd::Zero(n);
+  FpmdEnvelopeSystem sys{gram(L), Eigen::VectorXd::Zero(n)};
+  // lambda^2 on the features' diagonal entries (present: every column of L has its diagonal).
   for (Eigen::Index v = 0; v < n; ++v)
     if (is_feature[static_cast<size_t>(v)]) {
-      dg[v] = o.lambda * o.lambda;
-      sys.b[v] = dg[v] * g[v];
+      sys.A.coeffRef(v, v) += o.lambda * o.lambda;
+      sys.b[v] = o.lambda * o.lambda * g[v];
     }
-  sys.A += Eigen::SparseMatrix<double>(dg.asDiagonal());
   return sys;
 }
 

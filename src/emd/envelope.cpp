@@ -5,6 +5,7 @@
 
 #include "meshemd/core/errors.h"
 #include "meshemd/solver/blas_threads.h"
+#include "meshemd/solver/gram.h"
 
 namespace meshemd {
 
@@ -151,7 +152,7 @@ Eigen::SparseMatrix<double> thin_plate_matrix(const SurfaceOperators& ops) {
   const double mean_area = n > 0 ? ops.areas.sum() / static_cast<double>(n) : 1.0;
   Eigen::VectorXd inv(n);
   for (Eigen::Index i = 0; i < n; ++i) inv[i] = 1.0 / std::max(ops.areas[i], 1e-8 * (mean_area > 0 ? mean_area : 1.0));
-  return ops.L.transpose() * inv.asDiagonal() * ops.L;
+  return gram(ops.L, &inv);
 }
 }  // namespace
 

@@ -7,6 +7,7 @@
 
 #include "meshemd/core/errors.h"
 #include "meshemd/core/signal.h"
+#include "meshemd/solver/gram.h"
 
 namespace meshemd {
 
@@ -54,7 +55,7 @@ SurfaceReconstructor::SurfaceReconstructor(const Mesh& mesh, const SurfaceOperat
   Eigen::SparseMatrix<double> Dm(n, n);
   Dm.setIdentity();
   Dm.diagonal() = D_;
-  const Eigen::SparseMatrix<double> M = Lt_ * L_ + Dm;
+  const Eigen::SparseMatrix<double> M = gram(L_) + Dm;
   if (shared && shared->matches(M) && CholeskySolver::can_copy_analysis()) {
     solver_.copy_analysis(shared->solver);
     solver_.factorize(M);

@@ -2,6 +2,7 @@
 
 #include "meshemd/core/errors.h"
 #include "meshemd/solver/blas_threads.h"
+#include "meshemd/solver/ordering.h"
 #include "meshemd/util/parallel.h"
 
 #include <algorithm>
@@ -36,6 +37,29 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
     m_analysisIsOk = true;
     m_factorizationIsOk = false;
     return true;
+  }
+  // Eigen's analyzePattern with a fill-reducing permutation given by the caller (perm[k] is
+  // the row numbered k); CHOLMOD still postorders the elimination tree.
+  bool analyze_given(const Eigen::SparseMatrix<double>& A, const std::vector<int>& perm) {
+    if (m_cholmodFactor) {
+      cholmod_free_factor(&m_cholmodFactor, &cholmod());
+      m_cholmodFactor = nullptr;
+    }
+    cholmod_sparse a = Eigen::viewAsCholmod(A.selfadjointView<Eigen::Lower>());
+    cholmod_common& c = cholmod();
+    const int nmethods = c.nmethods, ordering = c.method[0].ordering, postorder = c.postorder;
+    c.nmethods = 1;
+    c.method[0].ordering = CHOLMOD_GIVEN;
+    c.postorder = 1;
+    m_cholmodFactor = cholmod_analyze_p(&a, const_cast<int*>(perm.data()), nullptr, 0, &c);
+    c.nmethods = nmethods;
+    c.method[0].ordering = ordering;
+    c.postorder = postorder;
+    m_isInitialized = true;
+    m_analysisIsOk = m_cholmodFactor != nullptr;
+    m_factorizationIsOk = false;
+    m_info = m_analysisIsOk ? Eigen::Success : Eigen::NumericalIssue;
+    return m_analysisIsOk;
   }
   // Turns the factor back into its symbolic analysis (frees the numeric values).
   bool drop_numeric() {
@@ -173,6 +197,7 @@ struct CholeskySolver::Impl {
   bool analyzed = false;
   bool factorized = false;
   int n = 0;
+  double lnz = -1;
 };
 
 CholeskySolver::CholeskySolver(Ordering ordering) : impl_(std::make_unique<Impl>()), ordering_(ordering) {
@@ -182,7 +207,7 @@ CholeskySolver::CholeskySolver(Ordering ordering) : impl_(std::make_unique<Impl>
     c.nmethods = 1;
     c.method[0].ordering = CHOLMOD_AMD;
     c.postorder = 1;
-  } else if (ordering == Ordering::Metis) {
+  } else if (ordering == Ordering::Metis || ordering == Ordering::MetisCholmod) {
     c.nmethods = 1;
     c.method[0].ordering = CHOLMOD_METIS;
     c.postorder = 1;
@@ -196,6 +221,7 @@ Ordering CholeskySolver::ordering_or_env(Ordering preferred) {
   const std::string s = e;
   if (s == "amd") return Ordering::Amd;
   if (s == "metis") return Ordering::Metis;
+  if (s == "metis-cholmod") return Ordering::MetisCholmod;
   if (s == "default") return Ordering::Default;
   return preferred;
 }
@@ -214,8 +240,18 @@ std::string CholeskySolver::backend() {
 void CholeskySolver::analyze(const Eigen::SparseMatrix<double>& A) {
   if (A.rows() != A.cols()) throw SolverError("Cholesky: matrix is not square");
   const ScopedNoOpenMP serial_openmp;
-  impl_->solver.analyzePattern(A);
+  bool given = false;
+#ifdef MESHEMD_WITH_CHOLMOD
+  if (ordering_ == Ordering::Metis && nested_dissection_available()) {
+    const std::vector<int> perm = nested_dissection(A);
+    given = static_cast<Eigen::Index>(perm.size()) == A.rows() && impl_->solver.analyze_given(A, perm);
+  }
+#endif
+  if (!given) impl_->solver.analyzePattern(A);  // also the fallback if METIS failed
   if (impl_->solver.info() != Eigen::Success) throw SolverError("Cholesky: symbolic analysis failed");
+#ifdef MESHEMD_WITH_CHOLMOD
+  impl_->lnz = impl_->solver.cholmod().lnz;
+#endif
   impl_->analyzed = true;
   impl_->factorized = false;
   impl_->n = static_cast<int>(A.rows());
@@ -232,6 +268,7 @@ void CholeskySolver::copy_analysis(const CholeskySolver& other) {
   impl_->analyzed = true;
   impl_->factorized = false;
   impl_->n = other.impl_->n;
+  impl_->lnz = other.impl_->lnz;
 }
 
 void CholeskySolver::keep_analysis_only() {
@@ -348,6 +385,7 @@ bool CholeskySolver::can_copy_analysis() {
 }
 
 bool CholeskySolver::factorized() const { return impl_->factorized; }
+double CholeskySolver::factor_nonzeros() const { return impl_->analyzed ? impl_->lnz : -1.0; }
 int CholeskySolver::rows() const { return impl_->n; }
 
 }  // namespace meshemd

@@ -18,13 +18,15 @@ namespace meshemd {
 enum class Ordering {
   Default,  ///< CHOLMOD's default strategy (AMD, METIS tried if AMD fills badly)
   Amd,      ///< approximate minimum degree
-  Metis,    ///< METIS nested dissection
+  Metis,    ///< METIS nested dissection, its halves ordered in parallel (ordering.h) when this
+            ///< build links METIS, else through CHOLMOD
+  MetisCholmod,  ///< METIS nested dissection called by CHOLMOD (one thread)
 };
 
 class CholeskySolver {
  public:
   explicit CholeskySolver(Ordering ordering = Ordering::Default);
-  /// `preferred`, unless the environment variable MESHEMD_ORDERING (default|amd|metis)
+  /// `preferred`, unless the environment variable MESHEMD_ORDERING (default|amd|metis|metis-cholmod)
   /// overrides it (for benchmarks that compare orderings).
   static Ordering ordering_or_env(Ordering preferred);
   ~CholeskySolver();
@@ -63,6 +65,9 @@ class CholeskySolver {
   Eigen::MatrixXd inverse_gram(const Eigen::SparseMatrix<double>& B) const;
   bool factorized() const;
   int rows() const;
+  /// Nonzeros of the Cholesky factor predicted by the symbolic analysis (CHOLMOD's lnz; before
+  /// supernodal amalgamation), the measure of an ordering's fill; -1 without CHOLMOD or analysis.
+  double factor_nonzeros() const;
   Ordering ordering() const { return ordering_; }
   std::int64_t analyses() const { return analyses_; }
   std::int64_t factorizations() const { return factorizations_; }

@@ -1,0 +1,19 @@
+#pragma once
+/// \file gram.h
+/// The weighted Gram matrix A = L^T diag(w) L of a sparse L, the product every system of the
+/// method is built from (the envelopes' L^T L, the thin-plate L^T M^{-1} L, the
+/// reconstruction's L^T L + D). Eigen's sparse product goes through a row-major temporary and
+/// a conversion; this one writes the compressed columns directly, on the machine's cores
+/// (column j = sum over the rows k of column j of L_kj w_k (row k of L)).
+#include <Eigen/Core>
+#include <Eigen/Sparse>
+
+namespace meshemd {
+
+/// L^T diag(w) L (L^T L if `row_weights` is null), n x n for an m x n L. The pattern is the
+/// structural one (explicit zeros of L count, nothing is pruned), so it is the pattern of
+/// Eigen's `L.transpose() * L`; rows sorted, compressed. `threads` as in parallel_chunks.
+Eigen::SparseMatrix<double> gram(const Eigen::SparseMatrix<double>& L, const Eigen::VectorXd* row_weights = nullptr,
+                                 int threads = 0);
+
+}  // namespace meshemd

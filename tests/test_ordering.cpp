@@ -1,0 +1,121 @@
+// The Gram product against Eigen's sparse product; the parallel nested dissection against
+// METIS called by CHOLMOD (a permutation, comparable fill, the same solutions).
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <random>
+#include <vector>
+
+#include "meshemd/generators/generators.h"
+#include "meshemd/operators/surface_operators.h"
+#include "meshemd/solver/cholesky.h"
+#include "meshemd/solver/gram.h"
+#include "meshemd/solver/ordering.h"
+
+using namespace meshemd;
+
+namespace {
+bool same_pattern(const Eigen::SparseMatrix<double>& a, const Eigen::SparseMatrix<double>& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() && a.nonZeros() == b.nonZeros() &&
+         std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.outerSize() + 1, b.outerIndexPtr()) &&
+         std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), b.innerIndexPtr());
+}
+
+Eigen::SparseMatrix<double> eigen_gram(const Eigen::SparseMatrix<double>& L, const Eigen::VectorXd* w) {
+  Eigen::SparseMatrix<double> A = w ? Eigen::SparseMatrix<double>(L.transpose() * w->asDiagonal() * L)
+                                    : Eigen::SparseMatrix<double>(L.transpose() * L);
+  A.makeCompressed();
+  return A;
+}
+
+// Two disjoint icospheres: a graph with two components.
+Mesh two_spheres(int sub) {
+  const Mesh a = icosphere(sub);
+  Mesh m;
+  m.V.resize(2 * a.V.rows(), 3);
+  m.V << a.V, a.V.rowwise() + Eigen::RowVector3d(3, 0, 0);
+  m.F.resize(2 * a.F.rows(), 3);
+  m.F << a.F, a.F.array() + static_cast<int>(a.V.rows());
+  return m;
+}
+}  // namespace
+
+TEST(Gram, MatchesEigensProductInPatternAndValues) {
+  // A random rectangular matrix with explicit zeros (they must stay in the pattern).
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> row(0, 299), col(0, 199);
+  std::uniform_real_distribution<double> val(-1, 1);
+  std::vector<Eigen::Triplet<double>> trip;
+  for (int e = 0; e < 1500; ++e) trip.emplace_back(row(rng), col(rng), e % 10 == 0 ? 0.0 : val(rng));
+  Eigen::SparseMatrix<double> R(300, 200);
+  R.setFromTriplets(trip.begin(), trip.end());
+  const Eigen::VectorXd wr = Eigen::VectorXd::Random(300).cwiseAbs();
+  // The cotan Laplacian of a 40k-vertex sphere: several chunks on two threads.
+  const Mesh m = icosphere(6);
+  const SurfaceOperators ops = build_surface_operators(m);
+  const Eigen::VectorXd wl = ops.areas.cwiseInverse();
+  struct Case {
+    const Eigen::SparseMatrix<double>* L;
+    const Eigen::VectorXd* w;
+  };
+  for (const Case& c : {Case{&R, nullptr}, Case{&R, &wr}, Case{&ops.L, nullptr}, Case{&ops.L, &wl}})
+    for (int threads : {1, 2}) {
+      const Eigen::SparseMatrix<double> A = gram(*c.L, c.w, threads), ref = eigen_gram(*c.L, c.w);
+      ASSERT_TRUE(A.isCompressed());
+      EXPECT_TRUE(same_pattern(A, ref)) << threads;
+      EXPECT_LE((A - ref).norm(), 1e-14 * ref.norm()) << threads;
+      EXPECT_EQ((A - Eigen::SparseMatrix<double>(A.transpose())).norm(), 0.0);  // exactly symmetric
+    }
+  EXPECT_THROW(gram(R, &wl), std::exception);
+}
+
+TEST(Ordering, ParallelNestedDissectionIsAPermutationWithMetisFill) {
+  if (!nested_dissection_available()) GTEST_SKIP() << "built without METIS";
+  const Mesh m = two_spheres(6);  // 81,924 vertices in two components
+  const SurfaceOperators ops = build_surface_operators(m);
+  Eigen::SparseMatrix<double> I(m.num_vertices(), m.num_vertices());
+  I.setIdentity();
+  const Eigen::SparseMatrix<double> A = gram(ops.L) + 0.01 * I;
+  NestedDissectionOptions o;
+  o.threads = 2;
+  const std::vector<int> p = nested_dissection(A, o);
+  ASSERT_EQ(static_cast<Eigen::Index>(p.size()), A.rows());
+  std::vector<int> sorted = p;
+  std::sort(sorted.begin(), sorted.end());
+  for (int k = 0; k < static_cast<int>(sorted.size()); ++k) ASSERT_EQ(sorted[static_cast<size_t>(k)], k);
+  EXPECT_EQ(nested_dissection(A, o), p);  // deterministic
+  NestedDissectionOptions in_process = o;  // the same halves, one after the other
+  in_process.separate_processes = false;
+  EXPECT_EQ(nested_dissection(A, in_process), p);
+  // Fill within a few per cent of METIS's own ordering (armadillo-416k: +0.4 %), and well
+  // below AMD's; the solutions agree.
+  CholeskySolver par(Ordering::Metis), ser(Ordering::MetisCholmod), amd(Ordering::Amd);
+  par.compute(A);
+  ser.compute(A);
+  amd.compute(A);
+  EXPECT_LT(par.factor_nonzeros(), 1.05 * ser.factor_nonzeros());
+  EXPECT_LT(par.factor_nonzeros(), amd.factor_nonzeros());
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(A.rows());
+  const Eigen::VectorXd x = par.solve(b), y = ser.solve(b);
+  EXPECT_LT((A * x - b).norm() / b.norm(), 1e-10);
+  EXPECT_LT((x - y).norm() / y.norm(), 1e-9);
+}
+
+TEST(Ordering, SmallAndEdgelessPatternsGiveValidPermutations) {
+  if (!nested_dissection_available()) GTEST_SKIP() << "built without METIS";
+  for (int n : {0, 1, 2, 5, 1000}) {
+    Eigen::SparseMatrix<double> D(n, n);
+    D.setIdentity();
+    std::vector<int> p = nested_dissection(D);
+    ASSERT_EQ(static_cast<int>(p.size()), n);
+    std::sort(p.begin(), p.end());
+    for (int k = 0; k < n; ++k) ASSERT_EQ(p[static_cast<size_t>(k)], k);
+  }
+  // Upper-triangle entries are ignored (CHOLMOD reads the lower triangle), as in analyze().
+  const SurfaceOperators ops = build_surface_operators(icosphere(2));
+  const Eigen::SparseMatrix<double> full = gram(ops.L);
+  const Eigen::SparseMatrix<double> lower = full.triangularView<Eigen::Lower>();
+  EXPECT_EQ(nested_dissection(full), nested_dissection(lower));
+  EXPECT_TRUE(nested_dissection(Eigen::SparseMatrix<double>(3, 4)).empty());
+}
