@@ -4,7 +4,7 @@
 //        [--repeat 3] [--mode optimised|serial|naive]
 // Modes: optimised (the library's defaults), serial (envelopes one after the other, one
 // shared analysis), naive (every envelope system analysed and factorised from scratch, one
-// thread, BLAS included). Also measures the floor: one analysis + factorisation + solve of the
+// thread, BLAS, orderings and loops included). Also measures the floor: one analysis + factorisation + solve of the
 // decomposition's first envelope system (the cost of a single direct solve of that matrix).
 // Prints one JSON object. scripts/table1.sh runs every row in its own process, so that the
 // peak RSS (getrusage) is the row's own.
@@ -114,7 +114,10 @@ int main(int argc, char** argv) {
   if (mode != "optimised") eo.parallel_envelopes = fo.parallel_envelopes = false;
   if (mode == "naive") eo.reuse_analysis = fo.reuse_analysis = false;
   std::optional<ScopedBlasThreads> one_thread;
-  if (mode == "naive") one_thread.emplace(1);
+  if (mode == "naive") {
+    one_thread.emplace(1);
+    setenv("MESHEMD_THREADS", "1", 1);  // orderings and loops on one thread too (parallel.h)
+  }
   // The allocator policy of the CLI (memory.h); the naive pipeline keeps the C library's default.
   const bool retained = mode != "naive" && retain_freed_memory();
   try {
