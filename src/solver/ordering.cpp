@@ -12,6 +12,9 @@
 #include <sys/mman.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #endif
 
 namespace meshemd {
@@ -88,6 +91,12 @@ ChildOrdering start_child(Graph& g, int depth, const NestedDissectionOptions& o)
   slot[0] = 0;  // set to 1 by a child that finished
   c.pid = fork();
   if (c.pid == 0) {
+#if defined(__GLIBC__)
+    // The parent's heap is shared copy-on-write: METIS's work memory comes from fresh
+    // mappings instead of the retained heap (memory.h), so that no page of it is copied.
+    mallopt(M_MMAP_MAX, 1 << 20);
+    mallopt(M_MMAP_THRESHOLD, 256 * 1024);
+#endif
     try {
       const std::vector<idx_t> p = order(std::move(g), depth, o);
       std::copy(p.begin(), p.end(), slot + 1);
@@ -128,11 +137,21 @@ std::vector<idx_t> order(Graph g, int depth, const NestedDissectionOptions& o) {
   std::vector<idx_t> ids0, ids1;
   Graph g0 = induced(g, part, 0, ids0), g1 = induced(g, part, 1, ids1);
   g = Graph{};  // the halves hold what is still needed
+  // Both halves in children, the parent only waits: a parent that ordered one half itself
+  // would write to its heap while a child shares it, and pay a page copy per page written.
   std::vector<idx_t> p0, p1;
-  ChildOrdering child;
-  if (o.separate_processes) child = start_child(g1, depth - 1, o);
-  p0 = order(std::move(g0), depth - 1, o);
-  if (!finish_child(child, p1, g1.size())) p1 = order(std::move(g1), depth - 1, o);
+  ChildOrdering c0, c1;
+  if (o.separate_processes) {
+    c0 = start_child(g0, depth - 1, o);
+    c1 = start_child(g1, depth - 1, o);
+  }
+  const bool second_running = c1.pid > 0;
+  if (!second_running) {  // no child for it: order it here (and release its mapping)
+    finish_child(c1, p1, 0);
+    p1 = order(std::move(g1), depth - 1, o);
+  }
+  if (!finish_child(c0, p0, g0.size())) p0 = order(std::move(g0), depth - 1, o);
+  if (second_running && !finish_child(c1, p1, g1.size())) p1 = order(std::move(g1), depth - 1, o);
   std::vector<idx_t> perm;
   perm.reserve(static_cast<size_t>(n));
   for (const idx_t v : p0) perm.push_back(ids0[static_cast<size_t>(v)]);
