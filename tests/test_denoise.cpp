@@ -3,11 +3,13 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <utility>
 
 #include "meshemd/denoise/denoise.h"
+#include "meshemd/denoise/fpmd.h"
 #include "meshemd/metrics/compare.h"
 #include "meshemd/metrics/noise.h"
 #include "test_helpers.h"
@@ -44,6 +46,48 @@ TEST(Fpmd, LevelsPlusResidueSumToTheInput) {
   for (const auto& f : d.imfs) sum += f;
   EXPECT_LT((sum - s).norm() / s.norm(), 1e-12);
   EXPECT_TRUE(d.residue.allFinite());
+}
+
+// The edge-aware Laplacian (Eq. 13-14) against the formula evaluated entry by entry: row i
+// holds -w_ij on the 1-ring and sum_j w_ij on the diagonal, w_ij = max(exp(-(g_i - g_j)^2 /
+// (2 tau sigma_i^2)), floor) with sigma_i the deviation of g over {i} and its 1-ring, and 0
+// from a feature vertex to a non-feature one; nothing else is stored.
+TEST(Fpmd, EdgeAwareLaplacianHoldsTheWeightsOfEq13) {
+  const NoisyFandisk fandisk;
+  const MeshTopology& t = fandisk.ops.topology;
+  const Eigen::VectorXd& g = fandisk.s;
+  std::vector<char> is_feature(static_cast<size_t>(t.num_vertices), 0);
+  for (int v : fandisk.features) is_feature[static_cast<size_t>(v)] = 1;
+  ASSERT_FALSE(fandisk.features.empty());
+  FpmdOptions o;
+  const Eigen::SparseMatrix<double> L = edge_aware_laplacian(fandisk.ops, g, is_feature, o);
+  ASSERT_TRUE(L.isCompressed());
+  EXPECT_EQ(L.nonZeros(), static_cast<Eigen::Index>(t.vv.size()) + t.num_vertices);
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> R = L;
+  int zeros = 0;
+  const double floor2 = std::pow(1e-12 * g.cwiseAbs().maxCoeff(), 2);
+  for (int i = 0; i < t.num_vertices; ++i) {
+    const auto nb = t.neighbors(i);
+    double mean = g[i], var = 0;
+    for (int j : nb) mean += g[j];
+    mean /= static_cast<double>(nb.size() + 1);
+    var += (g[i] - mean) * (g[i] - mean);
+    for (int j : nb) var += (g[j] - mean) * (g[j] - mean);
+    var /= static_cast<double>(nb.size() + 1);
+    var = std::max(var, floor2);  // the flat-region floor
+    double sum = 0, row = 0;
+    for (int j : nb) {
+      const bool cut = is_feature[static_cast<size_t>(i)] && !is_feature[static_cast<size_t>(j)];
+      const double w = cut ? 0.0 : std::max(std::exp(-(g[i] - g[j]) * (g[i] - g[j]) / (2 * o.tau * var)), o.weight_floor);
+      ASSERT_NEAR(R.coeff(i, j), -w, 1e-14) << i << " " << j;
+      sum += w;
+      zeros += cut;
+    }
+    ASSERT_NEAR(R.coeff(i, i), sum, 1e-13) << i;
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(R, i); it; ++it) row += it.value();
+    ASSERT_NEAR(row, 0.0, 1e-13) << i;
+  }
+  EXPECT_GT(zeros, 0);  // the feature cut is exercised (explicit zeros stay in the pattern)
 }
 
 TEST(Fpmd, FasterEnvelopeSolversDoNotChangeTheLevels) {

@@ -9,6 +9,7 @@
 #include "meshemd/emd/extrema.h"
 #include "meshemd/operators/kring.h"
 #include "meshemd/solver/gram.h"
+#include "meshemd/util/parallel.h"
 
 namespace meshemd {
 
@@ -46,34 +47,44 @@ Eigen::SparseMatrix<double> edge_aware_laplacian(const SurfaceOperators& ops, co
   const int n = t.num_vertices;
   const double scale = g.size() ? g.cwiseAbs().maxCoeff() : 0.0;
   const double tiny = std::max(1e-12 * scale, 1e-300);
-  std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(t.vv.size() + static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    const auto nb = t.neighbors(i);
-    // sigma_i: standard deviation of g over {i} and its 1-ring.
-    double mean = g[i];
-    for (int j : nb) mean += g[j];
-    mean /= static_cast<double>(nb.size() + 1);
-    double var = (g[i] - mean) * (g[i] - mean);
-    for (int j : nb) var += (g[j] - mean) * (g[j] - mean);
-    var = std::max(var / static_cast<double>(nb.size() + 1), tiny * tiny);
-    const bool fi = is_feature[static_cast<size_t>(i)];
-    double sum = 0;
-    for (int j : nb) {
-      double w = 0;
-      if (!fi || is_feature[static_cast<size_t>(j)]) {
-        const double d = g[i] - g[j];
-        w = std::max(std::exp(-d * d / (2 * o.tau * var)), o.weight_floor);
+  // Row i holds {i} and its 1-ring (ascending, as vv is): written directly in compressed rows,
+  // the rows on both cores, then stored by columns.
+  Eigen::SparseMatrix<double, Eigen::RowMajor> R(n, n);
+  R.resizeNonZeros(static_cast<Eigen::Index>(t.vv.size()) + n);
+  int* outer = R.outerIndexPtr();
+  for (int i = 0; i <= n; ++i) outer[i] = t.vv_offsets[static_cast<size_t>(i)] + i;
+  int* cols = R.innerIndexPtr();
+  double* vals = R.valuePtr();
+  parallel_chunks(n, [&](std::int64_t i0, std::int64_t i1) {
+    for (auto i = static_cast<int>(i0); i < static_cast<int>(i1); ++i) {
+      const auto nb = t.neighbors(i);
+      // sigma_i: standard deviation of g over {i} and its 1-ring.
+      double mean = g[i];
+      for (int j : nb) mean += g[j];
+      mean /= static_cast<double>(nb.size() + 1);
+      double var = (g[i] - mean) * (g[i] - mean);
+      for (int j : nb) var += (g[j] - mean) * (g[j] - mean);
+      var = std::max(var / static_cast<double>(nb.size() + 1), tiny * tiny);
+      const bool fi = is_feature[static_cast<size_t>(i)];
+      double sum = 0;
+      int q = outer[i], diag = -1;
+      for (int j : nb) {
+        if (diag < 0 && j > i) diag = q++;
+        double w = 0;
+        if (!fi || is_feature[static_cast<size_t>(j)]) {
+          const double d = g[i] - g[j];
+          w = std::max(std::exp(-d * d / (2 * o.tau * var)), o.weight_floor);
+        }
+        cols[q] = j;
+        vals[q++] = -w;  // explicit zeros keep the pattern fixed
+        sum += w;
       }
-      trip.emplace_back(i, j, -w);  // explicit zeros keep the pattern fixed
-      sum += w;
+      if (diag < 0) diag = q;
+      cols[diag] = i;
+      vals[diag] = sum;
     }
-    trip.emplace_back(i, i, sum);
-  }
-  Eigen::SparseMatrix<double> L(n, n);
-  L.setFromTriplets(trip.begin(), trip.end());
-  L.makeCompressed();
-  return L;
+  });
+  return Eigen::SparseMatrix<double>(R);
 }
 
 FpmdEnvelopeSystem fpmd_envelope_system(const SurfaceOperators& ops, const Eigen::VectorXd& g,
