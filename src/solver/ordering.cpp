@@ -124,7 +124,7 @@ bool finish_child(ChildOrdering& c, std::vector<idx_t>& out, idx_t n) {
 }
 
 // Nested dissection of g with `depth` levels of parallel splits: a balanced vertex separator,
-// the two halves ordered at the same time (one in a child process), the separator last.
+// the two halves ordered at the same time (each in a child process), the separator last.
 std::vector<idx_t> order(Graph g, int depth, const NestedDissectionOptions& o) {
   if (depth <= 0 || g.size() < o.parallel_min_vertices || g.adj.empty()) return node_nd(g);
   idx_t n = g.size(), sepsize = 0;

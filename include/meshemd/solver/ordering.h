@@ -6,11 +6,12 @@
 /// 416k vertices). Nested dissection splits the graph by a vertex separator and orders the
 /// two halves independently, so the halves can be ordered at the same time: one
 /// METIS_ComputeVertexSeparator on the whole graph (balanced, ~7 % of the sequential time),
-/// then METIS_NodeND on each half at the same time, the separator numbered last. The second
-/// half is ordered in a child process (fork), not a thread: METIS draws random numbers from
-/// the C library's process-wide rand(), so two threads would change each other's orderings
-/// from run to run; a child has its own, and the permutation is exactly that of ordering the
-/// halves one after the other (the fallback if the child cannot be started).
+/// then METIS_NodeND on each half at the same time, the separator numbered last. Each half is
+/// ordered in a child process (fork), not a thread: METIS draws random numbers from the C
+/// library's process-wide rand(), so two threads would change each other's orderings from run
+/// to run; a child has its own, and the permutation is exactly that of ordering the halves one
+/// after the other in this process (the fallback if a child cannot be started or fails).
+/// MESHEMD_THREADS=1 (parallel.h) orders with one METIS_NodeND call and starts no process.
 #include <cstdint>
 #include <vector>
 
@@ -25,7 +26,7 @@ struct NestedDissectionOptions {
   /// within 3 % of the smaller, so both orderings finish together (METIS's default, 200, left
   /// armadillo-416k at 244k / 171k).
   int split_imbalance = 30;
-  /// Order the second half of each split in a child process (false: after the first, in this
+  /// Order the halves of each split in child processes (false: one after the other in this
   /// process; the same permutation, for tests and for hosts that must not fork).
   bool separate_processes = true;
 };
