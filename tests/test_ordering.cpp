@@ -66,6 +66,14 @@ TEST(Gram, MatchesEigensProductInPatternAndValues) {
       EXPECT_TRUE(same_pattern(A, ref)) << threads;
       EXPECT_LE((A - ref).norm(), 1e-14 * ref.norm()) << threads;
       EXPECT_EQ((A - Eigen::SparseMatrix<double>(A.transpose())).norm(), 0.0);  // exactly symmetric
+      // L stored by rows, and L not compressed: the same matrix, bit for bit.
+      const Eigen::SparseMatrix<double, Eigen::RowMajor> Lr = *c.L;
+      const Eigen::SparseMatrix<double> Ar = gram(Lr, c.w, threads);
+      EXPECT_TRUE(same_pattern(Ar, A));
+      EXPECT_EQ((Ar - A).norm(), 0.0);
+      Eigen::SparseMatrix<double> Lu = *c.L;
+      Lu.uncompress();
+      EXPECT_EQ((gram(Lu, c.w, threads) - A).norm(), 0.0);
     }
   EXPECT_THROW(gram(R, &wl), std::exception);
 }

@@ -41,14 +41,15 @@ Extrema kring_extrema(const MeshTopology& t, const Eigen::VectorXd& g, int k, do
   return e;
 }
 
-Eigen::SparseMatrix<double> edge_aware_laplacian(const SurfaceOperators& ops, const Eigen::VectorXd& g,
-                                                 const std::vector<char>& is_feature, const FpmdOptions& o) {
+namespace {
+// Eq. 13-14 by rows: row i holds {i} and its 1-ring (ascending, as vv is), written directly in
+// compressed rows, the rows on both cores.
+Eigen::SparseMatrix<double, Eigen::RowMajor> edge_aware_rows(const SurfaceOperators& ops, const Eigen::VectorXd& g,
+                                                             const std::vector<char>& is_feature, const FpmdOptions& o) {
   const MeshTopology& t = ops.topology;
   const int n = t.num_vertices;
   const double scale = g.size() ? g.cwiseAbs().maxCoeff() : 0.0;
   const double tiny = std::max(1e-12 * scale, 1e-300);
-  // Row i holds {i} and its 1-ring (ascending, as vv is): written directly in compressed rows,
-  // the rows on both cores, then stored by columns.
   Eigen::SparseMatrix<double, Eigen::RowMajor> R(n, n);
   R.resizeNonZeros(static_cast<Eigen::Index>(t.vv.size()) + n);
   int* outer = R.outerIndexPtr();
@@ -84,14 +85,19 @@ Eigen::SparseMatrix<double> edge_aware_laplacian(const SurfaceOperators& ops, co
       vals[diag] = sum;
     }
   });
-  return Eigen::SparseMatrix<double>(R);
+  return R;
+}
+}  // namespace
+
+Eigen::SparseMatrix<double> edge_aware_laplacian(const SurfaceOperators& ops, const Eigen::VectorXd& g,
+                                                 const std::vector<char>& is_feature, const FpmdOptions& o) {
+  return Eigen::SparseMatrix<double>(edge_aware_rows(ops, g, is_feature, o));
 }
 
 FpmdEnvelopeSystem fpmd_envelope_system(const SurfaceOperators& ops, const Eigen::VectorXd& g,
                                         const std::vector<char>& is_feature, const FpmdOptions& o) {
   const Eigen::Index n = g.size();
-  const Eigen::SparseMatrix<double> L = edge_aware_laplacian(ops, g, is_feature, o);
-  FpmdEnvelopeSystem sys{gram(L), Eigen::VectorXd::Zero(n)};
+  FpmdEnvelopeSystem sys{gram(edge_aware_rows(ops, g, is_feature, o)), Eigen::VectorXd::Zero(n)};
   // lambda^2 on the features' diagonal entries (present: every column of L has its diagonal).
   for (Eigen::Index v = 0; v < n; ++v)
     if (is_feature[static_cast<size_t>(v)]) {

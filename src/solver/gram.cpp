@@ -8,19 +8,21 @@
 
 namespace meshemd {
 
-Eigen::SparseMatrix<double> gram(const Eigen::SparseMatrix<double>& L, const Eigen::VectorXd* w, int threads) {
-  if (w && w->size() != L.rows()) throw InvalidInput("gram: one weight per row of L is needed");
-  Eigen::SparseMatrix<double> Lc = L;  // compressed copies: column access to L and to its rows
-  Lc.makeCompressed();
-  Eigen::SparseMatrix<double> Lt = Lc.transpose();
-  Lt.makeCompressed();
+namespace {
+
+using RowMajorMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+
+// L^T diag(w) L from L by columns (Lc) and by rows (Lr), both compressed.
+Eigen::SparseMatrix<double> gram_core(const Eigen::SparseMatrix<double>& Lc, const RowMajorMatrix& Lr,
+                                      const Eigen::VectorXd* w, int threads) {
+  if (w && w->size() != Lc.rows()) throw InvalidInput("gram: one weight per row of L is needed");
   const int n = static_cast<int>(Lc.cols());
   const int* lp = Lc.outerIndexPtr();
   const int* li = Lc.innerIndexPtr();
   const double* lx = Lc.valuePtr();
-  const int* tp = Lt.outerIndexPtr();
-  const int* ti = Lt.innerIndexPtr();
-  const double* tx = Lt.valuePtr();
+  const int* tp = Lr.outerIndexPtr();  // row k of L: entries tp[k] .. tp[k+1] - 1
+  const int* ti = Lr.innerIndexPtr();
+  const double* tx = Lr.valuePtr();
   constexpr std::int64_t min_chunk = 4096;
   // Pass 1: the number of entries of each column (marker per chunk, stamped with the column).
   std::vector<int> outer(static_cast<size_t>(n) + 1, 0);
@@ -81,6 +83,29 @@ Eigen::SparseMatrix<double> gram(const Eigen::SparseMatrix<double>& L, const Eig
       },
       threads, min_chunk);
   return A;
+}
+
+}  // namespace
+
+Eigen::SparseMatrix<double> gram(const Eigen::SparseMatrix<double>& L, const Eigen::VectorXd* w, int threads) {
+  if (!L.isCompressed()) {
+    Eigen::SparseMatrix<double> Lc = L;
+    Lc.makeCompressed();
+    return gram(Lc, w, threads);
+  }
+  const RowMajorMatrix Lr = L;  // storage order change: compressed rows
+  return gram_core(L, Lr, w, threads);
+}
+
+Eigen::SparseMatrix<double> gram(const Eigen::SparseMatrix<double, Eigen::RowMajor>& L, const Eigen::VectorXd* w,
+                                 int threads) {
+  if (!L.isCompressed()) {
+    RowMajorMatrix Lr = L;
+    Lr.makeCompressed();
+    return gram(Lr, w, threads);
+  }
+  const Eigen::SparseMatrix<double> Lc = L;  // storage order change: compressed columns
+  return gram_core(Lc, L, w, threads);
 }
 
 }  // namespace meshemd

@@ -15,5 +15,9 @@ namespace meshemd {
 /// Eigen's `L.transpose() * L`; rows sorted, compressed. `threads` as in parallel_chunks.
 Eigen::SparseMatrix<double> gram(const Eigen::SparseMatrix<double>& L, const Eigen::VectorXd* row_weights = nullptr,
                                  int threads = 0);
+/// The same for an L stored by rows (as the FPMD weights are built), without converting it
+/// first: the product needs L both by columns and by rows, and one of the two is the input.
+Eigen::SparseMatrix<double> gram(const Eigen::SparseMatrix<double, Eigen::RowMajor>& L,
+                                 const Eigen::VectorXd* row_weights = nullptr, int threads = 0);
 
 }  // namespace meshemd
