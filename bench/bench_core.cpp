@@ -128,25 +128,71 @@ void BM_SecondFilter(benchmark::State& state) {
   state.counters["cg_iterations"] = filter->reconstructor().last_stats().cg_iterations;
 }
 
-// One FPMD level's envelope system A = L_w^T L_w + λ² D_G (edge-aware weights, Eq. 13-15)
-// on armadillo Loop x2 (416,002 vertices), built from the signal.
-void BM_FpmdLevelSystem(benchmark::State& state) {
-  static const Mesh m = loop_subdivide(read_mesh(std::string(MESHEMD_DATA_DIR) + "/armadillo.off").mesh, 2);
-  static const SurfaceOperators ops = build_surface_operators(m);
-  static const Eigen::VectorXd s = mean_curvature_signal(ops, m.V);
-  static const std::vector<int> feat = detect_features(m, ops.topology);
-  std::vector<char> is_feature(static_cast<size_t>(m.num_vertices()), 0);
-  for (int v : feat) is_feature[static_cast<size_t>(v)] = 1;
+// Armadillo Loop x2 (416,002 vertices), its signal and its detected features, built once.
+struct Armadillo416 {
+  Mesh m;
+  SurfaceOperators ops;
+  Eigen::VectorXd s;
+  std::vector<char> is_feature;
   FpmdOptions o;
-  o.t = 0.6;
-  o.tau = 0.6;
-  for (auto _ : state) benchmark::DoNotOptimize(fpmd_envelope_system(ops, s, is_feature, o).A.nonZeros());
-  state.counters["vertices"] = m.num_vertices();
+};
+const Armadillo416& armadillo416() {
+  static const Armadillo416 a = [] {
+    Armadillo416 x;
+    x.m = loop_subdivide(read_mesh(std::string(MESHEMD_DATA_DIR) + "/armadillo.off").mesh, 2);
+    x.ops = build_surface_operators(x.m);
+    x.s = mean_curvature_signal(x.ops, x.m.V);
+    x.is_feature.assign(static_cast<size_t>(x.m.num_vertices()), 0);
+    for (int v : detect_features(x.m, x.ops.topology)) x.is_feature[static_cast<size_t>(v)] = 1;
+    x.o.t = 0.6;  // Table 1's armadillo row
+    x.o.tau = 0.6;
+    return x;
+  }();
+  return a;
+}
+
+// One FPMD level's envelope system A = L_w^T L_w + λ² D_G (edge-aware weights, Eq. 13-15)
+// on armadillo-416k, built from the signal.
+void BM_FpmdLevelSystem(benchmark::State& state) {
+  const Armadillo416& a = armadillo416();
+  for (auto _ : state) benchmark::DoNotOptimize(fpmd_envelope_system(a.ops, a.s, a.is_feature, a.o).A.nonZeros());
+  state.counters["vertices"] = a.m.num_vertices();
+}
+
+// One FPMD level's pair of envelopes on armadillo-416k (level 1: the 1-ring extrema of the
+// signal, features free): constraints eliminated, two numeric factorisations (in two threads
+// with range(0) = 1, one after the other with 0) and solves. The symbolic analysis is done
+// once, outside the timing, as in fpmd().
+void BM_FpmdEnvelopePair(benchmark::State& state) {
+  const Armadillo416& a = armadillo416();
+  const auto [A, b] = fpmd_envelope_system(a.ops, a.s, a.is_feature, a.o);
+  const int n = a.m.num_vertices();
+  Extrema e = kring_extrema(a.ops.topology, a.s, 1, a.o.t, 0.0);
+  std::vector<char> cmax(static_cast<size_t>(n), 0), cmin(static_cast<size_t>(n), 0);
+  for (int v : e.maxima) cmax[static_cast<size_t>(v)] = a.is_feature[static_cast<size_t>(v)] ? 0 : 1;
+  for (int v : e.minima) cmin[static_cast<size_t>(v)] = a.is_feature[static_cast<size_t>(v)] ? 0 : 1;
+  ConstrainedQuadraticSolver solver(A);
+  for (auto _ : state) {
+    const auto [U, D] = solver.solve_pair(b, cmax, a.s, cmin, a.s, state.range(0) != 0);
+    benchmark::DoNotOptimize(U.data());
+    benchmark::DoNotOptimize(D.data());
+  }
+  state.counters["vertices"] = n;
+}
+
+// Feature detection (bilateral normal filtering, 10 passes, then voting; paper §6.3) on
+// armadillo-416k.
+void BM_DetectFeatures(benchmark::State& state) {
+  const Armadillo416& a = armadillo416();
+  for (auto _ : state) benchmark::DoNotOptimize(detect_features(a.m, a.ops.topology).size());
+  state.counters["vertices"] = a.m.num_vertices();
 }
 
 }  // namespace
 
 BENCHMARK(BM_FpmdLevelSystem)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FpmdEnvelopePair)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DetectFeatures)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SecondFilter)->ArgsProduct({{0, 1, 2}, {1, 2}, {11, 13}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FactorizeOrdering)->ArgsProduct({{2}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Emd)->Arg(3)->Arg(4)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);

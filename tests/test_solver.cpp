@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "meshemd/core/errors.h"
 #include "meshemd/generators/generators.h"
 #include "meshemd/operators/surface_operators.h"
 #include "meshemd/solver/cholesky.h"
@@ -83,6 +84,72 @@ TEST(Cholesky, CopiedAnalysisFactorisesAnotherMatrixOfThePattern) {
   const Eigen::VectorXd b = Eigen::VectorXd::Random(A.rows());
   EXPECT_LT((C * c.solve(b) - b).norm() / b.norm(), 1e-12);
   EXPECT_LT((A * a.solve(b) - b).norm() / b.norm(), 1e-10);
+}
+
+// S = tril(P A P^T) gathered through PermutedLower against Eigen's own symmetric permutation.
+TEST(Cholesky, PermutedLowerIsTheLowerTriangleOfThePermutedMatrix) {
+  if (CholeskySolver::backend() != "cholmod") GTEST_SKIP() << "needs CHOLMOD";
+  Eigen::SparseMatrix<double> A = two_ring_system(0.01);
+  for (Eigen::Index k = 0; k < A.nonZeros(); ++k) A.valuePtr()[k] += 1e-3 * static_cast<double>(k % 7);  // distinct values
+  A = Eigen::SparseMatrix<double>(A.selfadjointView<Eigen::Lower>());  // symmetric again
+  A.makeCompressed();
+  CholeskySolver s(Ordering::Metis);
+  s.analyze(A);
+  const std::vector<int> perm = s.permutation();
+  ASSERT_EQ(static_cast<Eigen::Index>(perm.size()), A.rows());
+  const PermutedLower p = PermutedLower::build(A, perm);
+  ASSERT_TRUE(p.valid());
+  Eigen::SparseMatrix<double> S;
+  p.gather(A.valuePtr(), S);
+  // Eigen: (P A P^T)(i, j) = A(perm[i], perm[j]), i.e. new index of old row r is inv[r].
+  Eigen::VectorXi inv(A.rows());
+  for (int k = 0; k < A.rows(); ++k) inv[perm[static_cast<size_t>(k)]] = k;
+  const Eigen::PermutationMatrix<Eigen::Dynamic> P(inv);
+  Eigen::SparseMatrix<double> full;
+  full = A.twistedBy(P);
+  const Eigen::SparseMatrix<double> ref = full.triangularView<Eigen::Lower>();
+  ASSERT_EQ(S.nonZeros(), ref.nonZeros());
+  EXPECT_EQ((Eigen::MatrixXd(S) - Eigen::MatrixXd(ref)).cwiseAbs().maxCoeff(), 0.0);
+  // Rows ascending in every column, the diagonal first.
+  for (Eigen::Index j = 0; j < S.cols(); ++j) {
+    ASSERT_EQ(S.innerIndexPtr()[S.outerIndexPtr()[j]], j);
+    for (int q = S.outerIndexPtr()[j] + 1; q < S.outerIndexPtr()[j + 1]; ++q)
+      ASSERT_LT(S.innerIndexPtr()[q - 1], S.innerIndexPtr()[q]);
+  }
+  EXPECT_FALSE(PermutedLower::build(A, std::vector<int>(perm.begin(), perm.end() - 1)).valid());
+  std::vector<int> twice(perm);
+  twice[1] = twice[0];
+  EXPECT_FALSE(PermutedLower::build(A, twice).valid());
+}
+
+// The supernodal factorisation fed with S directly against cholmod_factorize on A, on a 10k
+// system (CHOLMOD chooses supernodal there): the same solution; not positive definite throws.
+TEST(Cholesky, FactorisingThePermutedLowerTriangleSolvesLikeTheMatrix) {
+  if (CholeskySolver::backend() != "cholmod") GTEST_SKIP() << "needs CHOLMOD";
+  const Eigen::SparseMatrix<double> A = two_ring_system(0.01, 5);
+  CholeskySolver a(Ordering::Metis), b(Ordering::Metis);
+  a.compute(A);
+  b.copy_analysis(a);
+  ASSERT_TRUE(b.accepts_permuted());
+  const PermutedLower p = PermutedLower::build(A, b.permutation());
+  Eigen::SparseMatrix<double> S;
+  p.gather(A.valuePtr(), S);
+  b.factorize_permuted_lower(S);
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 3);
+  const Eigen::MatrixXd Xa = a.solve(B), Xb = b.solve(B);
+  EXPECT_LT((Xb - Xa).norm() / Xa.norm(), 1e-13);
+  EXPECT_LT((A * Xb - B).norm() / B.norm(), 1e-10);
+  // -A is negative definite.
+  Eigen::SparseMatrix<double> N = S;
+  N *= -1.0;
+  EXPECT_THROW(b.factorize_permuted_lower(N), SolverError);
+  EXPECT_FALSE(b.factorized());
+  b.factorize_permuted_lower(S);  // and the solver recovers
+  EXPECT_LT((A * b.solve(B) - B).norm() / B.norm(), 1e-10);
+  // Without an analysis it refuses.
+  CholeskySolver c(Ordering::Metis);
+  EXPECT_FALSE(c.accepts_permuted());
+  EXPECT_THROW(c.factorize_permuted_lower(S), SolverError);
 }
 
 TEST(Parallel, ChunksCoverEveryIndexOnceAndRethrow) {

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <future>
+#include <tuple>
 
 #include "meshemd/core/errors.h"
 #include "meshemd/solver/blas_threads.h"
 #include "meshemd/solver/gram.h"
+#include "meshemd/util/parallel.h"
 
 namespace meshemd {
 
@@ -17,57 +19,119 @@ Eigen::SparseMatrix<double> with_full_diagonal(const Eigen::SparseMatrix<double>
   return out;
 }
 
+bool has_full_diagonal(const Eigen::SparseMatrix<double>& A) {
+  if (!A.isCompressed() || A.rows() != A.cols()) return false;
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  for (Eigen::Index c = 0; c < A.cols(); ++c)
+    if (!std::binary_search(inner + outer[c], inner + outer[c + 1], static_cast<int>(c))) return false;
+  return true;
+}
+
 ConstrainedQuadraticSolver::ConstrainedQuadraticSolver(const Eigen::SparseMatrix<double>& A)
-    : A_(with_full_diagonal(A)), solver_(CholeskySolver::ordering_or_env(Ordering::Metis)) {
-  work_.matrix = A_;
+    : A_(has_full_diagonal(A) ? A : with_full_diagonal(A)),
+      solver_(CholeskySolver::ordering_or_env(Ordering::Metis)) {
   diag_ = A_.diagonal();
-  solver_.analyze(work_.matrix);
+  analyze_pattern();
+}
+
+void ConstrainedQuadraticSolver::set_reuse_analysis(bool reuse) {
+  reuse_analysis_ = reuse;
+  if (!reuse) permuted_.reset();  // the naive baseline takes CHOLMOD's own path
+  permuted_stale_ = reuse;
+}
+
+void ConstrainedQuadraticSolver::analyze_pattern() {
+  solver_.analyze(A_);
+  work_ = Work{};
+  work2_ = Work{};
+  second_current_ = false;
+  permuted_.reset();
+  permuted_stale_ = true;
+}
+
+void ConstrainedQuadraticSolver::build_permuted() {
+  if (!permuted_stale_) return;
+  permuted_stale_ = false;
+  permuted_.reset();
+  if (!reuse_analysis_ || !solver_.accepts_permuted()) return;
+  auto p = std::make_shared<PermutedLower>(PermutedLower::build(A_, solver_.permutation()));
+  if (p->valid()) permuted_ = std::move(p);
 }
 
 void ConstrainedQuadraticSolver::set_matrix(const Eigen::SparseMatrix<double>& A) {
-  Eigen::SparseMatrix<double> B = with_full_diagonal(A);
+  set_matrix(Eigen::SparseMatrix<double>(A));
+}
+
+void ConstrainedQuadraticSolver::set_matrix(Eigen::SparseMatrix<double>&& A) {
+  Eigen::SparseMatrix<double> B = has_full_diagonal(A) ? std::move(A) : with_full_diagonal(A);
   const bool same = B.rows() == A_.rows() && B.nonZeros() == A_.nonZeros() &&
                     std::equal(B.outerIndexPtr(), B.outerIndexPtr() + B.outerSize() + 1, A_.outerIndexPtr()) &&
                     std::equal(B.innerIndexPtr(), B.innerIndexPtr() + B.nonZeros(), A_.innerIndexPtr());
   A_ = std::move(B);
   diag_ = A_.diagonal();
-  if (!same) {
-    work_.matrix = A_;
-    work2_.matrix = Eigen::SparseMatrix<double>();
-    solver_.analyze(work_.matrix);
-    second_current_ = false;
-  }
+  if (!same) analyze_pattern();
 }
 
 void ConstrainedQuadraticSolver::eliminate(const Eigen::VectorXd& b, const std::vector<char>& fixed,
-                                           const Eigen::VectorXd& values, Work& w) const {
+                                           const Eigen::VectorXd& values, Work& w, int threads) const {
   const Eigen::Index n = A_.rows();
   if (b.size() != n || values.size() != n || static_cast<Eigen::Index>(fixed.size()) != n)
     throw InvalidInput("constrained solve: sizes do not match the matrix");
-  if (w.matrix.nonZeros() != A_.nonZeros() || w.matrix.rows() != n) w.matrix = A_;
-  Eigen::VectorXd gC = Eigen::VectorXd::Zero(n);
-  for (Eigen::Index i = 0; i < n; ++i)
-    if (fixed[static_cast<size_t>(i)]) gC[i] = values[i];
-  w.rhs = b - A_ * gC;
+  const int* outer = A_.outerIndexPtr();
+  const int* inner = A_.innerIndexPtr();
   const double* a = A_.valuePtr();
+  // b_F - A_FC g_C from the fixed columns only; fixed rows: A_cc x_c = A_cc g_c.
+  w.rhs = b;
+  for (Eigen::Index c = 0; c < n; ++c)
+    if (fixed[static_cast<size_t>(c)])
+      for (int k = outer[c]; k < outer[c + 1]; ++k) w.rhs[inner[k]] -= a[k] * values[c];
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (fixed[static_cast<size_t>(i)]) w.rhs[i] = (diag_[i] > 0 ? diag_[i] : 1.0) * values[i];
+  if (permuted_) {
+    const PermutedLower& p = *permuted_;
+    p.shape(w.permuted);
+    w.fixed_permuted.resize(static_cast<size_t>(n));
+    for (Eigen::Index k = 0; k < n; ++k)
+      w.fixed_permuted[static_cast<size_t>(k)] = fixed[static_cast<size_t>(p.perm[static_cast<size_t>(k)])];
+    double* m = w.permuted.valuePtr();
+    const char* fp = w.fixed_permuted.data();
+    parallel_chunks(
+        n,
+        [&](std::int64_t j0, std::int64_t j1) {
+          for (auto j = static_cast<size_t>(j0); j < static_cast<size_t>(j1); ++j) {
+            const auto q0 = static_cast<size_t>(p.outer[j]), q1 = static_cast<size_t>(p.outer[j + 1]);
+            if (fp[j]) {
+              // Column of a fixed vertex: its diagonal (first, rows ascending), zeros below.
+              const double d = a[p.source[q0]];
+              m[q0] = d > 0 ? d : 1.0;
+              for (size_t q = q0 + 1; q < q1; ++q) m[q] = 0.0;
+            } else {
+              for (size_t q = q0; q < q1; ++q) m[q] = fp[p.inner[q]] ? 0.0 : a[p.source[q]];
+            }
+          }
+        },
+        threads);
+    return;
+  }
+  if (w.matrix.nonZeros() != A_.nonZeros() || w.matrix.rows() != n) w.matrix = A_;
   double* m = w.matrix.valuePtr();
   for (Eigen::Index c = 0; c < n; ++c) {
     const bool fc = fixed[static_cast<size_t>(c)];
-    for (Eigen::Index k = A_.outerIndexPtr()[c]; k < A_.outerIndexPtr()[c + 1]; ++k) {
-      const Eigen::Index r = A_.innerIndexPtr()[k];
+    for (Eigen::Index k = outer[c]; k < outer[c + 1]; ++k) {
+      const Eigen::Index r = inner[k];
       if (!fc && !fixed[static_cast<size_t>(r)]) m[k] = a[k];
       else if (r == c) m[k] = a[k] > 0 ? a[k] : 1.0;
       else m[k] = 0.0;
     }
   }
-  for (Eigen::Index i = 0; i < n; ++i)
-    if (fixed[static_cast<size_t>(i)]) w.rhs[i] = (diag_[i] > 0 ? diag_[i] : 1.0) * values[i];
 }
 
 Eigen::VectorXd ConstrainedQuadraticSolver::factor_and_solve(CholeskySolver& solver, Work& w,
                                                              const std::vector<char>& fixed,
-                                                             const Eigen::VectorXd& values) {
-  solver.factorize(w.matrix);
+                                                             const Eigen::VectorXd& values) const {
+  if (permuted_) solver.factorize_permuted_lower(w.permuted);
+  else solver.factorize(w.matrix);
   Eigen::VectorXd x = solver.solve(w.rhs);
   for (Eigen::Index i = 0; i < x.size(); ++i)
     if (fixed[static_cast<size_t>(i)]) x[i] = values[i];  // exact, not up to round-off
@@ -76,7 +140,8 @@ Eigen::VectorXd ConstrainedQuadraticSolver::factor_and_solve(CholeskySolver& sol
 
 Eigen::VectorXd ConstrainedQuadraticSolver::solve(const Eigen::VectorXd& b, const std::vector<char>& fixed,
                                                   const Eigen::VectorXd& values) {
-  eliminate(b, fixed, values, work_);
+  build_permuted();
+  eliminate(b, fixed, values, work_, 0);
   if (!reuse_analysis_) solver_.analyze(work_.matrix);
   return factor_and_solve(solver_, work_, fixed, values);
 }
@@ -84,9 +149,11 @@ Eigen::VectorXd ConstrainedQuadraticSolver::solve(const Eigen::VectorXd& b, cons
 std::shared_ptr<const SharedAnalysis> ConstrainedQuadraticSolver::release_analysis() {
   second_.reset();
   second_current_ = false;
+  work_ = Work{};
+  work2_ = Work{};
   if (!reuse_analysis_ || !CholeskySolver::can_copy_analysis()) return nullptr;
   solver_.keep_analysis_only();
-  auto sa = std::make_shared<SharedAnalysis>(SharedAnalysis{std::move(solver_), {}, {}});
+  auto sa = std::make_shared<SharedAnalysis>(SharedAnalysis{std::move(solver_), {}, {}, permuted_});
   sa->outer.assign(A_.outerIndexPtr(), A_.outerIndexPtr() + A_.outerSize() + 1);
   sa->inner.assign(A_.innerIndexPtr(), A_.innerIndexPtr() + A_.nonZeros());
   return sa;
@@ -96,7 +163,7 @@ CholeskySolver& ConstrainedQuadraticSolver::second_solver() {
   if (!second_) second_ = std::make_unique<CholeskySolver>(solver_.ordering());
   if (!second_current_) {
     if (CholeskySolver::can_copy_analysis()) second_->copy_analysis(solver_);
-    else second_->analyze(work_.matrix);
+    else second_->analyze(A_);
     second_current_ = true;
   }
   return *second_;
@@ -111,15 +178,17 @@ std::pair<Eigen::VectorXd, Eigen::VectorXd> ConstrainedQuadraticSolver::solve_pa
     return {std::move(xa), std::move(xb)};
   }
   CholeskySolver& other = second_solver();
-  eliminate(b, fixed_a, values_a, work_);
-  eliminate(b, fixed_b, values_b, work2_);
+  build_permuted();
   const ScopedBlasThreads one_each(1);
+  // Each thread eliminates its own constraints (one thread each) and factorises.
   auto fut = std::async(std::launch::async, [&] {
     const ScopedBlasThreads one(1);  // this thread's OpenMP setting
+    eliminate(b, fixed_b, values_b, work2_, 1);
     return factor_and_solve(other, work2_, fixed_b, values_b);
   });
   Eigen::VectorXd xa;
   try {
+    eliminate(b, fixed_a, values_a, work_, 1);
     xa = factor_and_solve(solver_, work_, fixed_a, values_a);
   } catch (...) {
     fut.wait();

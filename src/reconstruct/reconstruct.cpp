@@ -58,7 +58,14 @@ SurfaceReconstructor::SurfaceReconstructor(const Mesh& mesh, const SurfaceOperat
   const Eigen::SparseMatrix<double> M = gram(L_) + Dm;
   if (shared && shared->matches(M) && CholeskySolver::can_copy_analysis()) {
     solver_.copy_analysis(shared->solver);
-    solver_.factorize(M);
+    if (shared->permuted && solver_.accepts_permuted()) {
+      // The envelopes' permuted pattern: M straight into the matrix the factorisation reads.
+      Eigen::SparseMatrix<double> S;
+      shared->permuted->gather(M.valuePtr(), S);
+      solver_.factorize_permuted_lower(S);
+    } else {
+      solver_.factorize(M);
+    }
   } else {
     solver_.compute(M);
   }

@@ -61,6 +61,19 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
     m_info = m_analysisIsOk ? Eigen::Success : Eigen::NumericalIssue;
     return m_analysisIsOk;
   }
+  bool supernodal() const { return m_cholmodFactor != nullptr && m_cholmodFactor->is_super; }
+  const cholmod_factor* factor() const { return m_cholmodFactor; }
+  // cholmod_super_numeric on S = tril(P A P^T), as cholmod_factorize does after its
+  // transposes; the same bookkeeping as Eigen's factorize().
+  void factorize_permuted_lower(const Eigen::SparseMatrix<double>& S) {
+    cholmod_sparse s = Eigen::viewAsCholmod(S);
+    s.stype = -1;
+    double beta[2] = {0.0, 0.0};
+    cholmod_super_numeric(&s, nullptr, beta, m_cholmodFactor, &cholmod());
+    m_info = (m_cholmodFactor->minor == m_cholmodFactor->n && cholmod().status >= CHOLMOD_OK) ? Eigen::Success
+                                                                                             : Eigen::NumericalIssue;
+    m_factorizationIsOk = true;
+  }
   // Turns the factor back into its symbolic analysis (frees the numeric values).
   bool drop_numeric() {
     if (!m_cholmodFactor) return false;
@@ -294,6 +307,41 @@ void CholeskySolver::factorize(const Eigen::SparseMatrix<double>& A) {
   impl_->factorized = true;
 }
 
+bool CholeskySolver::accepts_permuted() const {
+#ifdef MESHEMD_WITH_CHOLMOD
+  return impl_->analyzed && impl_->solver.supernodal();
+#else
+  return false;
+#endif
+}
+
+std::vector<int> CholeskySolver::permutation() const {
+#ifdef MESHEMD_WITH_CHOLMOD
+  if (const cholmod_factor* L = impl_->analyzed ? impl_->solver.factor() : nullptr; L && L->Perm) {
+    const auto* p = static_cast<const int*>(L->Perm);
+    return std::vector<int>(p, p + L->n);
+  }
+#endif
+  return {};
+}
+
+void CholeskySolver::factorize_permuted_lower(const Eigen::SparseMatrix<double>& S) {
+  if (!accepts_permuted() || S.rows() != impl_->n || S.cols() != impl_->n || !S.isCompressed())
+    throw SolverError("Cholesky: factorize_permuted_lower() without a matching supernodal analysis");
+#ifdef MESHEMD_WITH_CHOLMOD
+  {
+    const ScopedNoOpenMP serial_openmp;
+    impl_->solver.factorize_permuted_lower(S);
+  }
+  ++factorizations_;
+  if (impl_->solver.info() != Eigen::Success) {
+    impl_->factorized = false;
+    throw SolverError("Cholesky: the matrix is not positive definite (numerical factorisation failed)");
+  }
+  impl_->factorized = true;
+#endif
+}
+
 void CholeskySolver::compute(const Eigen::SparseMatrix<double>& A) {
   analyze(A);
   factorize(A);
@@ -366,6 +414,79 @@ Eigen::MatrixXd CholeskySolver::inverse_gram(const Eigen::SparseMatrix<double>& 
     G.middleCols(k0, w) = B.transpose() * Z;
   }
   return G;
+}
+
+PermutedLower PermutedLower::build(const Eigen::SparseMatrix<double>& A, std::vector<int> perm) {
+  PermutedLower p;
+  const auto n = static_cast<int>(A.rows());
+  if (!A.isCompressed() || A.cols() != n || static_cast<int>(perm.size()) != n) return p;
+  std::vector<int> inv(static_cast<size_t>(n), -1);
+  for (int k = 0; k < n; ++k) {
+    const int r = perm[static_cast<size_t>(k)];
+    if (r < 0 || r >= n || inv[static_cast<size_t>(r)] >= 0) return p;
+    inv[static_cast<size_t>(r)] = k;
+  }
+  // Entry (r, c) of A goes to (i, j) = (inv r, inv c); the lower triangle keeps i >= j, in
+  // column j. With both triangles stored, each pair {r, c} is taken once: from the column
+  // whose permuted index is the smaller.
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  p.outer.assign(static_cast<size_t>(n) + 1, 0);
+  for (int c = 0; c < n; ++c) {
+    const int j = inv[static_cast<size_t>(c)];
+    for (int k = outer[c]; k < outer[c + 1]; ++k)
+      if (inv[static_cast<size_t>(inner[k])] >= j) ++p.outer[static_cast<size_t>(j) + 1];
+  }
+  for (int j = 0; j < n; ++j) p.outer[static_cast<size_t>(j) + 1] += p.outer[static_cast<size_t>(j)];
+  const auto nnz = static_cast<size_t>(p.outer[static_cast<size_t>(n)]);
+  p.inner.resize(nnz);
+  p.source.resize(nnz);
+  for (int c = 0; c < n; ++c) {
+    const int j = inv[static_cast<size_t>(c)];
+    int q = p.outer[static_cast<size_t>(j)];
+    for (int k = outer[c]; k < outer[c + 1]; ++k)
+      if (const int i = inv[static_cast<size_t>(inner[k])]; i >= j) {
+        p.inner[static_cast<size_t>(q)] = i;
+        p.source[static_cast<size_t>(q++)] = k;
+      }
+  }
+  // Rows ascending within each column (the diagonal first).
+  parallel_chunks(n, [&](std::int64_t j0, std::int64_t j1) {
+    std::vector<std::pair<int, int>> col;
+    for (auto j = static_cast<size_t>(j0); j < static_cast<size_t>(j1); ++j) {
+      const auto b = static_cast<size_t>(p.outer[j]), e = static_cast<size_t>(p.outer[j + 1]);
+      col.clear();
+      for (size_t q = b; q < e; ++q) col.emplace_back(p.inner[q], p.source[q]);
+      std::sort(col.begin(), col.end());
+      for (size_t q = b; q < e; ++q) {
+        p.inner[q] = col[q - b].first;
+        p.source[q] = col[q - b].second;
+      }
+    }
+  });
+  p.perm = std::move(perm);
+  return p;
+}
+
+void PermutedLower::shape(Eigen::SparseMatrix<double>& S) const {
+  const auto n = static_cast<Eigen::Index>(perm.size());
+  const auto nnz = static_cast<Eigen::Index>(inner.size());
+  if (S.rows() == n && S.cols() == n && S.isCompressed() && S.nonZeros() == nnz) return;
+  S.resize(n, n);
+  S.resizeNonZeros(nnz);
+  std::copy(outer.begin(), outer.end(), S.outerIndexPtr());
+  std::copy(inner.begin(), inner.end(), S.innerIndexPtr());
+}
+
+void PermutedLower::gather(const double* values, Eigen::SparseMatrix<double>& S, int threads) const {
+  shape(S);
+  double* m = S.valuePtr();
+  parallel_chunks(
+      static_cast<std::int64_t>(source.size()),
+      [&](std::int64_t q0, std::int64_t q1) {
+        for (auto q = static_cast<size_t>(q0); q < static_cast<size_t>(q1); ++q) m[q] = values[source[q]];
+      },
+      threads, 1 << 16);
 }
 
 bool SharedAnalysis::matches(const Eigen::SparseMatrix<double>& A) const {

@@ -7,7 +7,9 @@
 /// of A (the fixed rows and columns keep only their diagonal, A_cc x_c = A_cc g_c; their other
 /// entries become explicit zeros), so the symbolic analysis is done once per pattern and each
 /// new constraint set, or new values of A on the same pattern, costs one numeric
-/// factorisation.
+/// factorisation. With CHOLMOD's supernodal factorisation the eliminated matrix is written
+/// straight into the permuted lower triangle that the factorisation reads (no transposes per
+/// solve).
 ///
 /// ThinPlateInterpolator (paper §4.1.2, Eq. 6-8; SPEC §3): A = Q = L^T M^{-1} L (L the cotan
 /// Laplacian, M the mixed Voronoi mass matrix), the discrete integral of (Delta_M Phi)^2 and
@@ -34,9 +36,10 @@ class ConstrainedQuadraticSolver {
   explicit ConstrainedQuadraticSolver(const Eigen::SparseMatrix<double>& A);
   /// false: every solve analyses its system afresh (the "naive" baseline of the benchmarks;
   /// the result is the same).
-  void set_reuse_analysis(bool reuse) { reuse_analysis_ = reuse; }
+  void set_reuse_analysis(bool reuse);
   /// New values of A. If the pattern differs from the analysed one, it is analysed again.
   void set_matrix(const Eigen::SparseMatrix<double>& A);
+  void set_matrix(Eigen::SparseMatrix<double>&& A);
   /// \throw SolverError if the eliminated matrix is not positive definite.
   Eigen::VectorXd solve(const Eigen::VectorXd& b, const std::vector<char>& fixed, const Eigen::VectorXd& values);
   /// Two problems with the same A and b and different constraints (the upper and lower
@@ -59,13 +62,20 @@ class ConstrainedQuadraticSolver {
 
  private:
   struct Work {
-    Eigen::SparseMatrix<double> matrix;  ///< A on its own pattern with the constraints eliminated
+    /// Without the permuted path: A on its own pattern with the constraints eliminated.
+    Eigen::SparseMatrix<double> matrix;
+    /// With it: the lower triangle of P A_elim P^T (P the analysis' permutation), the matrix
+    /// CHOLMOD's supernodal factorisation works on, written directly.
+    Eigen::SparseMatrix<double> permuted;
+    std::vector<char> fixed_permuted;  ///< the constraints by permuted index
     Eigen::VectorXd rhs;
   };
-  void eliminate(const Eigen::VectorXd& b, const std::vector<char>& fixed, const Eigen::VectorXd& values,
-                 Work& w) const;
-  static Eigen::VectorXd factor_and_solve(CholeskySolver& solver, Work& w, const std::vector<char>& fixed,
-                                          const Eigen::VectorXd& values);
+  void analyze_pattern();
+  void build_permuted();  ///< the permuted pattern of the current analysis, if stale
+  void eliminate(const Eigen::VectorXd& b, const std::vector<char>& fixed, const Eigen::VectorXd& values, Work& w,
+                 int threads) const;
+  Eigen::VectorXd factor_and_solve(CholeskySolver& solver, Work& w, const std::vector<char>& fixed,
+                                   const Eigen::VectorXd& values) const;
   CholeskySolver& second_solver();
 
   Eigen::SparseMatrix<double> A_;
@@ -73,6 +83,8 @@ class ConstrainedQuadraticSolver {
   Work work_, work2_;
   CholeskySolver solver_;
   std::unique_ptr<CholeskySolver> second_;  ///< parallel solve_pair only; shares solver_'s analysis
+  std::shared_ptr<const PermutedLower> permuted_;  ///< of the current analysis (both solvers share it)
+  bool permuted_stale_ = true;              ///< permuted_ not yet built for the current analysis
   bool second_current_ = false;             ///< second_ holds the analysis of A_'s pattern
   bool reuse_analysis_ = true;
 };
@@ -85,6 +97,8 @@ void pin_free_components(const MeshTopology& topology, std::vector<char>& fixed,
 
 /// Stores every diagonal entry of a square sparse matrix (adding explicit zeros), compressed.
 Eigen::SparseMatrix<double> with_full_diagonal(const Eigen::SparseMatrix<double>& A);
+/// Whether A is compressed and stores every diagonal entry.
+bool has_full_diagonal(const Eigen::SparseMatrix<double>& A);
 
 class ThinPlateInterpolator {
  public:

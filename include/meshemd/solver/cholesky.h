@@ -51,6 +51,18 @@ class CholeskySolver {
   void factorize(const Eigen::SparseMatrix<double>& A);
   /// analyze() + factorize().
   void compute(const Eigen::SparseMatrix<double>& A);
+  /// Whether factorize_permuted_lower() can be used with the current analysis (CHOLMOD builds
+  /// whose analysis chose the supernodal factorisation).
+  bool accepts_permuted() const;
+  /// The analysis' fill-reducing permutation, perm[k] = the row of A numbered k (empty
+  /// without CHOLMOD or analysis).
+  std::vector<int> permutation() const;
+  /// Numeric factorisation from S = the lower triangle of P A P^T (P the analysis'
+  /// permutation, compressed columns, every diagonal entry stored, A of the analysed
+  /// pattern). This is what CHOLMOD's supernodal factorisation works on; cholmod_factorize
+  /// would build it from A with two permuted transposes on every call (BENCHMARKS.md).
+  /// Needs accepts_permuted(). \throw SolverError if the matrix is not positive definite.
+  void factorize_permuted_lower(const Eigen::SparseMatrix<double>& S);
   /// Solves A X = B for all columns of B at once. \throw SolverError on failure or non-finite X.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
   /// The same, with the columns split between two threads (one BLAS thread each, each with its
@@ -83,12 +95,29 @@ class CholeskySolver {
   mutable std::int64_t solves_ = 0;
 };
 
+/// S = the lower triangle of P A P^T for a symmetric pattern A and the permutation P of an
+/// analysis (CholeskySolver::permutation()): S's pattern and, for each of its entries, the
+/// position of its value in A's value array. Built once per analysis; then every matrix of
+/// A's pattern becomes S by one gather (CholeskySolver::factorize_permuted_lower).
+struct PermutedLower {
+  std::vector<int> perm;  ///< perm[k] = the row of A numbered k
+  std::vector<int> outer, inner, source;
+  bool valid() const { return !perm.empty(); }
+  /// A: compressed, both triangles of the symmetric pattern stored. Empty if perm does not fit.
+  static PermutedLower build(const Eigen::SparseMatrix<double>& A, std::vector<int> perm);
+  /// S with its pattern (allocated on first use) and values[source[k]] as its entries.
+  void gather(const double* values, Eigen::SparseMatrix<double>& S, int threads = 0) const;
+  /// S's pattern only (values unset).
+  void shape(Eigen::SparseMatrix<double>& S) const;
+};
+
 /// The symbolic analysis of one sparsity pattern, kept so that a later solver of the same
 /// pattern copies it instead of analysing again (the reconstruction after the envelopes: both
 /// are on the 2-ring pattern of L^T L).
 struct SharedAnalysis {
   CholeskySolver solver;                       ///< analysed; no numeric factor
   std::vector<int> outer, inner;               ///< the analysed pattern (compressed columns)
+  std::shared_ptr<const PermutedLower> permuted;  ///< of the pattern and the analysis, or null
   /// Whether A (compressed) has exactly the analysed pattern.
   bool matches(const Eigen::SparseMatrix<double>& A) const;
 };
