@@ -67,23 +67,41 @@ Eigen::MatrixXd filtered_face_normals(const Mesh& mesh, const MeshTopology& t, i
     A[f] = 0.5 * (b - a).cross(c - a).norm();
   }
   const double h = mean_edge_length(mesh);
-  // Face neighbours (sharing a vertex) and their area x spatial weights, once for all passes.
-  std::vector<int> offsets(static_cast<size_t>(nf) + 1, 0), nbrs;
-  std::vector<double> wspatial;
-  std::vector<int> nb;
-  for (int f = 0; f < nf; ++f) {
+  // Face neighbours (sharing a vertex, sorted, the face itself included) and their area x
+  // spatial weights, once for all passes; built on both cores (count, offsets, fill).
+  auto collect = [&](int f, std::vector<int>& nb) {
     nb.clear();
     for (int k = 0; k < 3; ++k)
       for (int g : t.faces_of(mesh.F(f, k))) nb.push_back(g);
     std::sort(nb.begin(), nb.end());
     nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
-    for (int g : nb) {
-      nbrs.push_back(g);
-      wspatial.push_back(A[g] * std::exp(-(C.row(f) - C.row(g)).squaredNorm() / (2 * h * h)));
+  };
+  std::vector<int> offsets(static_cast<size_t>(nf) + 1, 0);
+  parallel_chunks(nf, [&](std::int64_t f0, std::int64_t f1) {
+    std::vector<int> nb;
+    for (auto f = static_cast<int>(f0); f < static_cast<int>(f1); ++f) {
+      collect(f, nb);
+      offsets[static_cast<size_t>(f) + 1] = static_cast<int>(nb.size());
     }
-    offsets[static_cast<size_t>(f) + 1] = static_cast<int>(nbrs.size());
-  }
-  // Normals as columns (one face's three values contiguous) for the passes.
+  });
+  for (int f = 0; f < nf; ++f) offsets[static_cast<size_t>(f) + 1] += offsets[static_cast<size_t>(f)];
+  const auto nnz = static_cast<size_t>(offsets[static_cast<size_t>(nf)]);
+  std::vector<int> nbrs(nnz);
+  std::vector<double> wspatial(nnz);
+  parallel_chunks(nf, [&](std::int64_t f0, std::int64_t f1) {
+    std::vector<int> nb;
+    for (auto f = static_cast<int>(f0); f < static_cast<int>(f1); ++f) {
+      collect(f, nb);
+      auto q = static_cast<size_t>(offsets[static_cast<size_t>(f)]);
+      for (int g : nb) {
+        nbrs[q] = g;
+        wspatial[q++] = A[g] * std::exp(-(C.row(f) - C.row(g)).squaredNorm() / (2 * h * h));
+      }
+    }
+  });
+  // Normals as columns (one face's three values contiguous) for the passes. (Evaluating the
+  // symmetric range weight once per pair of faces was tried: the passes are bound by memory
+  // access, not by exp, and were no faster.)
   Eigen::Matrix3Xd P = N.transpose(), Q(3, nf);
   const double two_s2 = 2 * sigma * sigma;
   for (int it = 0; it < iterations; ++it) {
