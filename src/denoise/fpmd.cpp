@@ -132,12 +132,13 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
     };
     drop_features(e.maxima);
     drop_features(e.minima);
-    const auto [A, b] = fpmd_envelope_system(ops, r, is_feature, o);
+    FpmdEnvelopeSystem sys = fpmd_envelope_system(ops, r, is_feature, o);
+    const Eigen::VectorXd& b = sys.b;
     if (!envelopes) {
-      envelopes = std::make_unique<ConstrainedQuadraticSolver>(A);
+      envelopes = std::make_unique<ConstrainedQuadraticSolver>(sys.A);
       envelopes->set_reuse_analysis(o.reuse_analysis);
     } else {
-      envelopes->set_matrix(A);
+      envelopes->set_matrix(std::move(sys.A));  // no copy of the 2-ring matrix
     }
     std::vector<char> cmax(static_cast<size_t>(n), 0), cmin(static_cast<size_t>(n), 0);
     for (int v : e.maxima) cmax[static_cast<size_t>(v)] = 1;
