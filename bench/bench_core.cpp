@@ -171,7 +171,7 @@ void BM_FpmdEnvelopePair(benchmark::State& state) {
   std::vector<char> cmax(static_cast<size_t>(n), 0), cmin(static_cast<size_t>(n), 0);
   for (int v : e.maxima) cmax[static_cast<size_t>(v)] = a.is_feature[static_cast<size_t>(v)] ? 0 : 1;
   for (int v : e.minima) cmin[static_cast<size_t>(v)] = a.is_feature[static_cast<size_t>(v)] ? 0 : 1;
-  ConstrainedQuadraticSolver solver(A);
+  ConstrainedQuadraticSolver solver(A, &a.ops.topology);
   for (auto _ : state) {
     const auto [U, D] = solver.solve_pair(b, cmax, a.s, cmin, a.s, state.range(0) != 0);
     benchmark::DoNotOptimize(U.data());

@@ -64,7 +64,7 @@ double floor_seconds(const meshemd::Mesh& mesh, const meshemd::SurfaceOperators&
   Eigen::VectorXd values = s;
   pin_free_components(ops.topology, fixed, values, fallback, &is_feature);
   const double t0 = now();
-  ConstrainedQuadraticSolver solver(A);
+  ConstrainedQuadraticSolver solver(A, &ops.topology);
   const Eigen::VectorXd e = solver.solve(b, fixed, values);
   const double t = now() - t0;
   if (!e.allFinite()) throw SolverError("non-finite floor solve");

@@ -127,3 +127,80 @@ TEST(Ordering, SmallAndEdgelessPatternsGiveValidPermutations) {
   EXPECT_EQ(nested_dissection(full), nested_dissection(lower));
   EXPECT_TRUE(nested_dissection(Eigen::SparseMatrix<double>(3, 4)).empty());
 }
+
+// The dissection guided by the 1-ring graph (separators of the 1-ring, thickened for the
+// 2-ring pattern): a permutation, deterministic, forked == in-process, fill comparable with
+// METIS on the 2-ring graph (armadillo-416k: +0.5 %), the same solutions. A guide unrelated to
+// A (a ring of vertices in a shuffled order) still gives a valid ordering and solution, and a
+// guide of the wrong size is ignored.
+TEST(Ordering, OneRingGuidedDissectionOrdersTheTwoRingPattern) {
+  if (!nested_dissection_available()) GTEST_SKIP() << "built without METIS";
+  const Mesh m = two_spheres(6);  // 81,924 vertices in two components
+  const SurfaceOperators ops = build_surface_operators(m);
+  const MeshTopology& t = ops.topology;
+  const int n = m.num_vertices();
+  Eigen::SparseMatrix<double> I(n, n);
+  I.setIdentity();
+  const Eigen::SparseMatrix<double> A = gram(ops.L) + 0.01 * I;
+  const SeparatorGraph ring{t.vv_offsets.data(), t.vv.data(), n};
+  NestedDissectionOptions o;
+  o.threads = 2;
+  auto is_permutation = [n](std::vector<int> p) {
+    if (static_cast<int>(p.size()) != n) return false;
+    std::sort(p.begin(), p.end());
+    for (int k = 0; k < n; ++k)
+      if (p[static_cast<size_t>(k)] != k) return false;
+    return true;
+  };
+  const std::vector<int> p = nested_dissection(A, o, &ring);
+  ASSERT_TRUE(is_permutation(p));
+  EXPECT_NE(p, nested_dissection(A, o));  // the guide was used
+  EXPECT_EQ(nested_dissection(A, o, &ring), p);  // deterministic
+  NestedDissectionOptions in_process = o;
+  in_process.separate_processes = false;
+  EXPECT_EQ(nested_dissection(A, in_process, &ring), p);
+  // In a separator, no vertex ordered before it is joined (by A) to both halves: checked
+  // through the fill, which stays within 10 % of METIS's on A's own graph.
+  CholeskySolver guided(Ordering::Metis), plain(Ordering::Metis);
+  guided.analyze(A, &ring);
+  guided.factorize(A);
+  plain.compute(A);
+  EXPECT_LT(guided.factor_nonzeros(), 1.10 * plain.factor_nonzeros());
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(n);
+  const Eigen::VectorXd x = guided.solve(b), y = plain.solve(b);
+  EXPECT_LT((A * x - b).norm() / b.norm(), 1e-10);
+  EXPECT_LT((x - y).norm() / y.norm(), 1e-9);
+  // An unrelated guide (a cycle through the vertices in a shuffled order) on a small sphere,
+  // split in two processes too: valid, only poor (its fill is large).
+  const SurfaceOperators small = build_surface_operators(icosphere(4));
+  const int ns = static_cast<int>(small.L.rows());
+  Eigen::SparseMatrix<double> Is(ns, ns);
+  Is.setIdentity();
+  const Eigen::SparseMatrix<double> As = gram(small.L) + 0.01 * Is;
+  std::vector<int> order(static_cast<size_t>(ns));
+  for (int k = 0; k < ns; ++k) order[static_cast<size_t>(k)] = k;
+  std::shuffle(order.begin(), order.end(), std::mt19937(3));
+  std::vector<std::vector<int>> nb(static_cast<size_t>(ns));
+  for (int k = 0; k < ns; ++k) {
+    const int a = order[static_cast<size_t>(k)], c = order[static_cast<size_t>((k + 1) % ns)];
+    nb[static_cast<size_t>(a)].push_back(c);
+    nb[static_cast<size_t>(c)].push_back(a);
+  }
+  std::vector<int> offsets(static_cast<size_t>(ns) + 1, 0), adjacency;
+  for (int v = 0; v < ns; ++v) {
+    std::sort(nb[static_cast<size_t>(v)].begin(), nb[static_cast<size_t>(v)].end());
+    adjacency.insert(adjacency.end(), nb[static_cast<size_t>(v)].begin(), nb[static_cast<size_t>(v)].end());
+    offsets[static_cast<size_t>(v) + 1] = static_cast<int>(adjacency.size());
+  }
+  const SeparatorGraph unrelated{offsets.data(), adjacency.data(), ns};
+  NestedDissectionOptions split = o;
+  split.parallel_min_vertices = 1000;
+  EXPECT_TRUE(std::is_permutation(order.begin(), order.end(), nested_dissection(As, split, &unrelated).begin()));
+  CholeskySolver poor(Ordering::Metis);
+  poor.analyze(As, &unrelated);
+  poor.factorize(As);
+  const Eigen::VectorXd bs = Eigen::VectorXd::Random(ns);
+  EXPECT_LT((As * poor.solve(bs) - bs).norm() / bs.norm(), 1e-10);
+  const SeparatorGraph wrong{t.vv_offsets.data(), t.vv.data(), n - 1};
+  EXPECT_EQ(nested_dissection(A, o, &wrong), nested_dissection(A, o));
+}

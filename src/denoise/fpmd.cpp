@@ -135,7 +135,7 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
     FpmdEnvelopeSystem sys = fpmd_envelope_system(ops, r, is_feature, o);
     const Eigen::VectorXd& b = sys.b;
     if (!envelopes) {
-      envelopes = std::make_unique<ConstrainedQuadraticSolver>(sys.A);
+      envelopes = std::make_unique<ConstrainedQuadraticSolver>(sys.A, &t);
       envelopes->set_reuse_analysis(o.reuse_analysis);
     } else {
       envelopes->set_matrix(std::move(sys.A));  // no copy of the 2-ring matrix

@@ -7,6 +7,7 @@
 #include "meshemd/core/errors.h"
 #include "meshemd/solver/blas_threads.h"
 #include "meshemd/solver/gram.h"
+#include "meshemd/solver/ordering.h"
 #include "meshemd/util/parallel.h"
 
 namespace meshemd {
@@ -28,8 +29,10 @@ bool has_full_diagonal(const Eigen::SparseMatrix<double>& A) {
   return true;
 }
 
-ConstrainedQuadraticSolver::ConstrainedQuadraticSolver(const Eigen::SparseMatrix<double>& A)
+ConstrainedQuadraticSolver::ConstrainedQuadraticSolver(const Eigen::SparseMatrix<double>& A,
+                                                       const MeshTopology* topology)
     : A_(has_full_diagonal(A) ? A : with_full_diagonal(A)),
+      topology_(topology && topology->num_vertices == A.rows() ? topology : nullptr),
       solver_(CholeskySolver::ordering_or_env(Ordering::Metis)) {
   diag_ = A_.diagonal();
   analyze_pattern();
@@ -41,8 +44,19 @@ void ConstrainedQuadraticSolver::set_reuse_analysis(bool reuse) {
   permuted_stale_ = reuse;
 }
 
+SeparatorGraph ConstrainedQuadraticSolver::separator_graph() const {
+  SeparatorGraph g;
+  if (topology_) {
+    g.offsets = topology_->vv_offsets.data();
+    g.adjacency = topology_->vv.data();
+    g.vertices = topology_->num_vertices;
+  }
+  return g;
+}
+
 void ConstrainedQuadraticSolver::analyze_pattern() {
-  solver_.analyze(A_);
+  const SeparatorGraph g = separator_graph();
+  solver_.analyze(A_, topology_ ? &g : nullptr);
   work_ = Work{};
   work2_ = Work{};
   second_current_ = false;
@@ -142,7 +156,10 @@ Eigen::VectorXd ConstrainedQuadraticSolver::solve(const Eigen::VectorXd& b, cons
                                                   const Eigen::VectorXd& values) {
   build_permuted();
   eliminate(b, fixed, values, work_, 0);
-  if (!reuse_analysis_) solver_.analyze(work_.matrix);
+  if (!reuse_analysis_) {
+    const SeparatorGraph g = separator_graph();
+    solver_.analyze(work_.matrix, topology_ ? &g : nullptr);
+  }
   return factor_and_solve(solver_, work_, fixed, values);
 }
 
@@ -163,7 +180,7 @@ CholeskySolver& ConstrainedQuadraticSolver::second_solver() {
   if (!second_) second_ = std::make_unique<CholeskySolver>(solver_.ordering());
   if (!second_current_) {
     if (CholeskySolver::can_copy_analysis()) second_->copy_analysis(solver_);
-    else second_->analyze(A_);
+    else second_->analyze(A_);  // (non-CHOLMOD builds: the ordering is AMD)
     second_current_ = true;
   }
   return *second_;
@@ -226,7 +243,7 @@ Eigen::SparseMatrix<double> thin_plate_matrix(const SurfaceOperators& ops) {
 }  // namespace
 
 ThinPlateInterpolator::ThinPlateInterpolator(const SurfaceOperators& ops, bool reuse_analysis)
-    : topology_(&ops.topology), solver_(thin_plate_matrix(ops)) {
+    : topology_(&ops.topology), solver_(thin_plate_matrix(ops), &ops.topology) {
   solver_.set_reuse_analysis(reuse_analysis);
 }
 

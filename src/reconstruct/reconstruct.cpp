@@ -8,6 +8,7 @@
 #include "meshemd/core/errors.h"
 #include "meshemd/core/signal.h"
 #include "meshemd/solver/gram.h"
+#include "meshemd/solver/ordering.h"
 
 namespace meshemd {
 
@@ -67,7 +68,10 @@ SurfaceReconstructor::SurfaceReconstructor(const Mesh& mesh, const SurfaceOperat
       solver_.factorize(M);
     }
   } else {
-    solver_.compute(M);
+    // M has the 2-ring pattern of the mesh: its 1-ring guides the ordering (ordering.h).
+    const SeparatorGraph ring{ops.topology.vv_offsets.data(), ops.topology.vv.data(), ops.topology.num_vertices};
+    solver_.analyze(M, ops.topology.num_vertices == M.rows() ? &ring : nullptr);
+    solver_.factorize(M);
   }
 
   // Woodbury: the directions removed by the boundary projectors, and C = I - U^T M^{-1} U with

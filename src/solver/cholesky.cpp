@@ -250,13 +250,13 @@ std::string CholeskySolver::backend() {
 #endif
 }
 
-void CholeskySolver::analyze(const Eigen::SparseMatrix<double>& A) {
+void CholeskySolver::analyze(const Eigen::SparseMatrix<double>& A, const SeparatorGraph* separators) {
   if (A.rows() != A.cols()) throw SolverError("Cholesky: matrix is not square");
   const ScopedNoOpenMP serial_openmp;
   bool given = false;
 #ifdef MESHEMD_WITH_CHOLMOD
   if (ordering_ == Ordering::Metis && nested_dissection_available()) {
-    const std::vector<int> perm = nested_dissection(A);
+    const std::vector<int> perm = nested_dissection(A, {}, separators);
     given = static_cast<Eigen::Index>(perm.size()) == A.rows() && impl_->solver.analyze_given(A, perm);
   }
 #endif

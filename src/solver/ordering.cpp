@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <functional>
 #include <limits>
 #include <numeric>
 
@@ -80,11 +81,10 @@ struct ChildOrdering {
   size_t bytes = 0;
 };
 
-std::vector<idx_t> order(Graph g, int depth, const NestedDissectionOptions& o);
-
-ChildOrdering start_child(Graph& g, int depth, const NestedDissectionOptions& o) {
+// Runs job() in a child process; its result (n entries) comes back through a shared mapping.
+ChildOrdering start_child(size_t n, const std::function<std::vector<idx_t>()>& job) {
   ChildOrdering c;
-  c.bytes = sizeof(idx_t) * (static_cast<size_t>(g.size()) + 1);
+  c.bytes = sizeof(idx_t) * (n + 1);
   c.shared = mmap(nullptr, c.bytes, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
   if (c.shared == MAP_FAILED) return c;
   auto* slot = static_cast<idx_t*>(c.shared);
@@ -98,9 +98,11 @@ ChildOrdering start_child(Graph& g, int depth, const NestedDissectionOptions& o)
     mallopt(M_MMAP_THRESHOLD, 256 * 1024);
 #endif
     try {
-      const std::vector<idx_t> p = order(std::move(g), depth, o);
-      std::copy(p.begin(), p.end(), slot + 1);
-      slot[0] = 1;
+      const std::vector<idx_t> p = job();
+      if (p.size() == n) {
+        std::copy(p.begin(), p.end(), slot + 1);
+        slot[0] = 1;
+      }
     } catch (...) {
     }
     _exit(0);
@@ -123,6 +125,8 @@ bool finish_child(ChildOrdering& c, std::vector<idx_t>& out, idx_t n) {
   return ok;
 }
 
+std::vector<idx_t> order(Graph g, int depth, const NestedDissectionOptions& o);
+
 // Nested dissection of g with `depth` levels of parallel splits: a balanced vertex separator,
 // the two halves ordered at the same time (each in a child process), the separator last.
 std::vector<idx_t> order(Graph g, int depth, const NestedDissectionOptions& o) {
@@ -142,8 +146,8 @@ std::vector<idx_t> order(Graph g, int depth, const NestedDissectionOptions& o) {
   std::vector<idx_t> p0, p1;
   ChildOrdering c0, c1;
   if (o.separate_processes) {
-    c0 = start_child(g0, depth - 1, o);
-    c1 = start_child(g1, depth - 1, o);
+    c0 = start_child(static_cast<size_t>(g0.size()), [&] { return order(std::move(g0), depth - 1, o); });
+    c1 = start_child(static_cast<size_t>(g1.size()), [&] { return order(std::move(g1), depth - 1, o); });
   }
   const bool second_running = c1.pid > 0;
   if (!second_running) {  // no child for it: order it here (and release its mapping)
@@ -161,11 +165,132 @@ std::vector<idx_t> order(Graph g, int depth, const NestedDissectionOptions& o) {
   return perm;
 }
 
+// Nested dissection guided by a sparser graph g1 (the mesh's 1-ring) for the graph g2 of A
+// (the 2-ring): separators are found in g1's subgraph, 2.7x smaller, and thickened by the
+// vertices of one side that still have an edge of g2 across, which makes them separators of
+// g2 (the permutation is valid whatever g1 is; g1 only decides its quality). Parts of at most
+// `leaf` vertices are ordered by METIS_NodeND on their g2 subgraph.
+struct Guided {
+  const Graph& g1;
+  const Graph& g2;
+  const NestedDissectionOptions& o;
+};
+
+Graph subgraph(const Graph& g, const std::vector<idx_t>& verts, const std::vector<idx_t>& pos) {
+  Graph s;
+  s.xadj.reserve(verts.size() + 1);
+  for (const idx_t v : verts) {
+    for (idx_t k = g.xadj[static_cast<size_t>(v)]; k < g.xadj[static_cast<size_t>(v) + 1]; ++k)
+      if (const idx_t w = pos[static_cast<size_t>(g.adj[static_cast<size_t>(k)])]; w >= 0) s.adj.push_back(w);
+    s.xadj.push_back(static_cast<idx_t>(s.adj.size()));
+  }
+  return s;
+}
+
+// verts by METIS_NodeND on their g2 subgraph, appended to out. pos: -1 everywhere on entry and exit.
+void guided_leaf(const Guided& c, const std::vector<idx_t>& verts, std::vector<idx_t>& pos, std::vector<idx_t>& out) {
+  for (size_t k = 0; k < verts.size(); ++k) pos[static_cast<size_t>(verts[k])] = static_cast<idx_t>(k);
+  Graph s = subgraph(c.g2, verts, pos);
+  for (const idx_t v : verts) pos[static_cast<size_t>(v)] = -1;
+  for (const idx_t k : node_nd(s)) out.push_back(verts[static_cast<size_t>(k)]);
+}
+
+// One split of verts: a vertex separator of g1's subgraph (METIS, imbalance ufactor),
+// thickened on the side with fewer g2 edges across. False if it splits nothing.
+bool guided_split(const Guided& c, const std::vector<idx_t>& verts, int ufactor, std::vector<idx_t>& pos,
+                  std::vector<idx_t>& p0, std::vector<idx_t>& p1, std::vector<idx_t>& sep) {
+  idx_t n = static_cast<idx_t>(verts.size());
+  for (idx_t k = 0; k < n; ++k) pos[static_cast<size_t>(verts[static_cast<size_t>(k)])] = k;
+  Graph s = subgraph(c.g1, verts, pos);
+  std::vector<idx_t> part(static_cast<size_t>(n));
+  bool ok = !s.adj.empty();
+  if (ok) {
+    idx_t opt[METIS_NOPTIONS], sepsize = 0;
+    METIS_SetDefaultOptions(opt);
+    opt[METIS_OPTION_UFACTOR] = ufactor;
+    opt[METIS_OPTION_NITER] = c.o.refine_iterations;
+    ok = METIS_ComputeVertexSeparator(&n, s.xadj.data(), s.adj.data(), nullptr, opt, &sepsize, part.data()) == METIS_OK;
+  }
+  std::vector<char> across;
+  if (ok) {
+    // Vertices of each side with a g2 neighbour on the other side.
+    across.assign(static_cast<size_t>(n), 0);
+    size_t count[2] = {0, 0};
+    for (idx_t k = 0; k < n; ++k) {
+      const idx_t side = part[static_cast<size_t>(k)];
+      if (side == 2) continue;
+      const idx_t v = verts[static_cast<size_t>(k)];
+      for (idx_t q = c.g2.xadj[static_cast<size_t>(v)]; q < c.g2.xadj[static_cast<size_t>(v) + 1]; ++q) {
+        const idx_t l = pos[static_cast<size_t>(c.g2.adj[static_cast<size_t>(q)])];
+        if (l >= 0 && part[static_cast<size_t>(l)] == 1 - side) {
+          across[static_cast<size_t>(k)] = 1;
+          ++count[side];
+          break;
+        }
+      }
+    }
+    const idx_t thick = count[0] <= count[1] ? 0 : 1;
+    p0.clear();
+    p1.clear();
+    sep.clear();
+    for (idx_t k = 0; k < n; ++k) {
+      const idx_t v = verts[static_cast<size_t>(k)], side = part[static_cast<size_t>(k)];
+      if (side == 2 || (side == thick && across[static_cast<size_t>(k)])) sep.push_back(v);
+      else (side == 0 ? p0 : p1).push_back(v);
+    }
+    ok = p0.size() < verts.size() && p1.size() < verts.size() && sep.size() < verts.size();
+  }
+  for (const idx_t v : verts) pos[static_cast<size_t>(v)] = -1;
+  return ok;
+}
+
+void guided_order(const Guided& c, const std::vector<idx_t>& verts, std::vector<idx_t>& pos, std::vector<idx_t>& out) {
+  if (verts.empty()) return;
+  std::vector<idx_t> p0, p1, sep;
+  if (static_cast<std::int64_t>(verts.size()) <= c.o.leaf_vertices ||
+      !guided_split(c, verts, c.o.leaf_imbalance, pos, p0, p1, sep)) {
+    guided_leaf(c, verts, pos, out);
+    return;
+  }
+  guided_order(c, p0, pos, out);
+  guided_order(c, p1, pos, out);
+  out.insert(out.end(), sep.begin(), sep.end());
+}
+
+// The same with `depth` levels of splits whose halves are ordered in child processes.
+std::vector<idx_t> guided_parallel(const Guided& c, const std::vector<idx_t>& verts, int depth) {
+  std::vector<idx_t> pos(static_cast<size_t>(c.g2.size()), -1), out, p0, p1, sep;
+  out.reserve(verts.size());
+  if (depth <= 0 || static_cast<std::int64_t>(verts.size()) < c.o.parallel_min_vertices ||
+      !guided_split(c, verts, c.o.split_imbalance, pos, p0, p1, sep)) {
+    guided_order(c, verts, pos, out);
+    return out;
+  }
+  ChildOrdering c0, c1;
+  if (c.o.separate_processes) {
+    c0 = start_child(p0.size(), [&] { return guided_parallel(c, p0, depth - 1); });
+    c1 = start_child(p1.size(), [&] { return guided_parallel(c, p1, depth - 1); });
+  }
+  std::vector<idx_t> o0, o1;
+  const bool second_running = c1.pid > 0;
+  if (!second_running) {
+    finish_child(c1, o1, 0);
+    o1 = guided_parallel(c, p1, depth - 1);
+  }
+  if (!finish_child(c0, o0, static_cast<idx_t>(p0.size()))) o0 = guided_parallel(c, p0, depth - 1);
+  if (second_running && !finish_child(c1, o1, static_cast<idx_t>(p1.size()))) o1 = guided_parallel(c, p1, depth - 1);
+  out = std::move(o0);
+  out.insert(out.end(), o1.begin(), o1.end());
+  out.insert(out.end(), sep.begin(), sep.end());
+  return out;
+}
+
 }  // namespace
 
 bool nested_dissection_available() { return true; }
 
-std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>& A, const NestedDissectionOptions& o) {
+std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>& A, const NestedDissectionOptions& o,
+                                   const SeparatorGraph* hint) {
   const Eigen::Index n = A.cols();
   if (A.rows() != n || n > std::numeric_limits<idx_t>::max() / 2) return {};
   // Symmetric adjacency of the lower triangle, as CHOLMOD reads it.
@@ -196,6 +321,17 @@ std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>& A, const N
   int depth = 0;
   while ((1 << depth) < threads) ++depth;
   try {
+    if (hint && hint->vertices == n && hint->offsets && hint->adjacency) {
+      Graph g1;
+      g1.xadj.assign(hint->offsets, hint->offsets + n + 1);
+      g1.adj.assign(hint->adjacency, hint->adjacency + hint->offsets[n]);
+      std::vector<idx_t> all(static_cast<size_t>(n));
+      std::iota(all.begin(), all.end(), idx_t{0});
+      const Guided c{g1, g, o};
+      const std::vector<idx_t> p = guided_parallel(c, all, depth);
+      if (static_cast<Eigen::Index>(p.size()) == n) return {p.begin(), p.end()};
+      return {};
+    }
     const std::vector<idx_t> p = order(std::move(g), depth, o);
     return {p.begin(), p.end()};
   } catch (const MetisFailed&) {
@@ -207,7 +343,10 @@ std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>& A, const N
 
 bool nested_dissection_available() { return false; }
 
-std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>&, const NestedDissectionOptions&) { return {}; }
+std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>&, const NestedDissectionOptions&,
+                                   const SeparatorGraph*) {
+  return {};
+}
 
 #endif
 

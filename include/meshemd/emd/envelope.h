@@ -24,6 +24,7 @@
 
 #include "meshemd/operators/surface_operators.h"
 #include "meshemd/solver/cholesky.h"
+#include "meshemd/solver/ordering.h"
 
 namespace meshemd {
 
@@ -33,7 +34,9 @@ class ConstrainedQuadraticSolver {
   /// refactorise many times, and on a 164k-vertex 2-ring system a refactorisation took
   /// 1.36-1.47 s with METIS, 1.38-1.68 s with CHOLMOD's default strategy (which tries AMD and
   /// METIS) and 2.08-2.57 s with AMD (BENCHMARKS.md, BM_FactorizeOrdering).
-  explicit ConstrainedQuadraticSolver(const Eigen::SparseMatrix<double>& A);
+  /// topology: the mesh whose 2-ring pattern A has; its 1-ring guides the ordering
+  /// (SeparatorGraph, ordering.h) of every analysis. Optional (null: METIS on A's graph).
+  explicit ConstrainedQuadraticSolver(const Eigen::SparseMatrix<double>& A, const MeshTopology* topology = nullptr);
   /// false: every solve analyses its system afresh (the "naive" baseline of the benchmarks;
   /// the result is the same).
   void set_reuse_analysis(bool reuse);
@@ -70,6 +73,7 @@ class ConstrainedQuadraticSolver {
     std::vector<char> fixed_permuted;  ///< the constraints by permuted index
     Eigen::VectorXd rhs;
   };
+  SeparatorGraph separator_graph() const;  ///< from topology_ (empty without)
   void analyze_pattern();
   void build_permuted();  ///< the permuted pattern of the current analysis, if stale
   void eliminate(const Eigen::VectorXd& b, const std::vector<char>& fixed, const Eigen::VectorXd& values, Work& w,
@@ -79,6 +83,7 @@ class ConstrainedQuadraticSolver {
   CholeskySolver& second_solver();
 
   Eigen::SparseMatrix<double> A_;
+  const MeshTopology* topology_ = nullptr;  ///< the separator graph's source, or null
   Eigen::VectorXd diag_;
   Work work_, work2_;
   CholeskySolver solver_;

@@ -14,6 +14,8 @@
 
 namespace meshemd {
 
+struct SeparatorGraph;
+
 /// Fill-reducing ordering of the symbolic analysis (CHOLMOD only; Eigen's fallback uses AMD).
 enum class Ordering {
   Default,  ///< CHOLMOD's default strategy (AMD, METIS tried if AMD fills badly)
@@ -36,8 +38,9 @@ class CholeskySolver {
   CholeskySolver& operator=(const CholeskySolver&) = delete;
 
   /// Symbolic analysis (fill-reducing ordering) of the pattern of the symmetric matrix A
-  /// (lower triangle used).
-  void analyze(const Eigen::SparseMatrix<double>& A);
+  /// (lower triangle used). `separators`: a sparser graph that guides the Metis ordering
+  /// (ordering.h, SeparatorGraph), ignored by the other orderings.
+  void analyze(const Eigen::SparseMatrix<double>& A, const SeparatorGraph* separators = nullptr);
   /// Takes a copy of `other`'s symbolic analysis instead of analysing again (CHOLMOD builds
   /// only; the fallback analyses each solver itself). The orderings of the two solvers must
   /// agree for the counters to mean anything; the copy itself does not count as an analysis.

@@ -29,6 +29,27 @@ struct NestedDissectionOptions {
   /// Order the halves of each split in child processes (false: one after the other in this
   /// process; the same permutation, for tests and for hosts that must not fork).
   bool separate_processes = true;
+  /// With a separator graph (below): parts of at most this many vertices are ordered by
+  /// METIS_NodeND on their subgraph of A; larger ones are split by a separator of the
+  /// separator graph's subgraph with imbalance `leaf_imbalance` (METIS's ufactor; the parallel
+  /// splits keep `split_imbalance`) and `refine_iterations` refinement passes (METIS's niter).
+  /// Chosen on armadillo-416k (BENCHMARKS.md): leaves of 200, ufactor 200, 3 passes gave the
+  /// least fill of the settings tried (21.9 GFlop against 23.1 with METIS_NodeND on the halves).
+  std::int64_t leaf_vertices = 200;
+  int leaf_imbalance = 200;
+  int refine_iterations = 3;
+};
+
+/// A sparser graph on A's vertices in which to look for separators (compressed adjacency, both
+/// directions, no self loops; the arrays stay the caller's): the mesh's 1-ring for the 2-ring
+/// systems L^T W L, whose graph is its square. METIS then works on a graph with 2.7x fewer
+/// edges, and each separator is thickened by the vertices of one side that still have an edge
+/// of A across it, so it separates A's graph. Any graph gives a valid ordering of A; a graph
+/// unrelated to A gives a poor one.
+struct SeparatorGraph {
+  const int* offsets = nullptr;    ///< vertices + 1 entries
+  const int* adjacency = nullptr;  ///< offsets[vertices] entries
+  Eigen::Index vertices = 0;
 };
 
 /// Whether this build links METIS itself (else nested_dissection() returns an empty vector
@@ -37,7 +58,9 @@ bool nested_dissection_available();
 
 /// Fill-reducing permutation of the graph of A's lower triangle (the pattern CHOLMOD factors):
 /// perm[k] is the vertex numbered k (METIS's and CHOLMOD's convention). Deterministic for a
-/// given pattern and thread count. Empty when METIS is unavailable or fails.
-std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>& A, const NestedDissectionOptions& options = {});
+/// given pattern and thread count. Empty when METIS is unavailable or fails. With `separators`
+/// (of A's size) the dissection is guided by that graph (SeparatorGraph).
+std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>& A, const NestedDissectionOptions& options = {},
+                                   const SeparatorGraph* separators = nullptr);
 
 }  // namespace meshemd
