@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <future>
-#include <tuple>
 
 #include "meshemd/core/errors.h"
 #include "meshemd/solver/blas_threads.h"

@@ -12,6 +12,10 @@
 /// to run; a child has its own, and the permutation is exactly that of ordering the halves one
 /// after the other in this process (the fallback if a child cannot be started or fails).
 /// MESHEMD_THREADS=1 (parallel.h) orders with one METIS_NodeND call and starts no process.
+/// Given a SeparatorGraph (the mesh's 1-ring for a 2-ring pattern), the dissection is done by
+/// this file's own recursion instead: separators of the sparser graph, thickened, and
+/// METIS_NodeND only on the small parts at the bottom (fewer flops and a faster analysis on
+/// meshes, BENCHMARKS.md).
 #include <cstdint>
 #include <vector>
 
