@@ -299,6 +299,10 @@ void CholeskySolver::factorize(const Eigen::SparseMatrix<double>& A) {
     const ScopedNoOpenMP serial_openmp;
     impl_->solver.factorize(A);
   }
+  record_factorization();
+}
+
+void CholeskySolver::record_factorization() {
   ++factorizations_;
   if (impl_->solver.info() != Eigen::Success) {
     impl_->factorized = false;
@@ -333,12 +337,7 @@ void CholeskySolver::factorize_permuted_lower(const Eigen::SparseMatrix<double>&
     const ScopedNoOpenMP serial_openmp;
     impl_->solver.factorize_permuted_lower(S);
   }
-  ++factorizations_;
-  if (impl_->solver.info() != Eigen::Success) {
-    impl_->factorized = false;
-    throw SolverError("Cholesky: the matrix is not positive definite (numerical factorisation failed)");
-  }
-  impl_->factorized = true;
+  record_factorization();
 #endif
 }
 

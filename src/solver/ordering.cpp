@@ -48,6 +48,19 @@ std::vector<idx_t> node_nd(Graph& g) {
   return perm;
 }
 
+// The subgraph induced by the vertices `verts`; pos[v] is v's index among them, -1 for the
+// vertices left out.
+Graph subgraph(const Graph& g, const std::vector<idx_t>& verts, const std::vector<idx_t>& pos) {
+  Graph s;
+  s.xadj.reserve(verts.size() + 1);
+  for (const idx_t v : verts) {
+    for (idx_t k = g.xadj[static_cast<size_t>(v)]; k < g.xadj[static_cast<size_t>(v) + 1]; ++k)
+      if (const idx_t w = pos[static_cast<size_t>(g.adj[static_cast<size_t>(k)])]; w >= 0) s.adj.push_back(w);
+    s.xadj.push_back(static_cast<idx_t>(s.adj.size()));
+  }
+  return s;
+}
+
 // The subgraph induced by the vertices with part[v] == which; ids maps its vertices back.
 Graph induced(const Graph& g, const std::vector<idx_t>& part, idx_t which, std::vector<idx_t>& ids) {
   const idx_t n = g.size();
@@ -58,14 +71,7 @@ Graph induced(const Graph& g, const std::vector<idx_t>& part, idx_t which, std::
       local[static_cast<size_t>(v)] = static_cast<idx_t>(ids.size());
       ids.push_back(v);
     }
-  Graph s;
-  s.xadj.reserve(ids.size() + 1);
-  for (const idx_t v : ids) {
-    for (idx_t k = g.xadj[static_cast<size_t>(v)]; k < g.xadj[static_cast<size_t>(v) + 1]; ++k)
-      if (const idx_t w = local[static_cast<size_t>(g.adj[static_cast<size_t>(k)])]; w >= 0) s.adj.push_back(w);
-    s.xadj.push_back(static_cast<idx_t>(s.adj.size()));
-  }
-  return s;
+  return subgraph(g, ids, local);
 }
 
 // Orders g in a child process and returns true with its permutation in `out`, or false if
@@ -175,17 +181,6 @@ struct Guided {
   const Graph& g2;
   const NestedDissectionOptions& o;
 };
-
-Graph subgraph(const Graph& g, const std::vector<idx_t>& verts, const std::vector<idx_t>& pos) {
-  Graph s;
-  s.xadj.reserve(verts.size() + 1);
-  for (const idx_t v : verts) {
-    for (idx_t k = g.xadj[static_cast<size_t>(v)]; k < g.xadj[static_cast<size_t>(v) + 1]; ++k)
-      if (const idx_t w = pos[static_cast<size_t>(g.adj[static_cast<size_t>(k)])]; w >= 0) s.adj.push_back(w);
-    s.xadj.push_back(static_cast<idx_t>(s.adj.size()));
-  }
-  return s;
-}
 
 // verts by METIS_NodeND on their g2 subgraph, appended to out. pos: -1 everywhere on entry and exit.
 void guided_leaf(const Guided& c, const std::vector<idx_t>& verts, std::vector<idx_t>& pos, std::vector<idx_t>& out) {

@@ -92,6 +92,8 @@ class CholeskySolver {
 
  private:
   struct Impl;
+  /// After a numeric factorisation: counts it, and throws if it failed.
+  void record_factorization();
   std::unique_ptr<Impl> impl_;
   Ordering ordering_ = Ordering::Default;
   std::int64_t analyses_ = 0, factorizations_ = 0;
