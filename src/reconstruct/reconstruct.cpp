@@ -68,7 +68,7 @@ SurfaceReconstructor::SurfaceReconstructor(const Mesh& mesh, const SurfaceOperat
       solver_.factorize(M);
     }
   } else {
-    // M has the 2-ring pattern of the mesh: its 1-ring guides the ordering (ordering.h).
+    // M has the 2-ring pattern of the mesh: its 1-ring guides a Metis ordering (ordering.h).
     const SeparatorGraph ring{ops.topology.vv_offsets.data(), ops.topology.vv.data(), ops.topology.num_vertices};
     solver_.analyze(M, ops.topology.num_vertices == M.rows() ? &ring : nullptr);
     solver_.factorize(M);

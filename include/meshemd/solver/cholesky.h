@@ -110,9 +110,10 @@ struct PermutedLower {
   bool valid() const { return !perm.empty(); }
   /// A: compressed, both triangles of the symmetric pattern stored. Empty if perm does not fit.
   static PermutedLower build(const Eigen::SparseMatrix<double>& A, std::vector<int> perm);
-  /// S with its pattern (allocated on first use) and values[source[k]] as its entries.
+  /// S with its pattern and values[source[k]] as its entries. S is either empty or was
+  /// shaped by this PermutedLower before (then only its values are written).
   void gather(const double* values, Eigen::SparseMatrix<double>& S, int threads = 0) const;
-  /// S's pattern only (values unset).
+  /// S's pattern only (values unset); the same precondition.
   void shape(Eigen::SparseMatrix<double>& S) const;
 };
 
