@@ -132,7 +132,7 @@ TEST(Ordering, SmallAndEdgelessPatternsGiveValidPermutations) {
 // 2-ring pattern): a permutation, deterministic, forked == in-process, fill comparable with
 // METIS on the 2-ring graph (armadillo-416k: +0.5 %), the same solutions. A guide unrelated to
 // A (a ring of vertices in a shuffled order) still gives a valid ordering and solution, and a
-// guide of the wrong size is ignored.
+// guide of the wrong size or with an invalid index is ignored.
 TEST(Ordering, OneRingGuidedDissectionOrdersTheTwoRingPattern) {
   if (!nested_dissection_available()) GTEST_SKIP() << "built without METIS";
   const Mesh m = two_spheres(6);  // 81,924 vertices in two components
@@ -203,4 +203,8 @@ TEST(Ordering, OneRingGuidedDissectionOrdersTheTwoRingPattern) {
   EXPECT_LT((As * poor.solve(bs) - bs).norm() / bs.norm(), 1e-10);
   const SeparatorGraph wrong{t.vv_offsets.data(), t.vv.data(), n - 1};
   EXPECT_EQ(nested_dissection(A, o, &wrong), nested_dissection(A, o));
+  std::vector<int> bad(t.vv);
+  bad[bad.size() / 2] = n;  // an index out of range: the guide is not used
+  const SeparatorGraph invalid{t.vv_offsets.data(), bad.data(), n};
+  EXPECT_EQ(nested_dissection(A, o, &invalid), nested_dissection(A, o));
 }

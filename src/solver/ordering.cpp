@@ -131,6 +131,27 @@ bool finish_child(ChildOrdering& c, std::vector<idx_t>& out, idx_t n) {
   return ok;
 }
 
+// job0 and job1 (results of n0 and n1 entries) at the same time, each in a child process, the
+// parent only waiting: a parent that worked itself would write to its heap while a child
+// shares it, and pay a page copy per page written. A job whose child cannot be started or
+// fails runs here instead (the same result: see ChildOrdering).
+void run_in_two_children(bool separate, size_t n0, const std::function<std::vector<idx_t>()>& job0,
+                         std::vector<idx_t>& r0, size_t n1, const std::function<std::vector<idx_t>()>& job1,
+                         std::vector<idx_t>& r1) {
+  ChildOrdering c0, c1;
+  if (separate) {
+    c0 = start_child(n0, job0);
+    c1 = start_child(n1, job1);
+  }
+  const bool second_running = c1.pid > 0;
+  if (!second_running) {  // no child for it: run it here (and release its mapping)
+    finish_child(c1, r1, 0);
+    r1 = job1();
+  }
+  if (!finish_child(c0, r0, static_cast<idx_t>(n0))) r0 = job0();
+  if (second_running && !finish_child(c1, r1, static_cast<idx_t>(n1))) r1 = job1();
+}
+
 std::vector<idx_t> order(Graph g, int depth, const NestedDissectionOptions& o);
 
 // Nested dissection of g with `depth` levels of parallel splits: a balanced vertex separator,
@@ -147,21 +168,10 @@ std::vector<idx_t> order(Graph g, int depth, const NestedDissectionOptions& o) {
   std::vector<idx_t> ids0, ids1;
   Graph g0 = induced(g, part, 0, ids0), g1 = induced(g, part, 1, ids1);
   g = Graph{};  // the halves hold what is still needed
-  // Both halves in children, the parent only waits: a parent that ordered one half itself
-  // would write to its heap while a child shares it, and pay a page copy per page written.
   std::vector<idx_t> p0, p1;
-  ChildOrdering c0, c1;
-  if (o.separate_processes) {
-    c0 = start_child(static_cast<size_t>(g0.size()), [&] { return order(std::move(g0), depth - 1, o); });
-    c1 = start_child(static_cast<size_t>(g1.size()), [&] { return order(std::move(g1), depth - 1, o); });
-  }
-  const bool second_running = c1.pid > 0;
-  if (!second_running) {  // no child for it: order it here (and release its mapping)
-    finish_child(c1, p1, 0);
-    p1 = order(std::move(g1), depth - 1, o);
-  }
-  if (!finish_child(c0, p0, g0.size())) p0 = order(std::move(g0), depth - 1, o);
-  if (second_running && !finish_child(c1, p1, g1.size())) p1 = order(std::move(g1), depth - 1, o);
+  run_in_two_children(
+      o.separate_processes, static_cast<size_t>(g0.size()), [&] { return order(std::move(g0), depth - 1, o); }, p0,
+      static_cast<size_t>(g1.size()), [&] { return order(std::move(g1), depth - 1, o); }, p1);
   std::vector<idx_t> perm;
   perm.reserve(static_cast<size_t>(n));
   for (const idx_t v : p0) perm.push_back(ids0[static_cast<size_t>(v)]);
@@ -261,23 +271,33 @@ std::vector<idx_t> guided_parallel(const Guided& c, const std::vector<idx_t>& ve
     guided_order(c, verts, pos, out);
     return out;
   }
-  ChildOrdering c0, c1;
-  if (c.o.separate_processes) {
-    c0 = start_child(p0.size(), [&] { return guided_parallel(c, p0, depth - 1); });
-    c1 = start_child(p1.size(), [&] { return guided_parallel(c, p1, depth - 1); });
-  }
   std::vector<idx_t> o0, o1;
-  const bool second_running = c1.pid > 0;
-  if (!second_running) {
-    finish_child(c1, o1, 0);
-    o1 = guided_parallel(c, p1, depth - 1);
-  }
-  if (!finish_child(c0, o0, static_cast<idx_t>(p0.size()))) o0 = guided_parallel(c, p0, depth - 1);
-  if (second_running && !finish_child(c1, o1, static_cast<idx_t>(p1.size()))) o1 = guided_parallel(c, p1, depth - 1);
+  run_in_two_children(
+      c.o.separate_processes, p0.size(), [&] { return guided_parallel(c, p0, depth - 1); }, o0, p1.size(),
+      [&] { return guided_parallel(c, p1, depth - 1); }, o1);
   out = std::move(o0);
   out.insert(out.end(), o1.begin(), o1.end());
   out.insert(out.end(), sep.begin(), sep.end());
   return out;
+}
+
+// The guide in METIS's form, self loops dropped; false if its offsets or indices are invalid
+// (the guide is then not used).
+bool guide_graph(const SeparatorGraph& h, Graph& g) {
+  const auto n = static_cast<idx_t>(h.vertices);
+  if (h.offsets[0] != 0) return false;
+  g.xadj.assign(1, 0);
+  g.adj.clear();
+  for (idx_t v = 0; v < n; ++v) {
+    if (h.offsets[v + 1] < h.offsets[v]) return false;
+    for (int k = h.offsets[v]; k < h.offsets[v + 1]; ++k) {
+      const int w = h.adjacency[k];
+      if (w < 0 || w >= n) return false;
+      if (w != v) g.adj.push_back(w);
+    }
+    g.xadj.push_back(static_cast<idx_t>(g.adj.size()));
+  }
+  return true;
 }
 
 }  // namespace
@@ -316,10 +336,8 @@ std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>& A, const N
   int depth = 0;
   while ((1 << depth) < threads) ++depth;
   try {
-    if (hint && hint->vertices == n && hint->offsets && hint->adjacency) {
-      Graph g1;
-      g1.xadj.assign(hint->offsets, hint->offsets + n + 1);
-      g1.adj.assign(hint->adjacency, hint->adjacency + hint->offsets[n]);
+    Graph g1;
+    if (hint && hint->vertices == n && hint->offsets && hint->adjacency && guide_graph(*hint, g1)) {
       std::vector<idx_t> all(static_cast<size_t>(n));
       std::iota(all.begin(), all.end(), idx_t{0});
       const Guided c{g1, g, o};

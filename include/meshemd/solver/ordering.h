@@ -49,7 +49,8 @@ struct NestedDissectionOptions {
 /// systems L^T W L, whose graph is its square. METIS then works on a graph with 2.7x fewer
 /// edges, and each separator is thickened by the vertices of one side that still have an edge
 /// of A across it, so it separates A's graph. Any graph gives a valid ordering of A; a graph
-/// unrelated to A gives a poor one.
+/// unrelated to A gives a poor one; one with an index out of range or decreasing offsets is not
+/// used (self loops are dropped). Its adjacency must be symmetric, as METIS requires.
 struct SeparatorGraph {
   const int* offsets = nullptr;    ///< vertices + 1 entries
   const int* adjacency = nullptr;  ///< offsets[vertices] entries
