@@ -41,6 +41,7 @@ int blas_threads() {
 }
 
 ScopedBlasThreads::ScopedBlasThreads(int threads) {
+  if (threads <= 0) return;
   if (const GetFn oget = omp_get_fn(); oget)
     if (const SetFn oset = omp_set_fn(); oset) {
       omp_previous_ = oget();

@@ -211,7 +211,19 @@ struct CholeskySolver::Impl {
   bool factorized = false;
   int n = 0;
   double lnz = -1;
+  double flops = -1;  // of the numeric factorisation, predicted by the analysis
 };
+
+namespace {
+// The BLAS's worker threads pay only on factorisations this large: one 2-ring system of
+// armadillo-416k (22 GFlop) factorises 13 % faster on two BLAS threads, one of bunny-150k or
+// lion-30k no faster; and a BLAS worker spins on the second core for a while after every call
+// it served, slowing the library's own two-thread loops (BENCHMARKS.md, eighth session).
+constexpr double kThreadedBlasFlops = 1e10;
+// For ScopedBlasThreads: one thread for a factor below kThreadedBlasFlops, else the current
+// setting (0).
+int blas_threads_for(double flops) { return flops < kThreadedBlasFlops ? 1 : 0; }
+}  // namespace
 
 CholeskySolver::CholeskySolver(Ordering ordering) : impl_(std::make_unique<Impl>()), ordering_(ordering) {
 #ifdef MESHEMD_WITH_CHOLMOD
@@ -264,6 +276,7 @@ void CholeskySolver::analyze(const Eigen::SparseMatrix<double>& A, const Separat
   if (impl_->solver.info() != Eigen::Success) throw SolverError("Cholesky: symbolic analysis failed");
 #ifdef MESHEMD_WITH_CHOLMOD
   impl_->lnz = impl_->solver.cholmod().lnz;
+  impl_->flops = impl_->solver.cholmod().fl;
 #endif
   impl_->analyzed = true;
   impl_->factorized = false;
@@ -282,6 +295,7 @@ void CholeskySolver::copy_analysis(const CholeskySolver& other) {
   impl_->factorized = false;
   impl_->n = other.impl_->n;
   impl_->lnz = other.impl_->lnz;
+  impl_->flops = other.impl_->flops;
 }
 
 void CholeskySolver::keep_analysis_only() {
@@ -296,6 +310,7 @@ void CholeskySolver::factorize(const Eigen::SparseMatrix<double>& A) {
   if (!impl_->analyzed || A.rows() != impl_->n)
     throw SolverError("Cholesky: factorize() without a matching analyze()");
   {
+    const ScopedBlasThreads blas(blas_threads_for(impl_->flops));
     const ScopedNoOpenMP serial_openmp;
     impl_->solver.factorize(A);
   }
@@ -334,6 +349,7 @@ void CholeskySolver::factorize_permuted_lower(const Eigen::SparseMatrix<double>&
     throw SolverError("Cholesky: factorize_permuted_lower() without a matching supernodal analysis");
 #ifdef MESHEMD_WITH_CHOLMOD
   {
+    const ScopedBlasThreads blas(blas_threads_for(impl_->flops));
     const ScopedNoOpenMP serial_openmp;
     impl_->solver.factorize_permuted_lower(S);
   }
@@ -351,6 +367,7 @@ Eigen::MatrixXd CholeskySolver::solve(const Eigen::MatrixXd& B) const {
   if (B.rows() != impl_->n) throw SolverError("Cholesky: right-hand side has the wrong size");
   Eigen::MatrixXd X;
   {
+    const ScopedBlasThreads blas(blas_threads_for(impl_->flops));
     const ScopedNoOpenMP serial_openmp;
     X = impl_->solver.solve(B);
   }
@@ -506,6 +523,7 @@ bool CholeskySolver::can_copy_analysis() {
 
 bool CholeskySolver::factorized() const { return impl_->factorized; }
 double CholeskySolver::factor_nonzeros() const { return impl_->analyzed ? impl_->lnz : -1.0; }
+double CholeskySolver::factor_flops() const { return impl_->analyzed ? impl_->flops : -1.0; }
 int CholeskySolver::rows() const { return impl_->n; }
 
 }  // namespace meshemd

@@ -16,7 +16,7 @@ int blas_threads();
 /// restores the previous number afterwards; the same for the OpenMP threads of the calling
 /// thread (CHOLMOD's own parallel loops), which is a per-thread setting: a worker thread that
 /// factorises makes its own instance. Does nothing for a BLAS other than OpenBLAS, or without
-/// OpenMP in the process.
+/// OpenMP in the process. `threads` <= 0 leaves both settings as they are.
 class ScopedBlasThreads {
  public:
   explicit ScopedBlasThreads(int threads);

@@ -83,6 +83,10 @@ class CholeskySolver {
   /// Nonzeros of the Cholesky factor predicted by the symbolic analysis (CHOLMOD's lnz; before
   /// supernodal amalgamation), the measure of an ordering's fill; -1 without CHOLMOD or analysis.
   double factor_nonzeros() const;
+  /// Floating-point operations of one numeric factorisation, predicted by the analysis
+  /// (CHOLMOD's fl); -1 without CHOLMOD or analysis. Factorisations and solves of a factor
+  /// below 1e10 run on one BLAS thread (more do not pay there, BENCHMARKS.md).
+  double factor_flops() const;
   Ordering ordering() const { return ordering_; }
   std::int64_t analyses() const { return analyses_; }
   std::int64_t factorizations() const { return factorizations_; }
