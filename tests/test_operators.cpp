@@ -138,6 +138,53 @@ TEST(KRing, SizesOnRegularMeshAndWholeComponent) {
   EXPECT_EQ(kr.collect(0, 1000).size(), static_cast<size_t>(m.num_vertices() - 1));
 }
 
+// The k-ring extrema of Algorithm 2 (split between the cores) against an independent count:
+// graph distances by a plain BFS per vertex, on a mesh large enough for several chunks, with
+// ties (a quantised signal) so that both comparisons of the rule are exercised.
+TEST(KRing, ExtremaMatchABruteForceCountOfTheKRing) {
+  const Mesh m = icosphere(6);  // 40,962 vertices: both functions split them in two
+  const MeshTopology t = build_topology(m);
+  const int n = m.num_vertices();
+  Eigen::VectorXd g(n);
+  for (int i = 0; i < n; ++i)
+    g[i] = std::round(8 * (std::sin(5 * m.V(i, 0)) + std::cos(3 * m.V(i, 1)) * m.V(i, 2))) / 8;
+  for (int k = 1; k <= 3; ++k)
+    for (double frac : {0.6, 0.8, 1.0}) {
+      std::vector<int> maxima, minima;
+      std::vector<int> dist(static_cast<size_t>(n), -1);
+      for (int i = 0; i < n; ++i) {
+        std::vector<int> seen{i}, ring;
+        dist[static_cast<size_t>(i)] = 0;
+        for (size_t q = 0; q < seen.size(); ++q) {
+          const int v = seen[q];
+          if (dist[static_cast<size_t>(v)] == k) continue;
+          for (int w : t.neighbors(v))
+            if (dist[static_cast<size_t>(w)] < 0) {
+              dist[static_cast<size_t>(w)] = dist[static_cast<size_t>(v)] + 1;
+              seen.push_back(w);
+              ring.push_back(w);
+            }
+        }
+        for (int v : seen) dist[static_cast<size_t>(v)] = -1;
+        int ge = 0, le = 0;
+        for (int j : ring) {
+          ge += g[i] >= g[j];
+          le += g[i] <= g[j];
+        }
+        if (ge >= frac * static_cast<double>(ring.size())) maxima.push_back(i);
+        if (le >= frac * static_cast<double>(ring.size())) minima.push_back(i);
+      }
+      const Extrema e = kring_extrema(t, g, k, frac, 0.0);
+      EXPECT_EQ(e.maxima, maxima) << "k " << k << " t " << frac;
+      EXPECT_EQ(e.minima, minima) << "k " << k << " t " << frac;
+      if (k == 1 && frac == 1.0) {  // t = 1 on the 1-ring is the plain extremum of Algorithm 1
+        const Extrema plain = find_extrema(t, g, 0.0);
+        EXPECT_EQ(plain.maxima, maxima);
+        EXPECT_EQ(plain.minima, minima);
+      }
+    }
+}
+
 TEST(Subdivision, VertexCountsAndShape) {
   const Mesh oct = midpoint_subdivide(octahedron(), 5);
   EXPECT_EQ(oct.num_vertices(), 4098);  // the paper's Fig. 4 model

@@ -24,19 +24,27 @@ std::string FpmdOptions::validate() const {
 }
 
 Extrema kring_extrema(const MeshTopology& t, const Eigen::VectorXd& g, int k, double frac, double tol) {
-  Extrema e;
-  KRingCollector kr(t);
-  for (int i = 0; i < t.num_vertices; ++i) {
-    const std::vector<int>& ring = kr.collect(i, k);
-    if (ring.empty()) continue;
-    int ge = 0, le = 0;
-    for (int j : ring) {
-      if (g[i] >= g[j] - tol) ++ge;
-      if (g[i] <= g[j] + tol) ++le;
+  // Vertices are independent: flags on both cores (one collector per chunk), lists in order.
+  const int n = t.num_vertices;
+  std::vector<char> flag(static_cast<size_t>(n), 0);  // bit 0: maximum, bit 1: minimum
+  parallel_chunks(n, [&](std::int64_t i0, std::int64_t i1) {
+    KRingCollector kr(t);
+    for (auto i = static_cast<int>(i0); i < static_cast<int>(i1); ++i) {
+      const std::vector<int>& ring = kr.collect(i, k);
+      if (ring.empty()) continue;
+      int ge = 0, le = 0;
+      for (int j : ring) {
+        if (g[i] >= g[j] - tol) ++ge;
+        if (g[i] <= g[j] + tol) ++le;
+      }
+      const double need = frac * static_cast<double>(ring.size());
+      flag[static_cast<size_t>(i)] = static_cast<char>((ge >= need ? 1 : 0) | (le >= need ? 2 : 0));
     }
-    const double need = frac * static_cast<double>(ring.size());
-    if (ge >= need) e.maxima.push_back(i);
-    if (le >= need) e.minima.push_back(i);
+  });
+  Extrema e;
+  for (int i = 0; i < n; ++i) {
+    if (flag[static_cast<size_t>(i)] & 1) e.maxima.push_back(i);
+    if (flag[static_cast<size_t>(i)] & 2) e.minima.push_back(i);
   }
   return e;
 }

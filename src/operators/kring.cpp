@@ -14,9 +14,14 @@ const std::vector<int>& KRingCollector::collect(int vertex, int k) {
   }
   ring_.clear();
   stamp_[static_cast<size_t>(vertex)] = current_;
+  if (k < 1) return ring_;
+  for (int w : topo_.neighbors(vertex))
+    if (stamp_[static_cast<size_t>(w)] != current_) {
+      stamp_[static_cast<size_t>(w)] = current_;
+      ring_.push_back(w);
+    }
   size_t begin = 0;
-  ring_.push_back(vertex);
-  for (int level = 0; level < k; ++level) {
+  for (int level = 1; level < k && begin < ring_.size(); ++level) {
     const size_t end = ring_.size();
     for (size_t q = begin; q < end; ++q)
       for (int w : topo_.neighbors(ring_[q]))
@@ -24,10 +29,8 @@ const std::vector<int>& KRingCollector::collect(int vertex, int k) {
           stamp_[static_cast<size_t>(w)] = current_;
           ring_.push_back(w);
         }
-    if (ring_.size() == end) break;
     begin = end;
   }
-  ring_.erase(ring_.begin());
   return ring_;
 }
 
