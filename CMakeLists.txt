@@ -39,6 +39,12 @@ if(MESHEMD_WITH_CHOLMOD)
   endif()
 endif()
 
+# glibc's vector math library (libmvec, in libc6-dev): exp of two doubles per call for the
+# feature detector's normal filter (util/vector_exp.h); std::exp without it.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  find_library(MVEC_LIBRARY mvec)
+endif()
+
 add_library(meshemd_warnings INTERFACE)
 target_compile_options(meshemd_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<BOOL:${MESHEMD_WERROR}>:-Werror>)

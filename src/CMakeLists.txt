@@ -37,6 +37,7 @@ add_library(meshemd
   util/progress.cpp
   util/memory.cpp
   util/parallel.cpp
+  util/vector_exp.cpp
 )
 add_library(meshemd::meshemd ALIAS meshemd)
 target_include_directories(meshemd PUBLIC
@@ -53,5 +54,9 @@ if(MESHEMD_WITH_CHOLMOD)
     target_include_directories(meshemd PRIVATE ${METIS_INCLUDE_DIR})
     target_link_libraries(meshemd PRIVATE ${METIS_LIBRARY})
   endif()
+endif()
+if(MVEC_LIBRARY)
+  target_compile_definitions(meshemd PRIVATE MESHEMD_WITH_LIBMVEC=1)
+  target_link_libraries(meshemd PRIVATE ${MVEC_LIBRARY})
 endif()
 set_target_properties(meshemd PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -12,6 +13,7 @@
 #include "meshemd/denoise/fpmd.h"
 #include "meshemd/metrics/compare.h"
 #include "meshemd/metrics/noise.h"
+#include "meshemd/util/vector_exp.h"
 #include "test_helpers.h"
 
 using namespace meshemd;
@@ -209,6 +211,26 @@ TEST(Features, VotingFindsTheOctahedronEdgesUnderNoise) {
 // The noise measure behind the vertex update's adaptive range width: zero on a clean
 // piecewise-planar mesh (only the pairs across the 12 edges differ, far fewer than half), and
 // linear in small noise (|n_f - n_g| is first order in the vertex displacements).
+// The normal filter's batched exp (glibc's libmvec where available) against the C library's
+// scalar exp over the whole finite range, odd lengths included (the scalar tail).
+TEST(Features, BatchedExpMatchesTheScalarExpToAFewUlp) {
+  for (const size_t n : {0, 1, 2, 7, 1001}) {
+    std::vector<double> x(n), y(n);
+    for (size_t k = 0; k < n; ++k) x[k] = y[k] = n > 1 ? -745.0 + 1454.0 * static_cast<double>(k) / static_cast<double>(n - 1) : -0.3;
+    exp_in_place(y.data(), n);
+    for (size_t k = 0; k < n; ++k) {
+      const double e = std::exp(x[k]);
+      EXPECT_LE(std::abs(y[k] - e), 4 * std::numeric_limits<double>::epsilon() * e + 1e-320) << "x " << x[k];
+    }
+  }
+  std::vector<double> small{-1e-300, 0.0, -0.5, -16.3, -2.0 / 3.0};
+  std::vector<double> expect(small.size());
+  for (size_t k = 0; k < small.size(); ++k) expect[k] = std::exp(small[k]);
+  exp_in_place(small.data(), small.size());
+  for (size_t k = 0; k < small.size(); ++k) EXPECT_NEAR(small[k], expect[k], 4 * std::numeric_limits<double>::epsilon() * expect[k]);
+  EXPECT_EQ(small[1], 1.0);  // exp(0) is exact
+}
+
 TEST(Features, MedianNormalDifferenceIsZeroWhenCleanAndLinearInSmallNoise) {
   const Mesh clean = subdivided_octahedron();
   const MeshTopology t = build_topology(clean);

@@ -33,3 +33,4 @@
 #include "meshemd/util/memory.h"
 #include "meshemd/util/parallel.h"
 #include "meshemd/util/progress.h"
+#include "meshemd/util/vector_exp.h"

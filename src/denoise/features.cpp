@@ -11,6 +11,7 @@
 #include "meshemd/io/atomic_file.h"
 #include "meshemd/operators/vertex_normals.h"
 #include "meshemd/util/parallel.h"
+#include "meshemd/util/vector_exp.h"
 
 namespace meshemd {
 
@@ -92,31 +93,36 @@ Eigen::MatrixXd filtered_face_normals(const Mesh& mesh, const MeshTopology& t, i
     std::vector<int> nb;
     for (auto f = static_cast<int>(f0); f < static_cast<int>(f1); ++f) {
       collect(f, nb);
-      auto q = static_cast<size_t>(offsets[static_cast<size_t>(f)]);
-      for (int g : nb) {
-        nbrs[q] = g;
-        wspatial[q++] = A[g] * std::exp(-(C.row(f) - C.row(g)).squaredNorm() / (2 * h * h));
+      const auto q0 = static_cast<size_t>(offsets[static_cast<size_t>(f)]);
+      for (size_t k = 0; k < nb.size(); ++k) {
+        nbrs[q0 + k] = nb[k];
+        wspatial[q0 + k] = -(C.row(f) - C.row(nb[k])).squaredNorm() / (2 * h * h);
       }
+      exp_in_place(wspatial.data() + q0, nb.size());
+      for (size_t k = 0; k < nb.size(); ++k) wspatial[q0 + k] *= A[nb[k]];
     }
   });
   // Normals as columns (one face's three values contiguous) for the passes. (Evaluating the
-  // symmetric range weight once per pair of faces was tried: the passes are bound by memory
-  // access, not by exp, and were no faster.)
+  // symmetric range weight once per pair of faces was tried: no faster. Over half of a pass
+  // was the scalar exp; the weights of one face go through exp_in_place together.)
   Eigen::Matrix3Xd P = N.transpose(), Q(3, nf);
   const double two_s2 = 2 * sigma * sigma;
   for (int it = 0; it < iterations; ++it) {
     // Faces are independent within a pass: split them between the cores.
     parallel_chunks(nf,
                     [&P, &Q, &offsets, &nbrs, &wspatial, two_s2](std::int64_t f0, std::int64_t f1) {
+                      std::vector<double> range;
                       for (auto f = static_cast<int>(f0); f < static_cast<int>(f1); ++f) {
                         const Eigen::Vector3d nf_ = P.col(f);
+                        const int q0 = offsets[static_cast<size_t>(f)];
+                        const auto m = static_cast<size_t>(offsets[static_cast<size_t>(f) + 1] - q0);
+                        const int* g = nbrs.data() + q0;
+                        range.resize(m);
+                        for (size_t k = 0; k < m; ++k) range[k] = -(nf_ - P.col(g[k])).squaredNorm() / two_s2;
+                        exp_in_place(range.data(), m);
+                        const double* ws = wspatial.data() + q0;
                         Eigen::Vector3d s = Eigen::Vector3d::Zero();
-                        for (int q = offsets[static_cast<size_t>(f)];
-                             q < offsets[static_cast<size_t>(f) + 1]; ++q) {
-                          const int g = nbrs[static_cast<size_t>(q)];
-                          const double dr = (nf_ - P.col(g)).squaredNorm() / two_s2;
-                          s += wspatial[static_cast<size_t>(q)] * std::exp(-dr) * P.col(g);
-                        }
+                        for (size_t k = 0; k < m; ++k) s += (ws[k] * range[k]) * P.col(g[k]);
                         const double len = s.norm();
                         Q.col(f) = len > 0 ? Eigen::Vector3d(s / len) : nf_;
                       }
