@@ -1,11 +1,33 @@
 // Geometry operators against independent computations and exact facts.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "test_helpers.h"
 
 using namespace meshemd;
+
+// The column-wise cotan Laplacian is the triplet one bit for bit: pattern (explicit zeros,
+// nothing for skipped faces) and values, with boundaries, a degenerate face and a right angle.
+TEST(Cotan, ColumnWiseAssemblyIsTheTripletMatrixExactly) {
+  Mesh flat = test::jitter(icosphere(3), 0.02, 5);
+  flat.V.row(flat.F(0, 2)) = 0.5 * (flat.V.row(flat.F(0, 0)) + flat.V.row(flat.F(0, 1)));  // zero area
+  Mesh square;  // two right triangles: cot 90 deg = 0, an explicit zero
+  square.V.resize(4, 3);
+  square.V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0;
+  square.F.resize(2, 3);
+  square.F << 0, 1, 2, 0, 2, 3;
+  for (const Mesh& m : {test::load("lion.off"), test::load("fandisk.off"), flat, square}) {
+    const Eigen::SparseMatrix<double> a = cotan_laplacian(m), b = cotan_laplacian(m, build_topology(m));
+    ASSERT_EQ(a.nonZeros(), b.nonZeros());
+    EXPECT_TRUE(std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.cols() + 1, b.outerIndexPtr()));
+    EXPECT_TRUE(std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), b.innerIndexPtr()));
+    EXPECT_EQ(std::memcmp(a.valuePtr(), b.valuePtr(), sizeof(double) * static_cast<size_t>(a.nonZeros())), 0);
+  }
+  EXPECT_EQ(count_degenerate_triangles(flat), 1);
+}
 
 TEST(Cotan, MatchesAngleFormulaSymmetricRowsSumToZero) {
   const Mesh m = test::jitter(icosphere(2), 0.03, 3);
@@ -136,6 +158,23 @@ TEST(KRing, SizesOnRegularMeshAndWholeComponent) {
   EXPECT_EQ(kr.collect(v6, 2).size(), 18u);
   EXPECT_EQ(kr.collect(v6, 3).size(), 36u);
   EXPECT_EQ(kr.collect(0, 1000).size(), static_cast<size_t>(m.num_vertices() - 1));
+}
+
+// The edge lengths averaged from the adjacency equal the sorted-edge-list value bit for bit
+// (same edges, same order), with boundaries and on a closed mesh.
+TEST(Topology, MeanEdgeLengthFromTheAdjacencyIsTheSortedEdgeValue) {
+  for (const Mesh& m : {test::load("lion.off"), test::jitter(icosphere(4), 0.05, 7)}) {
+    const MeshTopology t = build_topology(m);
+    EXPECT_EQ(mean_edge_length(m, t), mean_edge_length(m));
+    EXPECT_GT(mean_edge_length(m, t), 0.0);
+  }
+  // A regular tetrahedron of edge 2: every edge counted once.
+  Mesh tet;
+  tet.V.resize(4, 3);
+  tet.V << 1, 1, 1, 1, -1, -1, -1, 1, -1, -1, -1, 1;
+  tet.F.resize(4, 3);
+  tet.F << 0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2;
+  EXPECT_NEAR(mean_edge_length(tet, build_topology(tet)), 2 * std::sqrt(2.0), 1e-15);
 }
 
 // The k-ring extrema of Algorithm 2 (split between the cores) against an independent count:

@@ -67,7 +67,7 @@ Eigen::MatrixXd filtered_face_normals(const Mesh& mesh, const MeshTopology& t, i
     C.row(f) = ((a + b + c) / 3).transpose();
     A[f] = 0.5 * (b - a).cross(c - a).norm();
   }
-  const double h = mean_edge_length(mesh);
+  const double h = mean_edge_length(mesh, t);
   // Face neighbours (sharing a vertex, sorted, the face itself included) and their area x
   // spatial weights, once for all passes; built on both cores (count, offsets, fill).
   auto collect = [&](int f, std::vector<int>& nb) {

@@ -10,10 +10,10 @@ SurfaceOperators build_surface_operators(const Mesh& mesh, const CotanOptions& o
   validate_mesh(mesh);
   SurfaceOperators ops;
   ops.topology = build_topology(mesh);
-  ops.L = cotan_laplacian(mesh, options);
+  ops.L = cotan_laplacian(mesh, ops.topology, options);
   ops.areas = voronoi_areas(mesh, options);
   ops.normals = vertex_normals(mesh);
-  ops.mean_edge_length = meshemd::mean_edge_length(mesh);
+  ops.mean_edge_length = meshemd::mean_edge_length(mesh, ops.topology);
   ops.degenerate_triangles = count_degenerate_triangles(mesh, options);
 
   const MeshTopology& t = ops.topology;

@@ -14,6 +14,18 @@ struct HalfEdge {
 
 }  // namespace
 
+double mean_edge_length(const Mesh& mesh, const MeshTopology& t) {
+  double sum = 0.0;
+  std::int64_t count = 0;
+  for (int i = 0; i < t.num_vertices; ++i)
+    for (int j : t.neighbors(i))
+      if (j > i) {
+        sum += (mesh.V.row(i) - mesh.V.row(j)).norm();
+        ++count;
+      }
+  return count > 0 ? sum / static_cast<double>(count) : 0.0;
+}
+
 MeshTopology build_topology(const Mesh& mesh) {
   MeshTopology t;
   const int n = mesh.num_vertices(), nf = mesh.num_faces();

@@ -4,6 +4,7 @@
 #include <Eigen/Sparse>
 
 #include "meshemd/core/mesh.h"
+#include "meshemd/operators/topology.h"
 
 namespace meshemd {
 
@@ -21,6 +22,12 @@ struct CotanOptions {
 /// Symmetric and negative semidefinite on Delaunay meshes; L * 1 = 0 (to round-off).
 /// On a sphere of radius r, (L V)_i ≈ -4 A_i / r n_i with n_i the outward normal (Eq. 3).
 Eigen::SparseMatrix<double> cotan_laplacian(const Mesh& mesh, const CotanOptions& options = {});
+
+/// The same matrix, bit for bit (pattern, values, explicit zeros), written column by column
+/// from the vertex-face incidence on the machine's cores instead of through triplets: each
+/// entry sums the same terms in the same order (faces ascending, then corners).
+Eigen::SparseMatrix<double> cotan_laplacian(const Mesh& mesh, const MeshTopology& topology,
+                                            const CotanOptions& options = {});
 
 /// Number of triangles that the degenerate-area guard skips.
 int count_degenerate_triangles(const Mesh& mesh, const CotanOptions& options = {});

@@ -43,6 +43,10 @@ struct MeshTopology {
 /// \pre validate_mesh(mesh) passes.
 MeshTopology build_topology(const Mesh& mesh);
 
+/// mean_edge_length(mesh) from the adjacency, without sorting the edges again: the same edges
+/// summed in the same order (by the smaller vertex, then the larger), so the same value.
+double mean_edge_length(const Mesh& mesh, const MeshTopology& topology);
+
 /// Sum over the components that have faces of g = (2 - χ - b) / 2, with χ = V - E + F and b
 /// the number of boundary loops of the component. Meaningful for manifold meshes.
 int genus(const MeshTopology& topology);
