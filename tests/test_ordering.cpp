@@ -78,6 +78,38 @@ TEST(Gram, MatchesEigensProductInPatternAndValues) {
   EXPECT_THROW(gram(R, &wl), std::exception);
 }
 
+// The product analysed once and reused for new values on the same pattern gives gram()'s
+// matrix bit for bit; another pattern is refused.
+TEST(Gram, ProductOfOneAnalysedPatternIsGramsMatrixForNewValues) {
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> row(0, 2999), col(0, 1999);
+  std::uniform_real_distribution<double> val(-1, 1);
+  std::vector<Eigen::Triplet<double>> trip;
+  for (int e = 0; e < 20000; ++e) trip.emplace_back(row(rng), col(rng), e % 10 == 0 ? 0.0 : val(rng));
+  Eigen::SparseMatrix<double, Eigen::RowMajor> L(3000, 2000);
+  L.setFromTriplets(trip.begin(), trip.end());
+  L.makeCompressed();
+  const GramProduct product(L);
+  const Eigen::VectorXd w = Eigen::VectorXd::Random(3000).cwiseAbs();
+  for (int round = 0; round < 3; ++round) {
+    for (Eigen::Index k = 0; k < L.nonZeros(); ++k) L.valuePtr()[k] = val(rng);  // new values, same pattern
+    for (const Eigen::VectorXd* wp : {static_cast<const Eigen::VectorXd*>(nullptr), &w}) {
+      const Eigen::SparseMatrix<double> A = product(L, wp), ref = gram(L, wp);
+      EXPECT_TRUE(same_pattern(A, ref));
+      EXPECT_TRUE(std::equal(A.valuePtr(), A.valuePtr() + A.nonZeros(), ref.valuePtr()));
+    }
+  }
+  EXPECT_TRUE(product.matches(L));
+  Eigen::SparseMatrix<double, Eigen::RowMajor> other = L;
+  other.coeffRef(0, 0) += 1.0;  // one more entry (or a changed value: only the pattern counts)
+  other.makeCompressed();
+  EXPECT_EQ(product.matches(other), other.nonZeros() == L.nonZeros());
+  Eigen::SparseMatrix<double, Eigen::RowMajor> smaller = L.topRows(100);
+  smaller.makeCompressed();
+  EXPECT_FALSE(product.matches(smaller));
+  EXPECT_THROW(product(smaller), std::exception);
+}
+
 TEST(Ordering, ParallelNestedDissectionIsAPermutationWithMetisFill) {
   if (!nested_dissection_available()) GTEST_SKIP() << "built without METIS";
   const Mesh m = two_spheres(6);  // 81,924 vertices in two components

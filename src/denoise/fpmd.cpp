@@ -102,10 +102,16 @@ Eigen::SparseMatrix<double> edge_aware_laplacian(const SurfaceOperators& ops, co
   return Eigen::SparseMatrix<double>(edge_aware_rows(ops, g, is_feature, o));
 }
 
-FpmdEnvelopeSystem fpmd_envelope_system(const SurfaceOperators& ops, const Eigen::VectorXd& g,
-                                        const std::vector<char>& is_feature, const FpmdOptions& o) {
+namespace {
+// Eq. 15's system; the product through `plan` when it is given (every level has the 1-ring
+// pattern, so the product's pattern is analysed once per decomposition).
+FpmdEnvelopeSystem envelope_system(const SurfaceOperators& ops, const Eigen::VectorXd& g,
+                                   const std::vector<char>& is_feature, const FpmdOptions& o,
+                                   std::unique_ptr<GramProduct>* plan) {
   const Eigen::Index n = g.size();
-  FpmdEnvelopeSystem sys{gram(edge_aware_rows(ops, g, is_feature, o)), Eigen::VectorXd::Zero(n)};
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> R = edge_aware_rows(ops, g, is_feature, o);
+  if (plan && !*plan) *plan = std::make_unique<GramProduct>(R);
+  FpmdEnvelopeSystem sys{plan ? (**plan)(R) : gram(R), Eigen::VectorXd::Zero(n)};
   // lambda^2 on the features' diagonal entries (present: every column of L has its diagonal).
   for (Eigen::Index v = 0; v < n; ++v)
     if (is_feature[static_cast<size_t>(v)]) {
@@ -113,6 +119,12 @@ FpmdEnvelopeSystem fpmd_envelope_system(const SurfaceOperators& ops, const Eigen
       sys.b[v] = o.lambda * o.lambda * g[v];
     }
   return sys;
+}
+}  // namespace
+
+FpmdEnvelopeSystem fpmd_envelope_system(const SurfaceOperators& ops, const Eigen::VectorXd& g,
+                                        const std::vector<char>& is_feature, const FpmdOptions& o) {
+  return envelope_system(ops, g, is_feature, o, nullptr);
 }
 
 Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const std::vector<int>& features,
@@ -133,6 +145,7 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
   d.input = g;
   Eigen::VectorXd r = g;
   std::unique_ptr<ConstrainedQuadraticSolver> envelopes;  // one analysis for every level
+  std::unique_ptr<GramProduct> product;  // one product pattern for every level
   for (int k = 1; k <= o.levels; ++k) {
     Extrema e = kring_extrema(t, r, k, o.t, tol);
     auto drop_features = [&](std::vector<int>& v) {
@@ -140,7 +153,7 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
     };
     drop_features(e.maxima);
     drop_features(e.minima);
-    FpmdEnvelopeSystem sys = fpmd_envelope_system(ops, r, is_feature, o);
+    FpmdEnvelopeSystem sys = envelope_system(ops, r, is_feature, o, o.levels > 1 ? &product : nullptr);
     const Eigen::VectorXd& b = sys.b;
     if (!envelopes) {
       envelopes = std::make_unique<ConstrainedQuadraticSolver>(sys.A, &t);

@@ -108,4 +108,69 @@ Eigen::SparseMatrix<double> gram(const Eigen::SparseMatrix<double, Eigen::RowMaj
   return gram_core(Lc, L, w, threads);
 }
 
+GramProduct::GramProduct(const RowMajorMatrix& L, int threads)
+    : rows_(static_cast<int>(L.rows())), cols_(static_cast<int>(L.cols())), threads_(threads) {
+  if (!L.isCompressed()) throw InvalidInput("GramProduct: L must be compressed");
+  l_outer_.assign(L.outerIndexPtr(), L.outerIndexPtr() + rows_ + 1);
+  l_inner_.assign(L.innerIndexPtr(), L.innerIndexPtr() + L.nonZeros());
+  // L by columns, rows ascending within a column (a stable transpose), as gram() reads it.
+  c_outer_.assign(static_cast<size_t>(cols_) + 1, 0);
+  for (int j : l_inner_) ++c_outer_[static_cast<size_t>(j) + 1];
+  for (int j = 0; j < cols_; ++j) c_outer_[static_cast<size_t>(j) + 1] += c_outer_[static_cast<size_t>(j)];
+  c_row_.resize(l_inner_.size());
+  c_src_.resize(l_inner_.size());
+  std::vector<int> next(c_outer_.begin(), c_outer_.end() - 1);
+  for (int k = 0; k < rows_; ++k)
+    for (int q = l_outer_[static_cast<size_t>(k)]; q < l_outer_[static_cast<size_t>(k) + 1]; ++q) {
+      const int p = next[static_cast<size_t>(l_inner_[static_cast<size_t>(q)])]++;
+      c_row_[static_cast<size_t>(p)] = k;
+      c_src_[static_cast<size_t>(p)] = q;
+    }
+  // The pattern: gram() of L with unit values (the pattern is structural).
+  RowMajorMatrix ones = L;
+  std::fill(ones.valuePtr(), ones.valuePtr() + ones.nonZeros(), 1.0);
+  const Eigen::SparseMatrix<double> A = gram(ones, nullptr, threads);
+  a_outer_.assign(A.outerIndexPtr(), A.outerIndexPtr() + A.cols() + 1);
+  a_inner_.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
+}
+
+bool GramProduct::matches(const RowMajorMatrix& L) const {
+  return L.isCompressed() && L.rows() == rows_ && L.cols() == cols_ &&
+         L.nonZeros() == static_cast<Eigen::Index>(l_inner_.size()) &&
+         std::equal(l_outer_.begin(), l_outer_.end(), L.outerIndexPtr()) &&
+         std::equal(l_inner_.begin(), l_inner_.end(), L.innerIndexPtr());
+}
+
+Eigen::SparseMatrix<double> GramProduct::operator()(const RowMajorMatrix& L, const Eigen::VectorXd* w) const {
+  if (!matches(L)) throw InvalidInput("GramProduct: L does not have the analysed pattern");
+  if (w && w->size() != rows_) throw InvalidInput("gram: one weight per row of L is needed");
+  Eigen::SparseMatrix<double> A(cols_, cols_);
+  A.resizeNonZeros(static_cast<Eigen::Index>(a_inner_.size()));
+  std::copy(a_outer_.begin(), a_outer_.end(), A.outerIndexPtr());
+  std::copy(a_inner_.begin(), a_inner_.end(), A.innerIndexPtr());
+  const double* lx = L.valuePtr();
+  double* ax = A.valuePtr();
+  parallel_chunks(
+      cols_,
+      [&](std::int64_t j0, std::int64_t j1) {
+        std::vector<double> acc(static_cast<size_t>(cols_), 0.0);
+        for (auto j = static_cast<int>(j0); j < static_cast<int>(j1); ++j) {
+          // The sums of gram(): rows k of column j ascending, each row's entries in order.
+          for (int p = c_outer_[static_cast<size_t>(j)]; p < c_outer_[static_cast<size_t>(j) + 1]; ++p) {
+            const int k = c_row_[static_cast<size_t>(p)];
+            const double ljk = lx[c_src_[static_cast<size_t>(p)]], wk = w ? (*w)[k] : 1.0;
+            for (int q = l_outer_[static_cast<size_t>(k)]; q < l_outer_[static_cast<size_t>(k) + 1]; ++q)
+              acc[static_cast<size_t>(l_inner_[static_cast<size_t>(q)])] += (ljk * lx[q]) * wk;
+          }
+          for (int e = a_outer_[static_cast<size_t>(j)]; e < a_outer_[static_cast<size_t>(j) + 1]; ++e) {
+            const auto i = static_cast<size_t>(a_inner_[static_cast<size_t>(e)]);
+            ax[e] = acc[i];
+            acc[i] = 0.0;
+          }
+        }
+      },
+      threads_, 4096);
+  return A;
+}
+
 }  // namespace meshemd

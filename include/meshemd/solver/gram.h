@@ -7,6 +7,7 @@
 /// (column j = sum over the rows k of column j of L_kj w_k (row k of L)).
 #include <Eigen/Core>
 #include <Eigen/Sparse>
+#include <vector>
 
 namespace meshemd {
 
@@ -19,5 +20,26 @@ Eigen::SparseMatrix<double> gram(const Eigen::SparseMatrix<double>& L, const Eig
 /// first: the product needs L both by columns and by rows, and one of the two is the input.
 Eigen::SparseMatrix<double> gram(const Eigen::SparseMatrix<double, Eigen::RowMajor>& L,
                                  const Eigen::VectorXd* row_weights = nullptr, int threads = 0);
+
+/// The product of one sparsity pattern, analysed once. FPMD builds a new L^T L on the same
+/// pattern at every level (the edge-aware weights change, the 1-ring does not): the pattern of
+/// A and L's entries by columns are found once here, and each product is then the numeric pass
+/// alone (no markers, no sorting, no storage conversion). Same values as gram(), bit for bit.
+class GramProduct {
+ public:
+  using RowMajorMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+  /// \pre L compressed.
+  explicit GramProduct(const RowMajorMatrix& L, int threads = 0);
+  /// True if L has the pattern this product was analysed for.
+  bool matches(const RowMajorMatrix& L) const;
+  /// L^T diag(w) L; throws InvalidInput if L does not match.
+  Eigen::SparseMatrix<double> operator()(const RowMajorMatrix& L, const Eigen::VectorXd* row_weights = nullptr) const;
+
+ private:
+  int rows_ = 0, cols_ = 0, threads_ = 0;
+  std::vector<int> l_outer_, l_inner_;  // L's pattern (by rows)
+  std::vector<int> c_outer_, c_row_, c_src_;  // L by columns: row and position in L's values
+  std::vector<int> a_outer_, a_inner_;  // the product's pattern
+};
 
 }  // namespace meshemd
