@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <map>
+#include <utility>
+#include <vector>
 
 #include "test_helpers.h"
 
@@ -134,6 +137,63 @@ TEST(Topology, BoundaryLoopsComponentsGenus) {
   // A flipped face is counted as inconsistently oriented (3 edges).
   Mesh flipped = icosphere(1);
   std::swap(flipped.F(0, 1), flipped.F(0, 2));
+  EXPECT_EQ(build_topology(flipped).num_inconsistent_edges, 3);
+}
+
+// The edge classification and the 1-ring against an independent count (an ordered map of
+// undirected edges to their faces' directions), on meshes with boundaries, a flipped face, a
+// fin of three faces on one edge and an isolated vertex.
+TEST(Topology, EdgeCountsAndRingsMatchAnIndependentCount) {
+  Mesh fin = test::load("lion.off");
+  {
+    const int a = fin.F(0, 0), b = fin.F(0, 1), v = fin.num_vertices();
+    fin.V.conservativeResize(v + 2, 3);
+    fin.V.row(v) = fin.V.row(a) + Eigen::RowVector3d(0, 0, 1);
+    fin.V.row(v + 1) = Eigen::RowVector3d(9, 9, 9);  // isolated
+    fin.F.conservativeResize(fin.num_faces() + 1, 3);
+    fin.F.row(fin.num_faces() - 1) << a, b, v;  // a third face on the edge {a, b}
+  }
+  Mesh flipped = test::load("fandisk.off");
+  std::swap(flipped.F(5, 1), flipped.F(5, 2));
+  for (const Mesh& m : {fin, flipped, disk(5, 24), icosphere(6)}) {
+    std::map<std::pair<int, int>, std::pair<int, int>> edge;  // {lo, hi} -> (faces, faces running lo -> hi)
+    for (int f = 0; f < m.num_faces(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const int a = m.F(f, k), b = m.F(f, (k + 1) % 3);
+        auto& e = edge[{std::min(a, b), std::max(a, b)}];
+        ++e.first;
+        e.second += a < b;
+      }
+    int boundary = 0, nonmanifold = 0, inconsistent = 0;
+    std::vector<std::vector<int>> ring(static_cast<size_t>(m.num_vertices()));
+    std::vector<char> on_boundary(static_cast<size_t>(m.num_vertices()), 0);
+    for (const auto& [key, e] : edge) {
+      ring[static_cast<size_t>(key.first)].push_back(key.second);
+      ring[static_cast<size_t>(key.second)].push_back(key.first);
+      if (e.first == 1) {
+        ++boundary;
+        on_boundary[static_cast<size_t>(key.first)] = on_boundary[static_cast<size_t>(key.second)] = 1;
+      }
+      if (e.first > 2) ++nonmanifold;
+      if (e.first == 2 && e.second != 1) ++inconsistent;
+    }
+    const MeshTopology t = build_topology(m);
+    EXPECT_EQ(t.num_edges, static_cast<int>(edge.size()));
+    EXPECT_EQ(t.num_boundary_edges, boundary);
+    EXPECT_EQ(t.num_nonmanifold_edges, nonmanifold);
+    EXPECT_EQ(t.num_inconsistent_edges, inconsistent);
+    EXPECT_EQ(t.is_boundary, on_boundary);
+    size_t loop_vertices = 0;
+    for (const auto& loop : t.boundary_loops) loop_vertices += loop.size();
+    EXPECT_EQ(loop_vertices, static_cast<size_t>(boundary));  // one loop step per boundary edge
+    for (int i = 0; i < m.num_vertices(); ++i) {
+      std::sort(ring[static_cast<size_t>(i)].begin(), ring[static_cast<size_t>(i)].end());
+      const auto nb = t.neighbors(i);
+      EXPECT_TRUE(std::equal(nb.begin(), nb.end(), ring[static_cast<size_t>(i)].begin(), ring[static_cast<size_t>(i)].end())) << i;
+    }
+  }
+  EXPECT_EQ(build_topology(fin).num_nonmanifold_edges, 1);
+  EXPECT_EQ(build_topology(fin).num_isolated_vertices, 1);
   EXPECT_EQ(build_topology(flipped).num_inconsistent_edges, 3);
 }
 

@@ -2,15 +2,27 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <mutex>
 #include <numeric>
+#include <utility>
+
+#include "meshemd/util/parallel.h"
 
 namespace meshemd {
 namespace {
 
-struct HalfEdge {
-  std::uint64_t key;  // (min << 32) | max
-  int from, to;
-};
+// The half-edges at vertex i, as (other vertex, 1 if the face runs i -> other, else 0),
+// sorted by the other vertex: one group per undirected edge {i, other}.
+void half_edges_at(const Mesh& mesh, const MeshTopology& t, int i, std::vector<std::pair<int, int>>& out) {
+  out.clear();
+  for (int f : t.faces_of(i))
+    for (int k = 0; k < 3; ++k)
+      if (mesh.F(f, k) == i) {
+        out.emplace_back(mesh.F(f, (k + 1) % 3), 1);  // i -> next
+        out.emplace_back(mesh.F(f, (k + 2) % 3), 0);  // prev -> i
+      }
+  std::sort(out.begin(), out.end());
+}
 
 }  // namespace
 
@@ -44,60 +56,61 @@ MeshTopology build_topology(const Mesh& mesh) {
       for (int k = 0; k < 3; ++k) t.vf[static_cast<size_t>(fill[static_cast<size_t>(mesh.F(f, k))]++)] = f;
   }
 
-  // Half-edges sorted by undirected key: classify edges.
-  std::vector<HalfEdge> he;
-  he.reserve(static_cast<size_t>(3) * static_cast<size_t>(nf));
-  for (int f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int a = mesh.F(f, k), b = mesh.F(f, (k + 1) % 3);
-      const std::uint64_t lo = static_cast<std::uint32_t>(std::min(a, b)),
-                          hi = static_cast<std::uint32_t>(std::max(a, b));
-      he.push_back({(lo << 32) | hi, a, b});
-    }
-  std::sort(he.begin(), he.end(), [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
-
+  // Edges from the half-edges around each vertex (both cores): the 1-ring, and each edge
+  // {i, j} classified once, at i < j, by its number of faces and their directions.
   t.is_boundary.assign(static_cast<size_t>(n), 0);
   t.boundary_prev.assign(static_cast<size_t>(n), -1);
   t.boundary_next.assign(static_cast<size_t>(n), -1);
-  std::vector<std::pair<int, int>> boundary_he;  // directed as in its face
-  std::vector<std::pair<int, int>> edges;
-  for (size_t i = 0; i < he.size();) {
-    size_t j = i;
-    while (j < he.size() && he[j].key == he[i].key) ++j;
-    const size_t m = j - i;
-    edges.push_back({he[i].from, he[i].to});
-    if (m == 1) {
-      ++t.num_boundary_edges;
-      boundary_he.push_back({he[i].from, he[i].to});
-      t.is_boundary[static_cast<size_t>(he[i].from)] = 1;
-      t.is_boundary[static_cast<size_t>(he[i].to)] = 1;
-    } else if (m == 2) {
-      if (he[i].from == he[i + 1].from) ++t.num_inconsistent_edges;
-    } else {
-      ++t.num_nonmanifold_edges;
-    }
-    i = j;
-  }
-  t.num_edges = static_cast<int>(edges.size());
-
-  // Vertex-vertex adjacency (CSR, sorted).
   t.vv_offsets.assign(static_cast<size_t>(n) + 1, 0);
-  for (auto [a, b] : edges) {
-    ++t.vv_offsets[static_cast<size_t>(a) + 1];
-    ++t.vv_offsets[static_cast<size_t>(b) + 1];
-  }
-  std::partial_sum(t.vv_offsets.begin(), t.vv_offsets.end(), t.vv_offsets.begin());
-  t.vv.resize(2 * edges.size());
-  {
-    std::vector<int> fill(t.vv_offsets.begin(), t.vv_offsets.end() - 1);
-    for (auto [a, b] : edges) {
-      t.vv[static_cast<size_t>(fill[static_cast<size_t>(a)]++)] = b;
-      t.vv[static_cast<size_t>(fill[static_cast<size_t>(b)]++)] = a;
+  parallel_chunks(n, [&](std::int64_t i0, std::int64_t i1) {
+    std::vector<std::pair<int, int>> h;
+    for (auto i = static_cast<int>(i0); i < static_cast<int>(i1); ++i) {
+      half_edges_at(mesh, t, i, h);
+      int valence = 0;
+      for (size_t a = 0; a < h.size(); ++a)
+        if (a == 0 || h[a].first != h[a - 1].first) ++valence;
+      t.vv_offsets[static_cast<size_t>(i) + 1] = valence;
     }
-    for (int i = 0; i < n; ++i)
-      std::sort(t.vv.begin() + t.vv_offsets[static_cast<size_t>(i)],
-                t.vv.begin() + t.vv_offsets[static_cast<size_t>(i) + 1]);
-  }
+  });
+  std::partial_sum(t.vv_offsets.begin(), t.vv_offsets.end(), t.vv_offsets.begin());
+  t.vv.resize(static_cast<size_t>(t.vv_offsets.back()));
+  std::vector<std::pair<int, int>> boundary_he;  // directed as in its face
+  std::mutex merge;
+  parallel_chunks(n, [&](std::int64_t i0, std::int64_t i1) {
+    std::vector<std::pair<int, int>> h, boundary;
+    int edges = 0, on_boundary = 0, inconsistent = 0, nonmanifold = 0;
+    for (auto i = static_cast<int>(i0); i < static_cast<int>(i1); ++i) {
+      half_edges_at(mesh, t, i, h);
+      int* ring = t.vv.data() + t.vv_offsets[static_cast<size_t>(i)];
+      for (size_t a = 0; a < h.size();) {
+        size_t b = a;
+        int out = 0;
+        for (; b < h.size() && h[b].first == h[a].first; ++b) out += h[b].second;
+        const int j = h[a].first;
+        const auto m = b - a;  // faces on the edge {i, j}
+        *ring++ = j;
+        if (m == 1) t.is_boundary[static_cast<size_t>(i)] = 1;
+        if (j > i) {
+          ++edges;
+          if (m == 1) {
+            ++on_boundary;
+            boundary.push_back(out == 1 ? std::make_pair(i, j) : std::make_pair(j, i));
+          } else if (m == 2) {
+            if (out != 1) ++inconsistent;  // both faces run the same way
+          } else {
+            ++nonmanifold;
+          }
+        }
+        a = b;
+      }
+    }
+    const std::lock_guard<std::mutex> lock(merge);
+    t.num_edges += edges;
+    t.num_boundary_edges += on_boundary;
+    t.num_inconsistent_edges += inconsistent;
+    t.num_nonmanifold_edges += nonmanifold;
+    boundary_he.insert(boundary_he.end(), boundary.begin(), boundary.end());
+  });
   for (int i = 0; i < n; ++i)
     if (t.vf_offsets[static_cast<size_t>(i) + 1] == t.vf_offsets[static_cast<size_t>(i)]) ++t.num_isolated_vertices;
 

@@ -126,12 +126,42 @@ GramProduct::GramProduct(const RowMajorMatrix& L, int threads)
       c_row_[static_cast<size_t>(p)] = k;
       c_src_[static_cast<size_t>(p)] = q;
     }
-  // The pattern: gram() of L with unit values (the pattern is structural).
-  RowMajorMatrix ones = L;
-  std::fill(ones.valuePtr(), ones.valuePtr() + ones.nonZeros(), 1.0);
-  const Eigen::SparseMatrix<double> A = gram(ones, nullptr, threads);
-  a_outer_.assign(A.outerIndexPtr(), A.outerIndexPtr() + A.cols() + 1);
-  a_inner_.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
+  // The product's pattern (structural, as gram()'s): column j holds the columns of the rows of
+  // L that column j meets. Counted, then written and sorted, on the machine's cores.
+  a_outer_.assign(static_cast<size_t>(cols_) + 1, 0);
+  auto column = [this](int j, std::vector<int>& mark, int* rows) {
+    int count = 0;
+    for (int p = c_outer_[static_cast<size_t>(j)]; p < c_outer_[static_cast<size_t>(j) + 1]; ++p) {
+      const int k = c_row_[static_cast<size_t>(p)];
+      for (int q = l_outer_[static_cast<size_t>(k)]; q < l_outer_[static_cast<size_t>(k) + 1]; ++q)
+        if (int& s = mark[static_cast<size_t>(l_inner_[static_cast<size_t>(q)])]; s != j) {
+          s = j;
+          if (rows) rows[count] = l_inner_[static_cast<size_t>(q)];
+          ++count;
+        }
+    }
+    return count;
+  };
+  parallel_chunks(
+      cols_,
+      [&](std::int64_t j0, std::int64_t j1) {
+        std::vector<int> mark(static_cast<size_t>(cols_), -1);
+        for (auto j = static_cast<int>(j0); j < static_cast<int>(j1); ++j)
+          a_outer_[static_cast<size_t>(j) + 1] = column(j, mark, nullptr);
+      },
+      threads_, 4096);
+  for (int j = 0; j < cols_; ++j) a_outer_[static_cast<size_t>(j) + 1] += a_outer_[static_cast<size_t>(j)];
+  a_inner_.resize(static_cast<size_t>(a_outer_.back()));
+  parallel_chunks(
+      cols_,
+      [&](std::int64_t j0, std::int64_t j1) {
+        std::vector<int> mark(static_cast<size_t>(cols_), -1);
+        for (auto j = static_cast<int>(j0); j < static_cast<int>(j1); ++j) {
+          int* rows = a_inner_.data() + a_outer_[static_cast<size_t>(j)];
+          std::sort(rows, rows + column(j, mark, rows));
+        }
+      },
+      threads_, 4096);
 }
 
 bool GramProduct::matches(const RowMajorMatrix& L) const {
