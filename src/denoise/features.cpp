@@ -69,20 +69,24 @@ Eigen::MatrixXd filtered_face_normals(const Mesh& mesh, const MeshTopology& t, i
   }
   const double h = mean_edge_length(mesh, t);
   // Face neighbours (sharing a vertex, sorted, the face itself included) and their area x
-  // spatial weights, once for all passes; built on both cores (count, offsets, fill).
-  auto collect = [&](int f, std::vector<int>& nb) {
-    nb.clear();
-    for (int k = 0; k < 3; ++k)
-      for (int g : t.faces_of(mesh.F(f, k))) nb.push_back(g);
-    std::sort(nb.begin(), nb.end());
-    nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
-  };
+  // spatial weights, once for all passes; built on both cores in one pass, each face's list in
+  // a slot as long as its three vertices' face counts, then packed.
+  std::vector<int> slot(static_cast<size_t>(nf) + 1, 0);
+  for (int f = 0; f < nf; ++f) {
+    int m = 0;
+    for (int k = 0; k < 3; ++k) m += static_cast<int>(t.faces_of(mesh.F(f, k)).size());
+    slot[static_cast<size_t>(f) + 1] = slot[static_cast<size_t>(f)] + m;
+  }
+  std::vector<int> lists(static_cast<size_t>(slot.back()));
   std::vector<int> offsets(static_cast<size_t>(nf) + 1, 0);
   parallel_chunks(nf, [&](std::int64_t f0, std::int64_t f1) {
-    std::vector<int> nb;
     for (auto f = static_cast<int>(f0); f < static_cast<int>(f1); ++f) {
-      collect(f, nb);
-      offsets[static_cast<size_t>(f) + 1] = static_cast<int>(nb.size());
+      int* nb = lists.data() + slot[static_cast<size_t>(f)];
+      int m = 0;
+      for (int k = 0; k < 3; ++k)
+        for (int g : t.faces_of(mesh.F(f, k))) nb[m++] = g;
+      std::sort(nb, nb + m);
+      offsets[static_cast<size_t>(f) + 1] = static_cast<int>(std::unique(nb, nb + m) - nb);
     }
   });
   for (int f = 0; f < nf; ++f) offsets[static_cast<size_t>(f) + 1] += offsets[static_cast<size_t>(f)];
@@ -90,18 +94,19 @@ Eigen::MatrixXd filtered_face_normals(const Mesh& mesh, const MeshTopology& t, i
   std::vector<int> nbrs(nnz);
   std::vector<double> wspatial(nnz);
   parallel_chunks(nf, [&](std::int64_t f0, std::int64_t f1) {
-    std::vector<int> nb;
     for (auto f = static_cast<int>(f0); f < static_cast<int>(f1); ++f) {
-      collect(f, nb);
+      const int* nb = lists.data() + slot[static_cast<size_t>(f)];
       const auto q0 = static_cast<size_t>(offsets[static_cast<size_t>(f)]);
-      for (size_t k = 0; k < nb.size(); ++k) {
+      const auto m = static_cast<size_t>(offsets[static_cast<size_t>(f) + 1]) - q0;
+      for (size_t k = 0; k < m; ++k) {
         nbrs[q0 + k] = nb[k];
         wspatial[q0 + k] = -(C.row(f) - C.row(nb[k])).squaredNorm() / (2 * h * h);
       }
-      exp_in_place(wspatial.data() + q0, nb.size());
-      for (size_t k = 0; k < nb.size(); ++k) wspatial[q0 + k] *= A[nb[k]];
+      exp_in_place(wspatial.data() + q0, m);
+      for (size_t k = 0; k < m; ++k) wspatial[q0 + k] *= A[nb[k]];
     }
   });
+  lists = {};
   // Normals as columns (one face's three values contiguous) for the passes. (Evaluating the
   // symmetric range weight once per pair of faces was tried: no faster. Over half of a pass
   // was the scalar exp; the weights of one face go through exp_in_place together.)
