@@ -44,7 +44,7 @@ for row in "${rows[@]}"; do
   val() { printf '%s\n' "$js" | sed -n "s/.*\"$1\": \\([-0-9.e+]*\\).*/\\1/p"; }
   dec=$(val decomposition_s) rec=$(val reconstruction_s) tot=$(val total_s) v=$(val vertices) rss=$(val peak_rss_mb)
   pdec=${pemd:-$pfpmd}
-  printf '| %s | %s | %s / %s | %s | %.2f (%s) | %.2f (%s) | %.2f (%s) | %.1fx | %s |\n' "$fig" "$mesh" "$v" "$pv" "$method" \
+  printf '| %s | %s | %s / %s | %s | %.2f (%s) | %.2f (%s) | %.2f (%s) | %.2fx | %s |\n' "$fig" "$mesh" "$v" "$pv" "$method" \
     "$dec" "$pdec" "$rec" "$psr" "$tot" "$ptot" "$(awk -v a="$ptot" -v b="$tot" 'BEGIN { print a / b }')" "$rss"
 done
 
