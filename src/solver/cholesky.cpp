@@ -218,7 +218,8 @@ namespace {
 // The BLAS's worker threads pay only on factorisations this large: one 2-ring system of
 // armadillo-416k (22 GFlop) factorises 13 % faster on two BLAS threads, one of bunny-150k or
 // lion-30k no faster; and a BLAS worker spins on the second core for a while after every call
-// it served, slowing the library's own two-thread loops (BENCHMARKS.md, eighth session).
+// it served (lion-30k: a third less system time on one thread, wall time unchanged;
+// BENCHMARKS.md, eighth session).
 constexpr double kThreadedBlasFlops = 1e10;
 // For ScopedBlasThreads: one thread for a factor below kThreadedBlasFlops, else the current
 // setting (0).
