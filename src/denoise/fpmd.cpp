@@ -156,10 +156,10 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
     FpmdEnvelopeSystem sys = envelope_system(ops, r, is_feature, o, o.levels > 1 ? &product : nullptr);
     const Eigen::VectorXd& b = sys.b;
     if (!envelopes) {
-      envelopes = std::make_unique<ConstrainedQuadraticSolver>(sys.A, &t);
+      envelopes = std::make_unique<ConstrainedQuadraticSolver>(std::move(sys.A), &t);  // swapped in
       envelopes->set_reuse_analysis(o.reuse_analysis);
     } else {
-      envelopes->set_matrix(std::move(sys.A));  // no copy of the 2-ring matrix
+      envelopes->set_matrix(std::move(sys.A));  // swapped in, no copy of the 2-ring matrix
     }
     std::vector<char> cmax(static_cast<size_t>(n), 0), cmin(static_cast<size_t>(n), 0);
     for (int v : e.maxima) cmax[static_cast<size_t>(v)] = 1;

@@ -37,6 +37,15 @@ ConstrainedQuadraticSolver::ConstrainedQuadraticSolver(const Eigen::SparseMatrix
   analyze_pattern();
 }
 
+ConstrainedQuadraticSolver::ConstrainedQuadraticSolver(Eigen::SparseMatrix<double>&& A, const MeshTopology* topology)
+    : topology_(topology && topology->num_vertices == A.rows() ? topology : nullptr),
+      solver_(CholeskySolver::ordering_or_env(Ordering::Metis)) {
+  if (has_full_diagonal(A)) A_.swap(A);
+  else A_ = with_full_diagonal(A);
+  diag_ = A_.diagonal();
+  analyze_pattern();
+}
+
 void ConstrainedQuadraticSolver::set_reuse_analysis(bool reuse) {
   reuse_analysis_ = reuse;
   if (!reuse) permuted_.reset();  // the naive baseline takes CHOLMOD's own path
@@ -77,11 +86,15 @@ void ConstrainedQuadraticSolver::set_matrix(const Eigen::SparseMatrix<double>& A
 }
 
 void ConstrainedQuadraticSolver::set_matrix(Eigen::SparseMatrix<double>&& A) {
-  Eigen::SparseMatrix<double> B = has_full_diagonal(A) ? std::move(A) : with_full_diagonal(A);
-  const bool same = B.rows() == A_.rows() && B.nonZeros() == A_.nonZeros() &&
-                    std::equal(B.outerIndexPtr(), B.outerIndexPtr() + B.outerSize() + 1, A_.outerIndexPtr()) &&
-                    std::equal(B.innerIndexPtr(), B.innerIndexPtr() + B.nonZeros(), A_.innerIndexPtr());
-  A_ = std::move(B);
+  // (Eigen 3.4's SparseMatrix has no move operations: swaps, not std::move, avoid copies.)
+  if (!has_full_diagonal(A)) {
+    Eigen::SparseMatrix<double> full = with_full_diagonal(A);
+    A.swap(full);
+  }
+  const bool same = A.rows() == A_.rows() && A.nonZeros() == A_.nonZeros() &&
+                    std::equal(A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1, A_.outerIndexPtr()) &&
+                    std::equal(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros(), A_.innerIndexPtr());
+  A_.swap(A);
   diag_ = A_.diagonal();
   if (!same) analyze_pattern();
 }

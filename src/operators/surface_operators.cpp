@@ -10,7 +10,10 @@ SurfaceOperators build_surface_operators(const Mesh& mesh, const CotanOptions& o
   validate_mesh(mesh);
   SurfaceOperators ops;
   ops.topology = build_topology(mesh);
-  ops.L = cotan_laplacian(mesh, ops.topology, options);
+  {
+    Eigen::SparseMatrix<double> L = cotan_laplacian(mesh, ops.topology, options);
+    ops.L.swap(L);  // (Eigen 3.4's SparseMatrix assignment copies, even from a temporary)
+  }
   ops.areas = voronoi_areas(mesh, options);
   ops.normals = vertex_normals(mesh);
   ops.mean_edge_length = meshemd::mean_edge_length(mesh, ops.topology);

@@ -37,11 +37,15 @@ class ConstrainedQuadraticSolver {
   /// topology: the mesh whose 2-ring pattern A has; its 1-ring guides the ordering
   /// (SeparatorGraph, ordering.h) of every analysis. Optional (null: METIS on A's graph).
   explicit ConstrainedQuadraticSolver(const Eigen::SparseMatrix<double>& A, const MeshTopology* topology = nullptr);
+  /// The same, taking A's storage (Eigen 3.4's SparseMatrix has no move operations: a
+  /// std::move'd matrix is copied; this swaps it in, and leaves A empty).
+  explicit ConstrainedQuadraticSolver(Eigen::SparseMatrix<double>&& A, const MeshTopology* topology = nullptr);
   /// false: every solve analyses its system afresh (the "naive" baseline of the benchmarks;
   /// the result is the same).
   void set_reuse_analysis(bool reuse);
   /// New values of A. If the pattern differs from the analysed one, it is analysed again.
   void set_matrix(const Eigen::SparseMatrix<double>& A);
+  /// The same, taking A's storage by a swap (A is left with the previous matrix).
   void set_matrix(Eigen::SparseMatrix<double>&& A);
   /// \throw SolverError if the eliminated matrix is not positive definite.
   Eigen::VectorXd solve(const Eigen::VectorXd& b, const std::vector<char>& fixed, const Eigen::VectorXd& values);
