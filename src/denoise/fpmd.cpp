@@ -160,6 +160,7 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
       envelopes->set_reuse_analysis(o.reuse_analysis);
     } else {
       envelopes->set_matrix(std::move(sys.A));  // swapped in, no copy of the 2-ring matrix
+      Eigen::SparseMatrix<double>().swap(sys.A);  // the previous level's, freed before the pair
     }
     std::vector<char> cmax(static_cast<size_t>(n), 0), cmin(static_cast<size_t>(n), 0);
     for (int v : e.maxima) cmax[static_cast<size_t>(v)] = 1;
