@@ -448,25 +448,31 @@ PermutedLower PermutedLower::build(const Eigen::SparseMatrix<double>& A, std::ve
   // whose permuted index is the smaller.
   const int* outer = A.outerIndexPtr();
   const int* inner = A.innerIndexPtr();
+  // Column j of the result is column perm[j] of A: counted, then written, on both cores.
   p.outer.assign(static_cast<size_t>(n) + 1, 0);
-  for (int c = 0; c < n; ++c) {
-    const int j = inv[static_cast<size_t>(c)];
-    for (int k = outer[c]; k < outer[c + 1]; ++k)
-      if (inv[static_cast<size_t>(inner[k])] >= j) ++p.outer[static_cast<size_t>(j) + 1];
-  }
+  parallel_chunks(n, [&](std::int64_t j0, std::int64_t j1) {
+    for (auto j = static_cast<int>(j0); j < static_cast<int>(j1); ++j) {
+      const int c = perm[static_cast<size_t>(j)];
+      int count = 0;
+      for (int k = outer[c]; k < outer[c + 1]; ++k) count += inv[static_cast<size_t>(inner[k])] >= j;
+      p.outer[static_cast<size_t>(j) + 1] = count;
+    }
+  });
   for (int j = 0; j < n; ++j) p.outer[static_cast<size_t>(j) + 1] += p.outer[static_cast<size_t>(j)];
   const auto nnz = static_cast<size_t>(p.outer[static_cast<size_t>(n)]);
   p.inner.resize(nnz);
   p.source.resize(nnz);
-  for (int c = 0; c < n; ++c) {
-    const int j = inv[static_cast<size_t>(c)];
-    int q = p.outer[static_cast<size_t>(j)];
-    for (int k = outer[c]; k < outer[c + 1]; ++k)
-      if (const int i = inv[static_cast<size_t>(inner[k])]; i >= j) {
-        p.inner[static_cast<size_t>(q)] = i;
-        p.source[static_cast<size_t>(q++)] = k;
-      }
-  }
+  parallel_chunks(n, [&](std::int64_t j0, std::int64_t j1) {
+    for (auto j = static_cast<int>(j0); j < static_cast<int>(j1); ++j) {
+      const int c = perm[static_cast<size_t>(j)];
+      int q = p.outer[static_cast<size_t>(j)];
+      for (int k = outer[c]; k < outer[c + 1]; ++k)
+        if (const int i = inv[static_cast<size_t>(inner[k])]; i >= j) {
+          p.inner[static_cast<size_t>(q)] = i;
+          p.source[static_cast<size_t>(q++)] = k;
+        }
+    }
+  });
   // Rows ascending within each column (the diagonal first).
   parallel_chunks(n, [&](std::int64_t j0, std::int64_t j1) {
     std::vector<std::pair<int, int>> col;
