@@ -41,12 +41,7 @@ Extrema kring_extrema(const MeshTopology& t, const Eigen::VectorXd& g, int k, do
       flag[static_cast<size_t>(i)] = static_cast<char>((ge >= need ? 1 : 0) | (le >= need ? 2 : 0));
     }
   });
-  Extrema e;
-  for (int i = 0; i < n; ++i) {
-    if (flag[static_cast<size_t>(i)] & 1) e.maxima.push_back(i);
-    if (flag[static_cast<size_t>(i)] & 2) e.minima.push_back(i);
-  }
-  return e;
+  return extrema_from_flags(flag);
 }
 
 namespace {

@@ -19,6 +19,16 @@ Eigen::SparseMatrix<double> with_full_diagonal(const Eigen::SparseMatrix<double>
   return out;
 }
 
+namespace {
+// A with every diagonal entry stored, in place (Eigen 3.4's SparseMatrix has no move
+// operations: swaps, not std::move, avoid copies of the 2-ring matrices).
+void set_full(Eigen::SparseMatrix<double>& A) {
+  if (has_full_diagonal(A)) return;
+  Eigen::SparseMatrix<double> full = with_full_diagonal(A);
+  A.swap(full);
+}
+}  // namespace
+
 bool has_full_diagonal(const Eigen::SparseMatrix<double>& A) {
   if (!A.isCompressed() || A.rows() != A.cols()) return false;
   const int* outer = A.outerIndexPtr();
@@ -30,18 +40,13 @@ bool has_full_diagonal(const Eigen::SparseMatrix<double>& A) {
 
 ConstrainedQuadraticSolver::ConstrainedQuadraticSolver(const Eigen::SparseMatrix<double>& A,
                                                        const MeshTopology* topology)
-    : A_(has_full_diagonal(A) ? A : with_full_diagonal(A)),
-      topology_(topology && topology->num_vertices == A.rows() ? topology : nullptr),
-      solver_(CholeskySolver::ordering_or_env(Ordering::Metis)) {
-  diag_ = A_.diagonal();
-  analyze_pattern();
-}
+    : ConstrainedQuadraticSolver(Eigen::SparseMatrix<double>(A), topology) {}
 
 ConstrainedQuadraticSolver::ConstrainedQuadraticSolver(Eigen::SparseMatrix<double>&& A, const MeshTopology* topology)
     : topology_(topology && topology->num_vertices == A.rows() ? topology : nullptr),
       solver_(CholeskySolver::ordering_or_env(Ordering::Metis)) {
-  if (has_full_diagonal(A)) A_.swap(A);
-  else A_ = with_full_diagonal(A);
+  set_full(A);
+  A_.swap(A);
   diag_ = A_.diagonal();
   analyze_pattern();
 }
@@ -86,11 +91,7 @@ void ConstrainedQuadraticSolver::set_matrix(const Eigen::SparseMatrix<double>& A
 }
 
 void ConstrainedQuadraticSolver::set_matrix(Eigen::SparseMatrix<double>&& A) {
-  // (Eigen 3.4's SparseMatrix has no move operations: swaps, not std::move, avoid copies.)
-  if (!has_full_diagonal(A)) {
-    Eigen::SparseMatrix<double> full = with_full_diagonal(A);
-    A.swap(full);
-  }
+  set_full(A);
   const bool same = A.rows() == A_.rows() && A.nonZeros() == A_.nonZeros() &&
                     std::equal(A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1, A_.outerIndexPtr()) &&
                     std::equal(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros(), A_.innerIndexPtr());

@@ -7,6 +7,15 @@
 
 namespace meshemd {
 
+Extrema extrema_from_flags(const std::vector<char>& flags) {
+  Extrema e;
+  for (size_t i = 0; i < flags.size(); ++i) {
+    if (flags[i] & 1) e.maxima.push_back(static_cast<int>(i));
+    if (flags[i] & 2) e.minima.push_back(static_cast<int>(i));
+  }
+  return e;
+}
+
 Extrema find_extrema(const MeshTopology& t, const Eigen::VectorXd& g, double tol) {
   // Vertices are independent: flags on both cores, lists in order.
   const int n = t.num_vertices;
@@ -24,12 +33,7 @@ Extrema find_extrema(const MeshTopology& t, const Eigen::VectorXd& g, double tol
       flag[static_cast<size_t>(i)] = static_cast<char>((is_max ? 1 : 0) | (is_min ? 2 : 0));
     }
   }, 0, 16384);
-  Extrema e;
-  for (int i = 0; i < n; ++i) {
-    if (flag[static_cast<size_t>(i)] & 1) e.maxima.push_back(i);
-    if (flag[static_cast<size_t>(i)] & 2) e.minima.push_back(i);
-  }
-  return e;
+  return extrema_from_flags(flag);
 }
 
 Extrema find_strict_extrema(const MeshTopology& t, const Eigen::VectorXd& g, double tol) {

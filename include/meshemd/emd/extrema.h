@@ -14,6 +14,10 @@ struct Extrema {
   std::vector<int> minima;
 };
 
+/// The lists of per-vertex flags (bit 0: maximum, bit 1: minimum), ascending; for extremum
+/// tests that flag the vertices in parallel.
+Extrema extrema_from_flags(const std::vector<char>& flags);
+
 /// 1-ring extrema: v_i is a maximum if g_i >= g_j for every 1-ring neighbour j, a minimum if
 /// g_i <= g_j (§4.1.1). Vertices without neighbours are neither. Ties count, so on a plateau
 /// every vertex is both. Values closer than `tolerance` count as equal (ties), so that

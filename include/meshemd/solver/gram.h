@@ -25,6 +25,8 @@ Eigen::SparseMatrix<double> gram(const Eigen::SparseMatrix<double, Eigen::RowMaj
 /// pattern at every level (the edge-aware weights change, the 1-ring does not): the pattern of
 /// A and L's entries by columns are found once here, and each product is then the numeric pass
 /// alone (no markers, no sorting, no storage conversion). Same values as gram(), bit for bit.
+/// (gram() keeps its own one-pass product: through a GramProduct analysed and applied once,
+/// the cotan Laplacian's product at 416k took 138-155 ms against 110-131 ms.)
 class GramProduct {
  public:
   using RowMajorMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
