@@ -1,7 +1,7 @@
 // The paper's Table 1 on this machine: per-stage wall times (signal, EMD or FPMD,
 // reconstruction, total) and peak RSS for one mesh, median of --repeat runs.
 // Usage: meshemd_table1 MESH (emd|fpmd) [--t T] [--tau TAU] [--lambda L] [--mu MU] [--nu NU]
-//        [--repeat 3] [--mode optimised|serial|naive]
+//        [--repeat 3] [--mode optimised|serial|naive] [--own-analysis] [--no-reduced]
 // Modes: optimised (the library's defaults), serial (envelopes one after the other, one
 // shared analysis), naive (every envelope system analysed and factorised from scratch, one
 // thread, BLAS, orderings and loops included). Also measures the floor: one analysis + factorisation + solve of the
@@ -39,7 +39,7 @@ double median(std::vector<double> v) {
 // One direct solve of the first envelope system of the decomposition (upper envelope of
 // level 1), analysis included.
 double floor_seconds(const meshemd::Mesh& mesh, const meshemd::SurfaceOperators& ops, const Eigen::VectorXd& s,
-                     const std::string& method, const meshemd::FpmdOptions& fo) {
+                     const std::string& method, const meshemd::FpmdOptions& fo, bool reduced) {
   using namespace meshemd;
   const int n = static_cast<int>(s.size());
   const double tol = 1e-9 * s.cwiseAbs().maxCoeff();
@@ -49,6 +49,7 @@ double floor_seconds(const meshemd::Mesh& mesh, const meshemd::SurfaceOperators&
     const std::vector<double> fallback(static_cast<size_t>(ops.topology.num_components), s.maxCoeff());
     const double t0 = now();
     ThinPlateInterpolator tp(ops);
+    tp.set_reduced_systems(reduced);
     const Eigen::VectorXd e = tp.interpolate(s, fixed, fallback);
     const double t = now() - t0;
     if (!e.allFinite()) throw SolverError("non-finite floor solve");
@@ -65,6 +66,7 @@ double floor_seconds(const meshemd::Mesh& mesh, const meshemd::SurfaceOperators&
   pin_free_components(ops.topology, fixed, values, fallback, &is_feature);
   const double t0 = now();
   ConstrainedQuadraticSolver solver(A, &ops.topology);
+  if (!reduced) solver.set_reduced_min_fixed(2.0);
   const Eigen::VectorXd e = solver.solve(b, fixed, values);
   const double t = now() - t0;
   if (!e.allFinite()) throw SolverError("non-finite floor solve");
@@ -91,6 +93,10 @@ int main(int argc, char** argv) {
     const std::string s = argv[a];
     if (s == "--own-analysis") {  // the reconstruction analyses M itself (for A/B runs)
       share_analysis = false;
+      continue;
+    }
+    if (s == "--no-reduced") {  // every envelope on the full fixed pattern (for A/B runs)
+      eo.reduced_systems = fo.reduced_systems = false;
       continue;
     }
     if (a + 1 >= argc) break;
@@ -148,7 +154,7 @@ int main(int argc, char** argv) {
       t_rec.push_back(t4 - t3);
       t_total.push_back(t4 - t0);
       if (!V.allFinite()) throw SolverError("non-finite reconstruction");
-      t_floor.push_back(floor_seconds(mesh, ops, s, method, fo));
+      t_floor.push_back(floor_seconds(mesh, ops, s, method, fo, eo.reduced_systems));
     }
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);

@@ -99,15 +99,21 @@ TEST(Fpmd, FasterEnvelopeSolversDoNotChangeTheLevels) {
   const SurfaceOperators& ops = fandisk.ops;
   const Eigen::VectorXd& s = fandisk.s;
   const std::vector<int>& feat = fandisk.features;
-  FpmdOptions serial, naive;
+  // And the envelopes with many fixed vertices on the reduced path (the default; fandisk's
+  // levels fix 16-45 % of the vertices) vs every envelope on the full fixed pattern.
+  FpmdOptions serial, naive, full;
   serial.parallel_envelopes = naive.parallel_envelopes = false;
   naive.reuse_analysis = false;
-  const Decomposition a = fpmd(ops, s, feat), b = fpmd(ops, s, feat, serial), c = fpmd(ops, s, feat, naive);
+  full.reduced_systems = false;
+  const Decomposition a = fpmd(ops, s, feat), b = fpmd(ops, s, feat, serial), c = fpmd(ops, s, feat, naive),
+                      f = fpmd(ops, s, feat, full);
   ASSERT_EQ(a.imfs.size(), 3u);
   double worst = 0;
   for (size_t k = 0; k < a.imfs.size(); ++k)
-    worst = std::max({worst, (a.imfs[k] - b.imfs[k]).norm(), (a.imfs[k] - c.imfs[k]).norm()});
-  std::printf("largest level difference optimised vs serial / naive %.2e (|g| %.2e)\n", worst, s.norm());
+    worst = std::max({worst, (a.imfs[k] - b.imfs[k]).norm(), (a.imfs[k] - c.imfs[k]).norm(),
+                      (a.imfs[k] - f.imfs[k]).norm()});
+  std::printf("largest level difference optimised vs serial / naive / full pattern %.2e (|g| %.2e)\n", worst,
+              s.norm());
   EXPECT_LT(worst, 1e-10 * s.norm());
 }
 

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <numbers>
 
@@ -71,6 +73,68 @@ TEST(Envelope, InterpolatesAndMinimisesThinPlateEnergy) {
   Eigen::VectorXd dphi = Eigen::VectorXd::Random(n) * 1e-3;
   for (int v : e.maxima) dphi[v] = 0;
   EXPECT_GT((phi + dphi).dot(Q * (phi + dphi)), phi.dot(Q * phi));
+}
+
+// The reduced path (A_FF alone, in the order of the one analysis) against the full fixed
+// pattern and an independent factorisation of A_FF x_F = b_F - A_FC g_C, on a 10k-vertex
+// 2-ring system (supernodal): one envelope with 30 % of its vertices fixed (reduced), one with
+// 5 % (full pattern), in one parallel pair and serially.
+TEST(Envelope, ReducedSystemSolvesLikeTheFullFixedPattern) {
+  const Mesh m = test::jitter(icosphere(5), 0.01, 3);
+  const SurfaceOperators ops = build_surface_operators(m);
+  const Eigen::Index n = m.num_vertices();
+  Eigen::SparseMatrix<double> I(n, n);
+  I.setIdentity();
+  const Eigen::SparseMatrix<double> A = Eigen::SparseMatrix<double>(ops.L.transpose()) * ops.L + 1e-3 * I;
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(n), values = Eigen::VectorXd::Random(n);
+  std::vector<char> many(static_cast<size_t>(n), 0), few(static_cast<size_t>(n), 0);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto h = (static_cast<std::uint64_t>(i) * 2654435761u) % 100;
+    many[static_cast<size_t>(i)] = h < 30;
+    few[static_cast<size_t>(i)] = h >= 95;
+  }
+  ConstrainedQuadraticSolver reduced(A, &ops.topology), full(A, &ops.topology);
+  full.set_reduced_min_fixed(2.0);
+  const auto [xa, xb] = reduced.solve_pair(b, many, values, few, values, true);
+  const auto [ya, yb] = full.solve_pair(b, many, values, few, values, true);
+  if (CholeskySolver::backend() == "cholmod") {
+    EXPECT_EQ(reduced.reduced_solves(), 1);  // only the envelope with 30 % fixed
+  }
+  EXPECT_EQ(full.reduced_solves(), 0);
+  EXPECT_LT((xa - ya).norm() / ya.norm(), 1e-10);
+  EXPECT_EQ((xb - yb).norm(), 0.0);  // the same path and arithmetic
+  const Eigen::VectorXd xs = reduced.solve(b, many, values);
+  EXPECT_LT((xs - xa).norm() / xa.norm(), 1e-14);
+  // Independently: the free vertices' system, assembled and factorised by Eigen.
+  std::vector<int> freev, rank(static_cast<size_t>(n), -1);
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (!many[static_cast<size_t>(i)]) {
+      rank[static_cast<size_t>(i)] = static_cast<int>(freev.size());
+      freev.push_back(static_cast<int>(i));
+    }
+  const auto nf = static_cast<Eigen::Index>(freev.size());
+  Eigen::VectorXd rhs(nf);
+  for (Eigen::Index k = 0; k < nf; ++k) rhs[k] = b[freev[static_cast<size_t>(k)]];
+  std::vector<Eigen::Triplet<double>> trip;
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(A, j); it; ++it) {
+      const int r = rank[static_cast<size_t>(it.row())];
+      if (r < 0) continue;
+      if (many[static_cast<size_t>(j)]) rhs[r] -= it.value() * values[j];
+      else trip.emplace_back(r, rank[static_cast<size_t>(j)], it.value());
+    }
+  Eigen::SparseMatrix<double> Aff(nf, nf);
+  Aff.setFromTriplets(trip.begin(), trip.end());
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(Aff);
+  ASSERT_EQ(ldlt.info(), Eigen::Success);
+  const Eigen::VectorXd xf = ldlt.solve(rhs);
+  double worst = 0;
+  for (Eigen::Index k = 0; k < nf; ++k) worst = std::max(worst, std::abs(xa[freev[static_cast<size_t>(k)]] - xf[k]));
+  EXPECT_LT(worst, 1e-9 * xf.cwiseAbs().maxCoeff());
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (many[static_cast<size_t>(i)]) {
+      ASSERT_EQ(xa[i], values[i]);  // exact, not up to round-off
+    }
 }
 
 TEST(Envelope, ComponentWithoutConstraintsGetsItsFallback) {

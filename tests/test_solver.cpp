@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
@@ -170,4 +171,44 @@ TEST(Parallel, ChunksCoverEveryIndexOnceAndRethrow) {
                    },
                    2, 100),
                std::runtime_error);
+}
+
+// A principal submatrix analysed in the order that an analysis of the whole matrix gave it:
+// by the fill-path lemma its factor's pattern is a subset of the whole's (never more fill),
+// and it solves like an independent factorisation of that submatrix.
+TEST(Cholesky, PrincipalSubmatrixInTheInheritedOrderFillsNoMore) {
+  if (CholeskySolver::backend() != "cholmod") GTEST_SKIP() << "needs CHOLMOD";
+  const Eigen::SparseMatrix<double> A = two_ring_system(0.01, 5);
+  const Eigen::Index n = A.rows();
+  CholeskySolver whole(Ordering::Metis);
+  whole.analyze(A);
+  const std::vector<int> perm = whole.permutation();
+  ASSERT_EQ(static_cast<Eigen::Index>(perm.size()), n);
+  // Drop every fourth vertex (by a hash, not by the ordering), keep the rest in the whole's order.
+  std::vector<int> keep;
+  for (int k = 0; k < n; ++k)
+    if ((perm[static_cast<size_t>(k)] * 2654435761u) % 4 != 0) keep.push_back(perm[static_cast<size_t>(k)]);
+  const auto m = static_cast<Eigen::Index>(keep.size());
+  std::vector<int> rank(static_cast<size_t>(n), -1);
+  for (Eigen::Index k = 0; k < m; ++k) rank[static_cast<size_t>(keep[static_cast<size_t>(k)])] = static_cast<int>(k);
+  std::vector<Eigen::Triplet<double>> trip;
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(A, j); it; ++it) {
+      const int r = rank[static_cast<size_t>(it.row())], c = rank[static_cast<size_t>(j)];
+      if (r >= 0 && c >= 0) trip.emplace_back(r, c, it.value());
+    }
+  Eigen::SparseMatrix<double> sub(m, m);
+  sub.setFromTriplets(trip.begin(), trip.end());
+  CholeskySolver inherited(Ordering::Metis);
+  inherited.analyze_in_order(sub);
+  EXPECT_EQ(inherited.analyses(), 1);
+  EXPECT_LE(inherited.factor_nonzeros(), whole.factor_nonzeros());
+  EXPECT_LT(inherited.factor_flops(), whole.factor_flops());
+  inherited.factorize(sub);
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(m);
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> independent(sub);
+  ASSERT_EQ(independent.info(), Eigen::Success);
+  const Eigen::VectorXd x = inherited.solve(b), y = independent.solve(b);
+  EXPECT_LT((x - y).norm() / y.norm(), 1e-10);
+  EXPECT_LT((sub * x - b).norm() / b.norm(), 1e-10);
 }

@@ -51,6 +51,7 @@ Decomposition emd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const E
   d.input = g;
   // One interpolator, one symbolic analysis, for both envelopes and every sifting iteration.
   ThinPlateInterpolator envelopes(ops, options.reuse_analysis);
+  envelopes.set_reduced_systems(options.reduced_systems);
   const double tol = options.tie_tolerance * (g.size() ? g.cwiseAbs().maxCoeff() : 0.0);
   Eigen::VectorXd r = g;
   for (int k = 1; k <= options.levels; ++k) {

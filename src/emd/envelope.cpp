@@ -115,12 +115,17 @@ void ConstrainedQuadraticSolver::eliminate(const Eigen::VectorXd& b, const std::
       for (int k = outer[c]; k < outer[c + 1]; ++k) w.rhs[inner[k]] -= a[k] * values[c];
   for (Eigen::Index i = 0; i < n; ++i)
     if (fixed[static_cast<size_t>(i)]) w.rhs[i] = (diag_[i] > 0 ? diag_[i] : 1.0) * values[i];
+  w.use_reduced = reduce(fixed);
   if (permuted_) {
     const PermutedLower& p = *permuted_;
-    p.shape(w.permuted);
     w.fixed_permuted.resize(static_cast<size_t>(n));
     for (Eigen::Index k = 0; k < n; ++k)
       w.fixed_permuted[static_cast<size_t>(k)] = fixed[static_cast<size_t>(p.perm[static_cast<size_t>(k)])];
+    if (w.use_reduced) {
+      build_reduced(w, threads);
+      return;
+    }
+    p.shape(w.permuted);
     double* m = w.permuted.valuePtr();
     const char* fp = w.fixed_permuted.data();
     parallel_chunks(
@@ -154,9 +159,81 @@ void ConstrainedQuadraticSolver::eliminate(const Eigen::VectorXd& b, const std::
   }
 }
 
+bool ConstrainedQuadraticSolver::reduce(const std::vector<char>& fixed) const {
+  if (!permuted_ || reduced_min_fixed_ > 1) return false;
+  const auto n_fixed = std::count_if(fixed.begin(), fixed.end(), [](char c) { return c != 0; });
+  return n_fixed < static_cast<std::ptrdiff_t>(fixed.size()) &&
+         static_cast<double>(n_fixed) >= reduced_min_fixed_ * static_cast<double>(fixed.size());
+}
+
+void ConstrainedQuadraticSolver::build_reduced(Work& w, int threads) const {
+  // A_FF's lower triangle in the analysis' order: the free permuted columns of the permuted
+  // lower pattern, renumbered by rank (a monotone map: rows stay sorted, diagonal first).
+  const PermutedLower& p = *permuted_;
+  const auto n = static_cast<Eigen::Index>(p.perm.size());
+  const char* fp = w.fixed_permuted.data();
+  std::vector<int> rank(static_cast<size_t>(n), -1);
+  w.reduced_vertex.clear();
+  for (Eigen::Index j = 0; j < n; ++j)
+    if (!fp[j]) {
+      rank[static_cast<size_t>(j)] = static_cast<int>(w.reduced_vertex.size());
+      w.reduced_vertex.push_back(p.perm[static_cast<size_t>(j)]);
+    }
+  const auto m = static_cast<Eigen::Index>(w.reduced_vertex.size());
+  std::vector<int> outer(static_cast<size_t>(m) + 1, 0);
+  parallel_chunks(
+      n,
+      [&](std::int64_t j0, std::int64_t j1) {
+        for (auto j = static_cast<size_t>(j0); j < static_cast<size_t>(j1); ++j) {
+          if (fp[j]) continue;
+          int c = 0;
+          for (int q = p.outer[j]; q < p.outer[j + 1]; ++q) c += fp[p.inner[static_cast<size_t>(q)]] ? 0 : 1;
+          outer[static_cast<size_t>(rank[j]) + 1] = c;
+        }
+      },
+      threads);
+  for (Eigen::Index k = 0; k < m; ++k) outer[static_cast<size_t>(k) + 1] += outer[static_cast<size_t>(k)];
+  Eigen::SparseMatrix<double>& R = w.reduced;
+  if (R.rows() != m || R.nonZeros() != outer.back()) {
+    R = Eigen::SparseMatrix<double>(m, m);
+    R.resizeNonZeros(outer.back());
+  }
+  std::copy(outer.begin(), outer.end(), R.outerIndexPtr());
+  int* inner = R.innerIndexPtr();
+  double* val = R.valuePtr();
+  const double* a = A_.valuePtr();
+  parallel_chunks(
+      n,
+      [&](std::int64_t j0, std::int64_t j1) {
+        for (auto j = static_cast<size_t>(j0); j < static_cast<size_t>(j1); ++j) {
+          if (fp[j]) continue;
+          int out = outer[static_cast<size_t>(rank[j])];
+          for (int q = p.outer[j]; q < p.outer[j + 1]; ++q) {
+            const auto row = static_cast<size_t>(p.inner[static_cast<size_t>(q)]);
+            if (fp[row]) continue;
+            inner[out] = rank[row];
+            val[out++] = a[p.source[static_cast<size_t>(q)]];
+          }
+        }
+      },
+      threads);
+}
+
 Eigen::VectorXd ConstrainedQuadraticSolver::factor_and_solve(CholeskySolver& solver, Work& w,
                                                              const std::vector<char>& fixed,
                                                              const Eigen::VectorXd& values) const {
+  if (w.use_reduced) {
+    w.reduced_solver.analyze_in_order(w.reduced);
+    w.reduced_solver.factorize(w.reduced);
+    const auto m = static_cast<Eigen::Index>(w.reduced_vertex.size());
+    Eigen::VectorXd rhs(m);
+    for (Eigen::Index k = 0; k < m; ++k) rhs[k] = w.rhs[w.reduced_vertex[static_cast<size_t>(k)]];
+    const Eigen::VectorXd y = w.reduced_solver.solve(rhs);
+    w.reduced_solver = CholeskySolver(Ordering::Default);  // its factor is not needed again
+    Eigen::VectorXd x = values;  // fixed vertices exact
+    for (Eigen::Index k = 0; k < m; ++k) x[w.reduced_vertex[static_cast<size_t>(k)]] = y[k];
+    return x;
+  }
   if (permuted_) solver.factorize_permuted_lower(w.permuted);
   else solver.factorize(w.matrix);
   Eigen::VectorXd x = solver.solve(w.rhs);
@@ -173,7 +250,9 @@ Eigen::VectorXd ConstrainedQuadraticSolver::solve(const Eigen::VectorXd& b, cons
     const SeparatorGraph g = separator_graph();
     solver_.analyze(work_.matrix, topology_ ? &g : nullptr);
   }
-  return factor_and_solve(solver_, work_, fixed, values);
+  Eigen::VectorXd x = factor_and_solve(solver_, work_, fixed, values);
+  if (work_.use_reduced) ++reduced_solves_;
+  return x;
 }
 
 std::shared_ptr<const SharedAnalysis> ConstrainedQuadraticSolver::release_analysis() {
@@ -207,8 +286,9 @@ std::pair<Eigen::VectorXd, Eigen::VectorXd> ConstrainedQuadraticSolver::solve_pa
     Eigen::VectorXd xb = solve(b, fixed_b, values_b);
     return {std::move(xa), std::move(xb)};
   }
-  CholeskySolver& other = second_solver();
   build_permuted();
+  // The second envelope needs a solver with the analysis only off the reduced path.
+  CholeskySolver& other = reduce(fixed_b) ? solver_ : second_solver();
   const ScopedBlasThreads one_each(1);
   // Each thread eliminates its own constraints (one thread each) and factorises.
   auto fut = std::async(std::launch::async, [&] {
@@ -225,6 +305,7 @@ std::pair<Eigen::VectorXd, Eigen::VectorXd> ConstrainedQuadraticSolver::solve_pa
     throw;
   }
   Eigen::VectorXd xb = fut.get();
+  reduced_solves_ += (work_.use_reduced ? 1 : 0) + (work2_.use_reduced ? 1 : 0);
   return {std::move(xa), std::move(xb)};
 }
 

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
+#include <numeric>
 #include <thread>
 #include <utility>
 
@@ -274,6 +275,27 @@ void CholeskySolver::analyze(const Eigen::SparseMatrix<double>& A, const Separat
   }
 #endif
   if (!given) impl_->solver.analyzePattern(A);  // also the fallback if METIS failed
+  if (impl_->solver.info() != Eigen::Success) throw SolverError("Cholesky: symbolic analysis failed");
+#ifdef MESHEMD_WITH_CHOLMOD
+  impl_->lnz = impl_->solver.cholmod().lnz;
+  impl_->flops = impl_->solver.cholmod().fl;
+#endif
+  impl_->analyzed = true;
+  impl_->factorized = false;
+  impl_->n = static_cast<int>(A.rows());
+  ++analyses_;
+}
+
+void CholeskySolver::analyze_in_order(const Eigen::SparseMatrix<double>& A) {
+  if (A.rows() != A.cols()) throw SolverError("Cholesky: matrix is not square");
+  const ScopedNoOpenMP serial_openmp;
+  bool given = false;
+#ifdef MESHEMD_WITH_CHOLMOD
+  std::vector<int> identity(static_cast<size_t>(A.rows()));
+  std::iota(identity.begin(), identity.end(), 0);
+  given = impl_->solver.analyze_given(A, identity);
+#endif
+  if (!given) impl_->solver.analyzePattern(A);
   if (impl_->solver.info() != Eigen::Success) throw SolverError("Cholesky: symbolic analysis failed");
 #ifdef MESHEMD_WITH_CHOLMOD
   impl_->lnz = impl_->solver.cholmod().lnz;

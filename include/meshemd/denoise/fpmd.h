@@ -39,6 +39,7 @@ struct FpmdOptions {
   double tie_tolerance = 1e-9;
   bool parallel_envelopes = true;  ///< see EmdOptions::parallel_envelopes
   bool reuse_analysis = true;      ///< see EmdOptions::reuse_analysis
+  bool reduced_systems = true;     ///< see EmdOptions::reduced_systems
   std::string validate() const;
 };
 

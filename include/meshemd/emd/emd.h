@@ -28,6 +28,11 @@ struct EmdOptions {
   /// One symbolic analysis of the envelope pattern for the whole decomposition. false analyses
   /// every envelope system afresh: the naive baseline of the benchmarks (same result).
   bool reuse_analysis = true;
+  /// Envelopes whose fixed vertices are many (ConstrainedQuadraticSolver::kReducedMinFixed)
+  /// factorise the free vertices' system alone, in the order of the one analysis
+  /// (ConstrainedQuadraticSolver::set_reduced_min_fixed). false: every envelope on the full
+  /// fixed pattern. The result does not depend on this beyond round-off.
+  bool reduced_systems = true;
   /// Values closer than tie_tolerance * max|g| count as equal when extrema are located
   /// (find_extrema), which makes the decomposition independent of round-off on flat regions.
   double tie_tolerance = 1e-9;

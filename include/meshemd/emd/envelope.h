@@ -43,6 +43,15 @@ class ConstrainedQuadraticSolver {
   /// false: every solve analyses its system afresh (the "naive" baseline of the benchmarks;
   /// the result is the same).
   void set_reuse_analysis(bool reuse);
+  /// A solve whose fixed vertices are at least this fraction of all factorises the free
+  /// vertices' system A_FF alone, in the order of the one analysis (no new ordering: the
+  /// fill of a principal submatrix in an inherited order is a subset of the whole's), after a
+  /// symbolic pass of its own; others factorise A_elim on the fixed pattern. The two give the
+  /// same solution up to round-off. Default kReducedMinFixed; > 1 turns the reduced path off.
+  void set_reduced_min_fixed(double fraction) { reduced_min_fixed_ = fraction; }
+  static constexpr double kReducedMinFixed = 0.15;
+  /// Solves that took the reduced path so far.
+  std::int64_t reduced_solves() const { return reduced_solves_; }
   /// New values of A. If the pattern differs from the analysed one, it is analysed again.
   void set_matrix(const Eigen::SparseMatrix<double>& A);
   /// The same, taking A's storage by a swap (A is left with the previous matrix).
@@ -64,7 +73,11 @@ class ConstrainedQuadraticSolver {
   /// cannot solve afterwards. Null without CHOLMOD or when every solve analyses afresh.
   std::shared_ptr<const SharedAnalysis> release_analysis();
   /// Numeric factorisations and symbolic analyses done so far (both solvers).
-  std::int64_t factorizations() const { return solver_.factorizations() + (second_ ? second_->factorizations() : 0); }
+  /// (Reduced solves count as factorisations; their symbolic passes keep the analysis' order
+  /// and are not counted as analyses.)
+  std::int64_t factorizations() const {
+    return solver_.factorizations() + (second_ ? second_->factorizations() : 0) + reduced_solves_;
+  }
   std::int64_t analyses() const { return solver_.analyses() + (second_ ? second_->analyses() : 0); }
 
  private:
@@ -76,12 +89,21 @@ class ConstrainedQuadraticSolver {
     Eigen::SparseMatrix<double> permuted;
     std::vector<char> fixed_permuted;  ///< the constraints by permuted index
     Eigen::VectorXd rhs;
+    /// Reduced path: A_FF alone (the free vertices), its lower triangle in the order of the
+    /// analysis, analysed in that order and factorised by `reduced_solver`.
+    bool use_reduced = false;
+    Eigen::SparseMatrix<double> reduced;
+    std::vector<int> reduced_vertex;  ///< reduced index -> vertex
+    CholeskySolver reduced_solver{Ordering::Default};
   };
   SeparatorGraph separator_graph() const;  ///< from topology_ (empty without)
   void analyze_pattern();
   void build_permuted();  ///< the permuted pattern of the current analysis, if stale
   void eliminate(const Eigen::VectorXd& b, const std::vector<char>& fixed, const Eigen::VectorXd& values, Work& w,
                  int threads) const;
+  /// Whether a solve with these constraints takes the reduced path.
+  bool reduce(const std::vector<char>& fixed) const;
+  void build_reduced(Work& w, int threads) const;
   Eigen::VectorXd factor_and_solve(CholeskySolver& solver, Work& w, const std::vector<char>& fixed,
                                    const Eigen::VectorXd& values) const;
   CholeskySolver& second_solver();
@@ -96,6 +118,8 @@ class ConstrainedQuadraticSolver {
   bool permuted_stale_ = true;              ///< permuted_ not yet built for the current analysis
   bool second_current_ = false;             ///< second_ holds the analysis of A_'s pattern
   bool reuse_analysis_ = true;
+  double reduced_min_fixed_ = kReducedMinFixed;
+  std::int64_t reduced_solves_ = 0;
 };
 
 /// Fixes every vertex of a component that has no fixed vertex (and, if `anchored` is given, no
@@ -126,6 +150,10 @@ class ThinPlateInterpolator {
                                                                const std::vector<char>& constrained_b,
                                                                const std::vector<double>& fallback_b, bool parallel);
 
+  /// See EmdOptions::reduced_systems (on by default).
+  void set_reduced_systems(bool on) {
+    solver_.set_reduced_min_fixed(on ? ConstrainedQuadraticSolver::kReducedMinFixed : 2.0);
+  }
   /// The energy matrix Q (#V by #V, symmetric positive semidefinite).
   const Eigen::SparseMatrix<double>& energy_matrix() const { return solver_.matrix(); }
   /// See ConstrainedQuadraticSolver::release_analysis (the last call on the interpolator).

@@ -41,6 +41,11 @@ class CholeskySolver {
   /// (lower triangle used). `separators`: a sparser graph that guides the Metis ordering
   /// (ordering.h, SeparatorGraph), ignored by the other orderings.
   void analyze(const Eigen::SparseMatrix<double>& A, const SeparatorGraph* separators = nullptr);
+  /// Symbolic analysis that keeps A's own order as the fill-reducing ordering (CHOLMOD still
+  /// postorders the elimination tree; the fallback orders with AMD). For a principal submatrix
+  /// taken in the order of an analysis of the whole matrix: its fill is a subset of the
+  /// whole's, and no ordering is computed (ConstrainedQuadraticSolver's reduced systems).
+  void analyze_in_order(const Eigen::SparseMatrix<double>& A);
   /// Takes a copy of `other`'s symbolic analysis instead of analysing again (CHOLMOD builds
   /// only; the fallback analyses each solver itself). The orderings of the two solvers must
   /// agree for the counters to mean anything; the copy itself does not count as an analysis.
