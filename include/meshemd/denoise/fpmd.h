@@ -15,7 +15,9 @@
 ///    vertex only towards feature neighbours (Eq. 14); every weight that Eq. 13 gives is
 ///    floored at weight_floor so that no vertex decouples around a noise spike;
 ///  - normal equations of the eliminated least-squares problem, (L^T L + lambda^2 D_G) on the
-///    fixed pattern of L^T L: analysed once per mesh, one numeric factorisation per envelope.
+///    fixed pattern of L^T L: analysed once per mesh, one numeric factorisation per envelope
+///    (of the free vertices' system alone when many are fixed, in the analysis' order:
+///    ConstrainedQuadraticSolver::set_reduced_min_fixed).
 #include <functional>
 #include <string>
 #include <vector>

@@ -9,7 +9,10 @@
 /// new constraint set, or new values of A on the same pattern, costs one numeric
 /// factorisation. With CHOLMOD's supernodal factorisation the eliminated matrix is written
 /// straight into the permuted lower triangle that the factorisation reads (no transposes per
-/// solve).
+/// solve). A solve that fixes many vertices (FPMD's envelopes: a quarter of the vertices and
+/// more) instead factorises the free vertices' system A_FF alone, taken in the order of the
+/// same analysis (set_reduced_min_fixed): a third to a half of the flops, after a symbolic
+/// pass without ordering.
 ///
 /// ThinPlateInterpolator (paper §4.1.2, Eq. 6-8; SPEC §3): A = Q = L^T M^{-1} L (L the cotan
 /// Laplacian, M the mixed Voronoi mass matrix), the discrete integral of (Delta_M Phi)^2 and
@@ -49,6 +52,11 @@ class ConstrainedQuadraticSolver {
   /// symbolic pass of its own; others factorise A_elim on the fixed pattern. The two give the
   /// same solution up to round-off. Default kReducedMinFixed; > 1 turns the reduced path off.
   void set_reduced_min_fixed(double fraction) { reduced_min_fixed_ = fraction; }
+  /// Measured (BENCHMARKS.md, ninth session): FPMD's envelopes fix 20-29 % of the vertices
+  /// (t = 0.6) or 16-94 % (t = 0.8) and their reduced factors need 0.00-0.61 of the flops
+  /// (armadillo-416k 0.30-0.35: 1.4-1.75 s per pair -> 0.86-1.08 s); EMD's sifting envelopes
+  /// fix 1-9 %, where 0.72-0.95 of the flops plus the symbolic pass gained nothing
+  /// (bunny-150k), so they stay on the full pattern.
   static constexpr double kReducedMinFixed = 0.15;
   /// Solves that took the reduced path so far.
   std::int64_t reduced_solves() const { return reduced_solves_; }
