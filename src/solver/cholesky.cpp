@@ -275,15 +275,7 @@ void CholeskySolver::analyze(const Eigen::SparseMatrix<double>& A, const Separat
   }
 #endif
   if (!given) impl_->solver.analyzePattern(A);  // also the fallback if METIS failed
-  if (impl_->solver.info() != Eigen::Success) throw SolverError("Cholesky: symbolic analysis failed");
-#ifdef MESHEMD_WITH_CHOLMOD
-  impl_->lnz = impl_->solver.cholmod().lnz;
-  impl_->flops = impl_->solver.cholmod().fl;
-#endif
-  impl_->analyzed = true;
-  impl_->factorized = false;
-  impl_->n = static_cast<int>(A.rows());
-  ++analyses_;
+  record_analysis(A.rows());
 }
 
 void CholeskySolver::analyze_in_order(const Eigen::SparseMatrix<double>& A) {
@@ -296,6 +288,10 @@ void CholeskySolver::analyze_in_order(const Eigen::SparseMatrix<double>& A) {
   given = impl_->solver.analyze_given(A, identity);
 #endif
   if (!given) impl_->solver.analyzePattern(A);
+  record_analysis(A.rows());
+}
+
+void CholeskySolver::record_analysis(Eigen::Index rows) {
   if (impl_->solver.info() != Eigen::Success) throw SolverError("Cholesky: symbolic analysis failed");
 #ifdef MESHEMD_WITH_CHOLMOD
   impl_->lnz = impl_->solver.cholmod().lnz;
@@ -303,7 +299,7 @@ void CholeskySolver::analyze_in_order(const Eigen::SparseMatrix<double>& A) {
 #endif
   impl_->analyzed = true;
   impl_->factorized = false;
-  impl_->n = static_cast<int>(A.rows());
+  impl_->n = static_cast<int>(rows);
   ++analyses_;
 }
 

@@ -101,6 +101,8 @@ class CholeskySolver {
 
  private:
   struct Impl;
+  /// After a symbolic analysis of a rows x rows matrix: its figures, and a throw if it failed.
+  void record_analysis(Eigen::Index rows);
   /// After a numeric factorisation: counts it, and throws if it failed.
   void record_factorization();
   std::unique_ptr<Impl> impl_;
