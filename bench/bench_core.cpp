@@ -161,8 +161,9 @@ void BM_FpmdLevelSystem(benchmark::State& state) {
 
 // One FPMD level's pair of envelopes on armadillo-416k (level 1: the 1-ring extrema of the
 // signal, features free): constraints eliminated, two numeric factorisations (in two threads
-// with range(0) = 1, one after the other with 0) and solves. The symbolic analysis is done
-// once, outside the timing, as in fpmd().
+// with range(0) = 1, one after the other with 0) and solves; range(1) = 1: on the free
+// vertices' systems alone (the library's default here: 27 % of the vertices fixed), 0: on the
+// full fixed pattern. The symbolic analysis is done once, outside the timing, as in fpmd().
 void BM_FpmdEnvelopePair(benchmark::State& state) {
   const Armadillo416& a = armadillo416();
   const auto [A, b] = fpmd_envelope_system(a.ops, a.s, a.is_feature, a.o);
@@ -172,6 +173,7 @@ void BM_FpmdEnvelopePair(benchmark::State& state) {
   for (int v : e.maxima) cmax[static_cast<size_t>(v)] = a.is_feature[static_cast<size_t>(v)] ? 0 : 1;
   for (int v : e.minima) cmin[static_cast<size_t>(v)] = a.is_feature[static_cast<size_t>(v)] ? 0 : 1;
   ConstrainedQuadraticSolver solver(A, &a.ops.topology);
+  if (state.range(1) == 0) solver.set_reduced_min_fixed(2.0);
   for (auto _ : state) {
     const auto [U, D] = solver.solve_pair(b, cmax, a.s, cmin, a.s, state.range(0) != 0);
     benchmark::DoNotOptimize(U.data());
@@ -191,7 +193,7 @@ void BM_DetectFeatures(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_FpmdLevelSystem)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_FpmdEnvelopePair)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FpmdEnvelopePair)->ArgsProduct({{1, 0}, {1, 0}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DetectFeatures)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SecondFilter)->ArgsProduct({{0, 1, 2}, {1, 2}, {11, 13}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FactorizeOrdering)->ArgsProduct({{2}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->Iterations(1);
