@@ -173,7 +173,7 @@ void BM_FpmdEnvelopePair(benchmark::State& state) {
   for (int v : e.maxima) cmax[static_cast<size_t>(v)] = a.is_feature[static_cast<size_t>(v)] ? 0 : 1;
   for (int v : e.minima) cmin[static_cast<size_t>(v)] = a.is_feature[static_cast<size_t>(v)] ? 0 : 1;
   ConstrainedQuadraticSolver solver(A, &a.ops.topology);
-  if (state.range(1) == 0) solver.set_reduced_min_fixed(2.0);
+  solver.set_reduced_systems(state.range(1) != 0);
   for (auto _ : state) {
     const auto [U, D] = solver.solve_pair(b, cmax, a.s, cmin, a.s, state.range(0) != 0);
     benchmark::DoNotOptimize(U.data());

@@ -66,7 +66,7 @@ double floor_seconds(const meshemd::Mesh& mesh, const meshemd::SurfaceOperators&
   pin_free_components(ops.topology, fixed, values, fallback, &is_feature);
   const double t0 = now();
   ConstrainedQuadraticSolver solver(A, &ops.topology);
-  if (!reduced) solver.set_reduced_min_fixed(2.0);
+  solver.set_reduced_systems(reduced);
   const Eigen::VectorXd e = solver.solve(b, fixed, values);
   const double t = now() - t0;
   if (!e.allFinite()) throw SolverError("non-finite floor solve");

@@ -94,7 +94,7 @@ TEST(Envelope, ReducedSystemSolvesLikeTheFullFixedPattern) {
     few[static_cast<size_t>(i)] = h >= 95;
   }
   ConstrainedQuadraticSolver reduced(A, &ops.topology), full(A, &ops.topology);
-  full.set_reduced_min_fixed(2.0);
+  full.set_reduced_systems(false);
   const auto [xa, xb] = reduced.solve_pair(b, many, values, few, values, true);
   const auto [ya, yb] = full.solve_pair(b, many, values, few, values, true);
   if (CholeskySolver::backend() == "cholmod") {

@@ -153,7 +153,7 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
     if (!envelopes) {
       envelopes = std::make_unique<ConstrainedQuadraticSolver>(std::move(sys.A), &t);  // swapped in
       envelopes->set_reuse_analysis(o.reuse_analysis);
-      envelopes->set_reduced_min_fixed(o.reduced_systems ? ConstrainedQuadraticSolver::kReducedMinFixed : 2.0);
+      envelopes->set_reduced_systems(o.reduced_systems);
     } else {
       envelopes->set_matrix(std::move(sys.A));  // swapped in, no copy of the 2-ring matrix
       Eigen::SparseMatrix<double>().swap(sys.A);  // the previous level's, freed before the pair

@@ -52,6 +52,8 @@ class ConstrainedQuadraticSolver {
   /// symbolic pass of its own; others factorise A_elim on the fixed pattern. The two give the
   /// same solution up to round-off. Default kReducedMinFixed; > 1 turns the reduced path off.
   void set_reduced_min_fixed(double fraction) { reduced_min_fixed_ = fraction; }
+  /// The reduced path at its default threshold (true) or off (false).
+  void set_reduced_systems(bool on) { reduced_min_fixed_ = on ? kReducedMinFixed : 2.0; }
   /// Measured (BENCHMARKS.md, ninth session): FPMD's envelopes fix 20-29 % of the vertices
   /// (t = 0.6) or 16-94 % (t = 0.8) and their reduced factors need 0.00-0.61 of the flops
   /// (armadillo-416k 0.30-0.35: 1.4-1.75 s per pair -> 0.86-1.08 s); EMD's sifting envelopes
@@ -159,9 +161,7 @@ class ThinPlateInterpolator {
                                                                const std::vector<double>& fallback_b, bool parallel);
 
   /// See EmdOptions::reduced_systems (on by default).
-  void set_reduced_systems(bool on) {
-    solver_.set_reduced_min_fixed(on ? ConstrainedQuadraticSolver::kReducedMinFixed : 2.0);
-  }
+  void set_reduced_systems(bool on) { solver_.set_reduced_systems(on); }
   /// The energy matrix Q (#V by #V, symmetric positive semidefinite).
   const Eigen::SparseMatrix<double>& energy_matrix() const { return solver_.matrix(); }
   /// See ConstrainedQuadraticSolver::release_analysis (the last call on the interpolator).
