@@ -23,6 +23,8 @@ prep bunny_150k "$bin" subdivide "$data/bunny00.off" --times 1
 prep cube_6k "$bin" subdivide "$data/cube.off" --scheme midpoint --times 5
 prep armadillo_416k "$bin" subdivide "$data/armadillo.off" --times 2
 prep mannequin_52k "$bin" subdivide "$data/mannequin-devil.off" --times 1
+prep lion_476k "$bin" subdivide "$data/lion.off" --times 3
+prep bunny_603k "$bin" subdivide "$data/bunny00.off" --times 2
 # fig | mesh | method | options | paper #V | paper EMD | paper FPMD | paper SR | paper total
 rows=(
   "3|lion_30k.ply|emd|--mu 0.1|30,563|4.26||0.29|5.08"
@@ -46,7 +48,27 @@ for row in "${rows[@]}"; do
   pdec=${pemd:-$pfpmd}
   printf '| %s | %s | %s / %s | %s | %.2f (%s) | %.2f (%s) | %.2f (%s) | %.2fx | %s |\n' "$fig" "$mesh" "$v" "$pv" "$method" \
     "$dec" "$pdec" "$rec" "$psr" "$tot" "$ptot" "$(awk -v a="$ptot" -v b="$tot" 'BEGIN { print a / b }')" "$rss"
+  [ "$mesh" = armadillo_416k.ply ] && a_v=$v a_dec=$dec a_rec=$rec
 done
+
+# Fig. 14(a) at the paper's 501,500 vertices: no CGAL mesh Loop-subdivides to that count, so
+# FPMD with the row's parameters runs on meshes on either side (lion Loop x3, an open mesh
+# whose reconstruction pays for its long boundary; bunny00 Loop x2) and the decomposition and
+# reconstruction are interpolated linearly in the vertex count between armadillo-416k (above)
+# and bunny-603k.
+echo
+echo "| mesh (ours) | #V | decomposition s | SR s | total s | peak RSS MB |"
+echo "|---|---|---|---|---|---|"
+for mesh in lion_476k.ply bunny_603k.ply; do
+  js=$("$t1" "$out/$mesh" fpmd --t 0.6 --tau 0.6 --mu 0.1 --repeat 3)
+  val() { printf '%s\n' "$js" | sed -n "s/.*\"$1\": \\([-0-9.e+]*\\).*/\\1/p"; }
+  printf '| %s | %s | %.2f | %.2f | %.2f | %s |\n' "$mesh" "$(val vertices)" "$(val decomposition_s)" \
+    "$(val reconstruction_s)" "$(val total_s)" "$(val peak_rss_mb)"
+  [ "$mesh" = bunny_603k.ply ] && b_v=$(val vertices) b_dec=$(val decomposition_s) b_rec=$(val reconstruction_s)
+done
+awk -v av="$a_v" -v ad="$a_dec" -v ar="$a_rec" -v bv="$b_v" -v bd="$b_dec" -v br="$b_rec" 'BEGIN {
+  w = (501500 - av) / (bv - av)
+  printf "| interpolated (armadillo-416k, bunny-603k) | 501500 | %.2f (paper 36.82) | %.2f (paper 10.41) | | |\n", ad + w * (bd - ad), ar + w * (br - ar) }'
 
 # Side-by-side ratios, measured in this run (each mode in its own process, median of 3):
 # optimised (library defaults) vs serial envelopes vs naive (every envelope system analysed
