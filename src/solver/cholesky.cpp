@@ -172,26 +172,47 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
           0, 16);
     ok = all_ok;
     if (ok) {
-      // Y in compressed columns (row indices sorted), each column's buffer freed once copied.
+      // The rows of Y near the elimination tree's root are in most columns (every column's
+      // reach ends there): those rows, in at least a quarter of the columns, go into a dense
+      // block Yd (at most 4x their entries), whose part of G is a dense product; the others
+      // stay sparse. G = Ys^T Ys + Yd^T Yd.
+      std::vector<int> count(static_cast<size_t>(n), 0);
+      for (const auto& col : cols)
+        for (const auto& e : col) ++count[static_cast<size_t>(e.first)];
+      const int dense_min = std::max(16, m / 4);
+      std::vector<int> dense_row(static_cast<size_t>(n), -1);
+      int r = 0;
+      for (int i = 0; i < n; ++i)
+        if (count[static_cast<size_t>(i)] >= dense_min) dense_row[static_cast<size_t>(i)] = r++;
+      Eigen::MatrixXd Yd = Eigen::MatrixXd::Zero(r, m);
+      // Ys in compressed columns (row indices sorted), each column's buffer freed once copied.
       std::vector<int> outer(static_cast<size_t>(m) + 1, 0), inner;
       std::vector<double> values;
-      for (int k = 0; k < m; ++k) outer[static_cast<size_t>(k) + 1] = outer[static_cast<size_t>(k)] + static_cast<int>(cols[static_cast<size_t>(k)].size());
-      inner.reserve(static_cast<size_t>(outer.back()));
-      values.reserve(static_cast<size_t>(outer.back()));
-      for (auto& col : cols) {
+      for (int k = 0; k < m; ++k) {
+        auto& col = cols[static_cast<size_t>(k)];
         std::sort(col.begin(), col.end());
         for (const auto& [i, v] : col) {
-          inner.push_back(i);
-          values.push_back(v);
+          if (const int d = dense_row[static_cast<size_t>(i)]; d >= 0) {
+            Yd(d, k) = v;
+          } else {
+            inner.push_back(i);
+            values.push_back(v);
+          }
         }
+        outer[static_cast<size_t>(k) + 1] = static_cast<int>(inner.size());
         std::vector<std::pair<int, double>>().swap(col);
       }
-      const Eigen::Map<const Eigen::SparseMatrix<double>> Y(n, m, outer.back(), outer.data(), inner.data(), values.data());
-      const Eigen::SparseMatrix<double> Yt = Y.transpose();
+      const Eigen::Map<const Eigen::SparseMatrix<double>> Ys(n, m, outer.back(), outer.data(), inner.data(), values.data());
+      const Eigen::SparseMatrix<double> Yst = Ys.transpose();
       G.resize(m, m);
-      // Column blocks of G = Y^T Y, also on both cores.
+      // Column blocks of G, also on both cores.
       parallel_chunks(
-          m, [&](std::int64_t k0, std::int64_t k1) { G.middleCols(k0, k1 - k0) = Eigen::MatrixXd(Yt * Y.middleCols(k0, k1 - k0)); },
+          m,
+          [&](std::int64_t k0, std::int64_t k1) {
+            auto block = G.middleCols(k0, k1 - k0);
+            block = Eigen::MatrixXd(Yst * Ys.middleCols(k0, k1 - k0));
+            if (r > 0) block.noalias() += Yd.transpose() * Yd.middleCols(k0, k1 - k0);
+          },
           0, 16);
     }
     cholmod_free_factor(&L, &c);
