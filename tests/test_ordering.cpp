@@ -29,6 +29,19 @@ Eigen::SparseMatrix<double> eigen_gram(const Eigen::SparseMatrix<double>& L, con
   return A;
 }
 
+// A random rows x cols matrix of `entries` triplets (duplicates summed), every tenth an
+// explicit zero (it must stay in the pattern).
+Eigen::SparseMatrix<double> random_sparse(int rows, int cols, int entries, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> row(0, rows - 1), col(0, cols - 1);
+  std::uniform_real_distribution<double> val(-1, 1);
+  std::vector<Eigen::Triplet<double>> trip;
+  for (int e = 0; e < entries; ++e) trip.emplace_back(row(rng), col(rng), e % 10 == 0 ? 0.0 : val(rng));
+  Eigen::SparseMatrix<double> R(rows, cols);
+  R.setFromTriplets(trip.begin(), trip.end());
+  return R;
+}
+
 // Two disjoint icospheres: a graph with two components.
 Mesh two_spheres(int sub) {
   const Mesh a = icosphere(sub);
@@ -43,13 +56,7 @@ Mesh two_spheres(int sub) {
 
 TEST(Gram, MatchesEigensProductInPatternAndValues) {
   // A random rectangular matrix with explicit zeros (they must stay in the pattern).
-  std::mt19937 rng(7);
-  std::uniform_int_distribution<int> row(0, 299), col(0, 199);
-  std::uniform_real_distribution<double> val(-1, 1);
-  std::vector<Eigen::Triplet<double>> trip;
-  for (int e = 0; e < 1500; ++e) trip.emplace_back(row(rng), col(rng), e % 10 == 0 ? 0.0 : val(rng));
-  Eigen::SparseMatrix<double> R(300, 200);
-  R.setFromTriplets(trip.begin(), trip.end());
+  const Eigen::SparseMatrix<double> R = random_sparse(300, 200, 1500, 7);
   const Eigen::VectorXd wr = Eigen::VectorXd::Random(300).cwiseAbs();
   // The cotan Laplacian of a 40k-vertex sphere: several chunks on two threads.
   const Mesh m = icosphere(6);
@@ -81,14 +88,10 @@ TEST(Gram, MatchesEigensProductInPatternAndValues) {
 // The product analysed once and reused for new values on the same pattern gives gram()'s
 // matrix bit for bit; another pattern is refused.
 TEST(Gram, ProductOfOneAnalysedPatternIsGramsMatrixForNewValues) {
-  std::mt19937 rng(11);
-  std::uniform_int_distribution<int> row(0, 2999), col(0, 1999);
-  std::uniform_real_distribution<double> val(-1, 1);
-  std::vector<Eigen::Triplet<double>> trip;
-  for (int e = 0; e < 20000; ++e) trip.emplace_back(row(rng), col(rng), e % 10 == 0 ? 0.0 : val(rng));
-  Eigen::SparseMatrix<double, Eigen::RowMajor> L(3000, 2000);
-  L.setFromTriplets(trip.begin(), trip.end());
+  Eigen::SparseMatrix<double, Eigen::RowMajor> L = random_sparse(3000, 2000, 20000, 11);
   L.makeCompressed();
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> val(-1, 1);
   const GramProduct product(L);
   const Eigen::VectorXd w = Eigen::VectorXd::Random(3000).cwiseAbs();
   for (int round = 0; round < 3; ++round) {
