@@ -35,6 +35,7 @@ add_library(meshemd
   generators/subdivision.cpp
   util/colormap.cpp
   util/progress.cpp
+  util/spatial_order.cpp
   util/memory.cpp
   util/parallel.cpp
   util/vector_exp.cpp

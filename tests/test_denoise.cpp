@@ -6,6 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numeric>
+#include <random>
+#include <set>
 #include <string>
 #include <utility>
 
@@ -214,13 +217,49 @@ TEST(Features, VotingFindsTheOctahedronEdgesUnderNoise) {
     }
 }
 
+// The bilateral normal filter (step 1 of Voting) against a direct evaluation of its
+// definition: for every face, the faces sharing a vertex with it (itself included) weighted by
+// area x exp(-|c_f - c_g|^2 / 2h^2) x exp(-|n_f - n_g|^2 / 2 sigma^2), normalised; the library
+// runs over the faces in a Morton order of their own, with batched exp.
+TEST(Features, FilteredNormalsMatchADirectEvaluationOfTheFilter) {
+  const NoisyFandisk d;
+  const Mesh& m = d.mesh;
+  const MeshTopology& t = d.ops.topology;
+  const int nf = m.num_faces();
+  const double h = mean_edge_length(m, t), sigma = 0.35;
+  Eigen::MatrixXd C(nf, 3), N = face_normals(m);
+  Eigen::VectorXd A(nf);
+  for (int f = 0; f < nf; ++f) {
+    const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+    C.row(f) = (a + b + c).transpose() / 3;
+    A[f] = 0.5 * (b - a).cross(c - a).norm();
+  }
+  for (int it = 0; it < 4; ++it) {
+    Eigen::MatrixXd next(nf, 3);
+    for (int f = 0; f < nf; ++f) {
+      std::set<int> nb;
+      for (int k = 0; k < 3; ++k)
+        for (int g : t.faces_of(m.F(f, k))) nb.insert(g);
+      Eigen::RowVector3d s = Eigen::RowVector3d::Zero();
+      for (int g : nb)
+        s += A[g] * std::exp(-(C.row(f) - C.row(g)).squaredNorm() / (2 * h * h)) *
+             std::exp(-(N.row(f) - N.row(g)).squaredNorm() / (2 * sigma * sigma)) * N.row(g);
+      next.row(f) = s.normalized();
+    }
+    N = next;
+  }
+  const Eigen::MatrixXd ours = filtered_face_normals(m, t, 4, sigma);
+  EXPECT_LT((ours - N).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_GT((ours - face_normals(m)).cwiseAbs().maxCoeff(), 0.1);  // the filter did change them
+}
+
 // The noise measure behind the vertex update's adaptive range width: zero on a clean
 // piecewise-planar mesh (only the pairs across the 12 edges differ, far fewer than half), and
 // linear in small noise (|n_f - n_g| is first order in the vertex displacements).
 // The normal filter's batched exp (glibc's libmvec where available) against the C library's
 // scalar exp over the whole finite range, odd lengths included (the scalar tail).
 TEST(Features, BatchedExpMatchesTheScalarExpToAFewUlp) {
-  for (const size_t n : {0, 1, 2, 7, 1001}) {
+  for (const size_t n : {0, 1, 2, 3, 4, 5, 6, 7, 9, 1001}) {
     std::vector<double> x(n), y(n);
     for (size_t k = 0; k < n; ++k) x[k] = y[k] = n > 1 ? -745.0 + 1454.0 * static_cast<double>(k) / static_cast<double>(n - 1) : -0.3;
     exp_in_place(y.data(), n);

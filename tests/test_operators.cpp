@@ -2,12 +2,16 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <random>
+#include <set>
 #include <utility>
 #include <vector>
 
+#include "meshemd/util/spatial_order.h"
 #include "test_helpers.h"
 
 using namespace meshemd;
@@ -312,4 +316,40 @@ TEST(Mesh, MeanEdgeLengthAndValidation) {
   bad = g;
   bad.V(0, 0) = std::nan("");
   EXPECT_THROW(build_surface_operators(bad), InvalidInput);
+}
+
+// The Morton order of the points of a 4 x 4 x 4 grid, given shuffled: a permutation in
+// which every aligned 2 x 2 x 2 block fills eight consecutive positions (the curve's
+// recursion), whatever the input order; identical points keep their order; rows with a
+// non-finite coordinate come last.
+TEST(SpatialOrder, MortonOrderVisitsAlignedBlocksContiguously) {
+  std::vector<Eigen::Vector3d> grid;
+  for (int x = 0; x < 4; ++x)
+    for (int y = 0; y < 4; ++y)
+      for (int z = 0; z < 4; ++z) grid.emplace_back(x, y, z);
+  std::vector<int> shuffle(grid.size());
+  for (size_t i = 0; i < shuffle.size(); ++i) shuffle[i] = static_cast<int>(i);
+  std::shuffle(shuffle.begin(), shuffle.end(), std::mt19937(7));
+  Eigen::MatrixXd P(static_cast<Eigen::Index>(grid.size()) + 2, 3);
+  for (size_t i = 0; i < grid.size(); ++i) P.row(static_cast<Eigen::Index>(i)) = grid[static_cast<size_t>(shuffle[i])].transpose();
+  P.row(64) << NAN, 0, 0;
+  P.row(65) << 1, INFINITY, 1;
+  const std::vector<int> order = morton_order(P);
+  ASSERT_EQ(order.size(), 66u);
+  std::vector<int> sorted = order;
+  std::sort(sorted.begin(), sorted.end());
+  for (int i = 0; i < 66; ++i) EXPECT_EQ(sorted[static_cast<size_t>(i)], i);
+  EXPECT_EQ(order[64], 64);
+  EXPECT_EQ(order[65], 65);
+  for (int b = 0; b < 8; ++b) {
+    std::set<std::array<int, 3>> block;
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::RowVector3d p = P.row(order[static_cast<size_t>(8 * b + k)]);
+      block.insert({static_cast<int>(p[0]) / 2, static_cast<int>(p[1]) / 2, static_cast<int>(p[2]) / 2});
+    }
+    EXPECT_EQ(block.size(), 1u) << "block " << b;
+  }
+  const Eigen::MatrixXd same = Eigen::MatrixXd::Ones(5, 3);
+  EXPECT_EQ(morton_order(same), (std::vector<int>{0, 1, 2, 3, 4}));
+  EXPECT_TRUE(morton_order(Eigen::MatrixXd(0, 3)).empty());
 }

@@ -33,4 +33,5 @@
 #include "meshemd/util/memory.h"
 #include "meshemd/util/parallel.h"
 #include "meshemd/util/progress.h"
+#include "meshemd/util/spatial_order.h"
 #include "meshemd/util/vector_exp.h"

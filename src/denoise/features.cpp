@@ -11,6 +11,7 @@
 #include "meshemd/io/atomic_file.h"
 #include "meshemd/operators/vertex_normals.h"
 #include "meshemd/util/parallel.h"
+#include "meshemd/util/spatial_order.h"
 #include "meshemd/util/vector_exp.h"
 
 namespace meshemd {
@@ -61,45 +62,57 @@ Eigen::MatrixXd filtered_face_normals(const Mesh& mesh, const MeshTopology& t, i
   const int nf = mesh.num_faces();
   Eigen::MatrixXd C(nf, 3);
   Eigen::VectorXd A(nf);
-  for (int f = 0; f < nf; ++f) {
-    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)),
-                          c = mesh.V.row(mesh.F(f, 2));
-    C.row(f) = ((a + b + c) / 3).transpose();
-    A[f] = 0.5 * (b - a).cross(c - a).norm();
-  }
+  parallel_chunks(nf, [&](std::int64_t f0, std::int64_t f1) {
+    for (auto f = static_cast<int>(f0); f < static_cast<int>(f1); ++f) {
+      const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)),
+                            c = mesh.V.row(mesh.F(f, 2));
+      C.row(f) = ((a + b + c) / 3).transpose();
+      A[f] = 0.5 * (b - a).cross(c - a).norm();
+    }
+  });
   const double h = mean_edge_length(mesh, t);
+  // The passes gather each face's neighbours' normals: they run over the faces in the Morton
+  // order of their centroids (position p holds face ord[p]), so that the neighbours sit
+  // nearby in memory whatever the mesh's own face order. Each face's neighbours keep the
+  // order of their indices, so the sums, and the result, are those of the mesh's order.
+  const std::vector<int> ord = morton_order(C);
+  std::vector<int> pos(static_cast<size_t>(nf));
+  for (int p = 0; p < nf; ++p) pos[static_cast<size_t>(ord[static_cast<size_t>(p)])] = p;
   // Face neighbours (sharing a vertex, sorted, the face itself included) and their area x
   // spatial weights, once for all passes; built on both cores in one pass, each face's list in
   // a slot as long as its three vertices' face counts, then packed.
   std::vector<int> slot(static_cast<size_t>(nf) + 1, 0);
-  for (int f = 0; f < nf; ++f) {
+  for (int p = 0; p < nf; ++p) {
+    const int f = ord[static_cast<size_t>(p)];
     int m = 0;
     for (int k = 0; k < 3; ++k) m += static_cast<int>(t.faces_of(mesh.F(f, k)).size());
-    slot[static_cast<size_t>(f) + 1] = slot[static_cast<size_t>(f)] + m;
+    slot[static_cast<size_t>(p) + 1] = slot[static_cast<size_t>(p)] + m;
   }
   std::vector<int> lists(static_cast<size_t>(slot.back()));
   std::vector<int> offsets(static_cast<size_t>(nf) + 1, 0);
-  parallel_chunks(nf, [&](std::int64_t f0, std::int64_t f1) {
-    for (auto f = static_cast<int>(f0); f < static_cast<int>(f1); ++f) {
-      int* nb = lists.data() + slot[static_cast<size_t>(f)];
+  parallel_chunks(nf, [&](std::int64_t p0, std::int64_t p1) {
+    for (auto p = static_cast<int>(p0); p < static_cast<int>(p1); ++p) {
+      const int f = ord[static_cast<size_t>(p)];
+      int* nb = lists.data() + slot[static_cast<size_t>(p)];
       int m = 0;
       for (int k = 0; k < 3; ++k)
         for (int g : t.faces_of(mesh.F(f, k))) nb[m++] = g;
       std::sort(nb, nb + m);
-      offsets[static_cast<size_t>(f) + 1] = static_cast<int>(std::unique(nb, nb + m) - nb);
+      offsets[static_cast<size_t>(p) + 1] = static_cast<int>(std::unique(nb, nb + m) - nb);
     }
   });
-  for (int f = 0; f < nf; ++f) offsets[static_cast<size_t>(f) + 1] += offsets[static_cast<size_t>(f)];
+  for (int p = 0; p < nf; ++p) offsets[static_cast<size_t>(p) + 1] += offsets[static_cast<size_t>(p)];
   const auto nnz = static_cast<size_t>(offsets[static_cast<size_t>(nf)]);
-  std::vector<int> nbrs(nnz);
+  std::vector<int> nbrs(nnz);  // positions, not face indices
   std::vector<double> wspatial(nnz);
-  parallel_chunks(nf, [&](std::int64_t f0, std::int64_t f1) {
-    for (auto f = static_cast<int>(f0); f < static_cast<int>(f1); ++f) {
-      const int* nb = lists.data() + slot[static_cast<size_t>(f)];
-      const auto q0 = static_cast<size_t>(offsets[static_cast<size_t>(f)]);
-      const auto m = static_cast<size_t>(offsets[static_cast<size_t>(f) + 1]) - q0;
+  parallel_chunks(nf, [&](std::int64_t p0, std::int64_t p1) {
+    for (auto p = static_cast<int>(p0); p < static_cast<int>(p1); ++p) {
+      const int f = ord[static_cast<size_t>(p)];
+      const int* nb = lists.data() + slot[static_cast<size_t>(p)];
+      const auto q0 = static_cast<size_t>(offsets[static_cast<size_t>(p)]);
+      const auto m = static_cast<size_t>(offsets[static_cast<size_t>(p) + 1]) - q0;
       for (size_t k = 0; k < m; ++k) {
-        nbrs[q0 + k] = nb[k];
+        nbrs[q0 + k] = pos[static_cast<size_t>(nb[k])];
         wspatial[q0 + k] = -(C.row(f) - C.row(nb[k])).squaredNorm() / (2 * h * h);
       }
       exp_in_place(wspatial.data() + q0, m);
@@ -110,31 +123,52 @@ Eigen::MatrixXd filtered_face_normals(const Mesh& mesh, const MeshTopology& t, i
   // Normals as columns (one face's three values contiguous) for the passes. (Evaluating the
   // symmetric range weight once per pair of faces was tried: no faster. Over half of a pass
   // was the scalar exp; the weights of one face go through exp_in_place together.)
-  Eigen::Matrix3Xd P = N.transpose(), Q(3, nf);
-  const double two_s2 = 2 * sigma * sigma;
+  Eigen::Matrix3Xd P(3, nf), Q(3, nf);
+  for (int p = 0; p < nf; ++p) P.col(p) = N.row(ord[static_cast<size_t>(p)]).transpose();
+  const double neg_inv_two_s2 = -1.0 / (2 * sigma * sigma);
   for (int it = 0; it < iterations; ++it) {
     // Faces are independent within a pass: split them between the cores.
-    parallel_chunks(nf,
-                    [&P, &Q, &offsets, &nbrs, &wspatial, two_s2](std::int64_t f0, std::int64_t f1) {
-                      std::vector<double> range;
-                      for (auto f = static_cast<int>(f0); f < static_cast<int>(f1); ++f) {
-                        const Eigen::Vector3d nf_ = P.col(f);
-                        const int q0 = offsets[static_cast<size_t>(f)];
-                        const auto m = static_cast<size_t>(offsets[static_cast<size_t>(f) + 1] - q0);
-                        const int* g = nbrs.data() + q0;
-                        range.resize(m);
-                        for (size_t k = 0; k < m; ++k) range[k] = -(nf_ - P.col(g[k])).squaredNorm() / two_s2;
-                        exp_in_place(range.data(), m);
-                        const double* ws = wspatial.data() + q0;
-                        Eigen::Vector3d s = Eigen::Vector3d::Zero();
-                        for (size_t k = 0; k < m; ++k) s += (ws[k] * range[k]) * P.col(g[k]);
-                        const double len = s.norm();
-                        Q.col(f) = len > 0 ? Eigen::Vector3d(s / len) : nf_;
-                      }
-                    });
+    const double* Pd = P.data();
+    double* Qd = Q.data();
+    parallel_chunks(nf, [Pd, Qd, &offsets, &nbrs, &wspatial, neg_inv_two_s2](std::int64_t p0, std::int64_t p1) {
+      std::vector<double> range;
+      for (auto p = static_cast<int>(p0); p < static_cast<int>(p1); ++p) {
+        const double* np = Pd + 3 * static_cast<std::ptrdiff_t>(p);
+        const int q0 = offsets[static_cast<size_t>(p)];
+        const auto m = static_cast<size_t>(offsets[static_cast<size_t>(p) + 1] - q0);
+        const int* g = nbrs.data() + q0;
+        range.resize(m);
+        for (size_t k = 0; k < m; ++k) {
+          const double* ng = Pd + 3 * static_cast<std::ptrdiff_t>(g[k]);
+          const double dx = np[0] - ng[0], dy = np[1] - ng[1], dz = np[2] - ng[2];
+          range[k] = (dx * dx + dy * dy + dz * dz) * neg_inv_two_s2;
+        }
+        exp_in_place(range.data(), m);
+        const double* ws = wspatial.data() + q0;
+        double sx = 0, sy = 0, sz = 0;
+        for (size_t k = 0; k < m; ++k) {
+          const double* ng = Pd + 3 * static_cast<std::ptrdiff_t>(g[k]);
+          const double w = ws[k] * range[k];
+          sx += w * ng[0];
+          sy += w * ng[1];
+          sz += w * ng[2];
+        }
+        const double len = std::sqrt(sx * sx + sy * sy + sz * sz);
+        double* out = Qd + 3 * static_cast<std::ptrdiff_t>(p);
+        if (len > 0) {
+          out[0] = sx / len;
+          out[1] = sy / len;
+          out[2] = sz / len;
+        } else {
+          out[0] = np[0];
+          out[1] = np[1];
+          out[2] = np[2];
+        }
+      }
+    });
     P.swap(Q);
   }
-  N = P.transpose();
+  for (int p = 0; p < nf; ++p) N.row(ord[static_cast<size_t>(p)]) = P.col(p).transpose();
   return N;
 }
 
@@ -167,31 +201,47 @@ std::vector<int> voting_features(const Mesh& mesh, const MeshTopology& t, const 
   const double l2_edge = 0.5 * (1.0 - std::cos(theta)) * 0.5;  // half the value of a clean edge
   std::vector<char> cand(static_cast<size_t>(n), 0);
   std::vector<double> l2(static_cast<size_t>(n), 0.0), l3(static_cast<size_t>(n), 0.0);
-  Eigen::MatrixXd edge_dir = Eigen::MatrixXd::Zero(n, 3);  // eigenvector of l3: along an edge
+  Eigen::MatrixXd edge_dir = Eigen::MatrixXd::Zero(n, 3);  // eigenvector of l3 (candidates): along an edge
   const Eigen::MatrixXd N0 = face_normals(mesh);
+  const int nf = mesh.num_faces();
+  Eigen::VectorXd area(nf);
+  parallel_chunks(nf, [&](std::int64_t f0, std::int64_t f1) {
+    for (auto f = static_cast<int>(f0); f < static_cast<int>(f1); ++f) {
+      const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)),
+                            c = mesh.V.row(mesh.F(f, 2));
+      area[f] = 0.5 * (b - a).cross(c - a).norm();
+    }
+  });
   // Vertices are independent: split them between the cores.
   parallel_chunks(n, [&](std::int64_t i0, std::int64_t i1) {
     for (auto i = static_cast<int>(i0); i < static_cast<int>(i1); ++i) {
-      Eigen::Matrix3d T = Eigen::Matrix3d::Zero(), T0 = Eigen::Matrix3d::Zero();
+      Eigen::Matrix3d T = Eigen::Matrix3d::Zero();
       for (int f : t.faces_of(i)) {
-        const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)),
-                              c = mesh.V.row(mesh.F(f, 2));
-        const double area = 0.5 * (b - a).cross(c - a).norm();
-        const Eigen::Vector3d nf = N.row(f).transpose(), n0 = N0.row(f).transpose();
-        T += area * nf * nf.transpose();
-        T0 += area * n0 * n0.transpose();
+        const Eigen::Vector3d nf = N.row(f).transpose();
+        T += area[f] * nf * nf.transpose();
       }
       const double tr = T.trace();
       if (!(tr > 0)) continue;
-      // The unfiltered normals must split too: the filter can bend the normals of a flat 1-ring
-      // next to a corner (its neighbourhood reaches across the corner), the raw ones cannot.
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es0(T0 / T0.trace(), Eigen::EigenvaluesOnly);
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(T / tr);
-      const Eigen::Vector3d l = es.eigenvalues();  // ascending
+      // Eigenvalues first (the eigenvectors' rotations do not change them); the rest only
+      // where it can matter.
+      const Eigen::Vector3d l =
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(T / tr, Eigen::EigenvaluesOnly).eigenvalues();  // ascending
       l2[static_cast<size_t>(i)] = l[1];
       l3[static_cast<size_t>(i)] = l[0];
+      if (!(l[1] > l2_edge)) continue;
+      // The unfiltered normals must split too: the filter can bend the normals of a flat 1-ring
+      // next to a corner (its neighbourhood reaches across the corner), the raw ones cannot.
+      Eigen::Matrix3d T0 = Eigen::Matrix3d::Zero();
+      for (int f : t.faces_of(i)) {
+        const Eigen::Vector3d n0 = N0.row(f).transpose();
+        T0 += area[f] * n0 * n0.transpose();
+      }
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es0(T0 / T0.trace(), Eigen::EigenvaluesOnly);
+      if (!(es0.eigenvalues()[1] > l2_edge)) continue;
+      cand[static_cast<size_t>(i)] = 1;
+      // Only candidates' edge directions are read (thinning, gaps).
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(T / tr);
       edge_dir.row(i) = es.eigenvectors().col(0).transpose();
-      if (l[1] > l2_edge && es0.eigenvalues()[1] > l2_edge) cand[static_cast<size_t>(i)] = 1;
     }
   });
   if (o.thin) {

@@ -3,10 +3,26 @@
 #include <cmath>
 
 #ifdef MESHEMD_WITH_LIBMVEC
-#include <emmintrin.h>
-// libmvec's two-lane exp (x86-64 vector function ABI, SSE2 registers: every x86-64 processor);
-// glibc picks the best implementation for the processor when the library is loaded.
+#include <immintrin.h>
+// libmvec's exp (x86-64 vector function ABI): two lanes in SSE2 registers on every x86-64
+// processor, four in AVX2 registers where the processor has AVX2 (checked at run time; the
+// four-lane variant is called only from code compiled for AVX2). glibc picks the best
+// implementation of each for the processor when the library is loaded.
 extern "C" __m128d _ZGVbN2v_exp(__m128d);
+#pragma GCC push_options
+#pragma GCC target("avx2")
+extern "C" __m256d _ZGVdN4v_exp(__m256d);
+namespace {
+std::size_t exp4_in_place(double* x, std::size_t n) {
+  std::size_t k = 0;
+  for (; k + 4 <= n; k += 4) _mm256_storeu_pd(x + k, _ZGVdN4v_exp(_mm256_loadu_pd(x + k)));
+  return k;
+}
+}  // namespace
+#pragma GCC pop_options
+namespace {
+const bool has_avx2 = __builtin_cpu_supports("avx2");
+}
 #endif
 
 namespace meshemd {
@@ -14,6 +30,7 @@ namespace meshemd {
 void exp_in_place(double* x, std::size_t n) {
   std::size_t k = 0;
 #ifdef MESHEMD_WITH_LIBMVEC
+  if (has_avx2) k = exp4_in_place(x, n);
   for (; k + 2 <= n; k += 2) _mm_storeu_pd(x + k, _ZGVbN2v_exp(_mm_loadu_pd(x + k)));
 #endif
   for (; k < n; ++k) x[k] = std::exp(x[k]);

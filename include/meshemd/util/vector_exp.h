@@ -2,9 +2,9 @@
 /// \file vector_exp.h
 /// exp of many doubles at once. The feature detector's normal filter evaluates ~10^8 range
 /// weights at 400k vertices, over half of its time in the C library's scalar exp; glibc's
-/// vector math library (libmvec, shipped with the C library) does two per call, within a few
-/// ulp of std::exp (BENCHMARKS.md, eighth session). Without libmvec (another C library or
-/// processor): std::exp.
+/// vector math library (libmvec, shipped with the C library) does two per call (four where the
+/// processor has AVX2, chosen at run time), within a few ulp of std::exp (BENCHMARKS.md, eighth
+/// and tenth sessions). Without libmvec (another C library or processor): std::exp.
 #include <cstddef>
 
 namespace meshemd {
