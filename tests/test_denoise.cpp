@@ -253,6 +253,34 @@ TEST(Features, FilteredNormalsMatchADirectEvaluationOfTheFilter) {
   EXPECT_GT((ours - face_normals(m)).cwiseAbs().maxCoeff(), 0.1);  // the filter did change them
 }
 
+// Relabelling the vertices and reordering the faces relabels the filtered normals and the
+// detected features, and changes nothing else: no step depends on the order the mesh comes in.
+TEST(Features, DetectionDoesNotDependOnTheMeshOrder) {
+  const NoisyFandisk d;
+  const Mesh& m = d.mesh;
+  std::mt19937 rng(11);
+  std::vector<int> vmap(static_cast<size_t>(m.num_vertices())), forder(static_cast<size_t>(m.num_faces()));
+  std::iota(vmap.begin(), vmap.end(), 0);
+  std::iota(forder.begin(), forder.end(), 0);
+  std::shuffle(vmap.begin(), vmap.end(), rng);  // old vertex i becomes vmap[i]
+  std::shuffle(forder.begin(), forder.end(), rng);  // new face p is old face forder[p]
+  Mesh r = m;
+  for (int i = 0; i < m.num_vertices(); ++i) r.V.row(vmap[static_cast<size_t>(i)]) = m.V.row(i);
+  for (int p = 0; p < m.num_faces(); ++p)
+    for (int k = 0; k < 3; ++k) r.F(p, k) = vmap[static_cast<size_t>(m.F(forder[static_cast<size_t>(p)], k))];
+  const MeshTopology tr = build_topology(r);
+  const Eigen::MatrixXd Nm = filtered_face_normals(m, d.ops.topology, 10, 0.35);
+  const Eigen::MatrixXd Nr = filtered_face_normals(r, tr, 10, 0.35);
+  double worst = 0;
+  for (int p = 0; p < m.num_faces(); ++p) worst = std::max(worst, (Nr.row(p) - Nm.row(forder[static_cast<size_t>(p)])).cwiseAbs().maxCoeff());
+  EXPECT_LT(worst, 1e-12);
+  std::vector<int> mapped;
+  for (int v : d.features) mapped.push_back(vmap[static_cast<size_t>(v)]);
+  std::sort(mapped.begin(), mapped.end());
+  EXPECT_GT(mapped.size(), 300u);
+  EXPECT_EQ(detect_features(r, tr), mapped);
+}
+
 // The noise measure behind the vertex update's adaptive range width: zero on a clean
 // piecewise-planar mesh (only the pairs across the 12 edges differ, far fewer than half), and
 // linear in small noise (|n_f - n_g| is first order in the vertex displacements).

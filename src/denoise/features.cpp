@@ -295,13 +295,17 @@ std::vector<int> voting_features(const Mesh& mesh, const MeshTopology& t, const 
           if (std::binary_search(na.begin(), na.end(), nb[b])) continue;
           // Only a gap in a line: the two candidates on opposite sides of v_i (angle > 120
           // degrees), not two feature lines meeting at a corner next to v_i.
-          // The line a-b must also run along the feature at a (within 30 degrees of its edge
-          // direction): near a corner a vertex can sit between two different feature lines.
+          // The line a-b must also run along the feature at both ends (within 30 degrees of
+          // their edge directions): near a corner a vertex can sit between two different
+          // feature lines. (Testing one end only, the first in index order, made the result
+          // depend on the vertex numbering; both ends: precision +0.02, recall -0.004 on the
+          // quality table's noisy CAD meshes, BENCHMARKS.md tenth session.)
           const Eigen::RowVector3d da = mesh.V.row(nb[a]) - mesh.V.row(i),
                                    db = mesh.V.row(nb[b]) - mesh.V.row(i);
           const Eigen::RowVector3d ab = db - da;
           if (da.dot(db) < -0.5 * da.norm() * db.norm() &&
-              std::abs(ab.dot(edge_dir.row(nb[a]))) > 0.866 * ab.norm()) {
+              std::abs(ab.dot(edge_dir.row(nb[a]))) > 0.866 * ab.norm() &&
+              std::abs(ab.dot(edge_dir.row(nb[b]))) > 0.866 * ab.norm()) {
             keep[static_cast<size_t>(i)] = 1;
             break;
           }

@@ -19,8 +19,11 @@
 ///  4. neighbour supporting: a candidate is kept only if at least `min_support` of its 1-ring
 ///     neighbours are candidates too (isolated noise responses disappear), and a
 ///     non-candidate with two non-adjacent candidate neighbours on opposite sides (angle above
-///     120 degrees at v_i) is added (gaps in a line close; two lines meeting at a corner next
-///     to v_i do not make it a feature).
+///     120 degrees at v_i), the line between them within 30 degrees of both their edge
+///     directions, is added (gaps in a line close; two lines meeting at a corner next to v_i
+///     do not make it a feature).
+/// No step depends on the order of the vertices or faces (test
+/// `Features.DetectionDoesNotDependOnTheMeshOrder`).
 /// `Dihedral` marks both end points of every edge whose face normals differ by more than
 /// `dihedral_degrees` (the ground truth on clean models).
 #include <string>
