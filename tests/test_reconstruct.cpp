@@ -58,6 +58,15 @@ TEST(Reconstruct, DeltaTargetGivesTheMeshBack) {
   }
   const Case h = make(test::jitter(hemisphere(12, 48), 0.01, 4));
   EXPECT_LT(identity_error(h, ReconstructionTarget::Delta, BoundaryRows::NormalPlane), 1e-9);
+  // A vertex in no face: only its position weight pins it, and it stays where it is.
+  Mesh iso = test::load("fandisk.off");
+  iso.V.conservativeResize(iso.V.rows() + 1, 3);
+  iso.V.row(iso.V.rows() - 1) << 9, 9, 9;
+  const Case ci = make(iso);
+  const SurfaceReconstructor rec(ci.mesh, ci.ops, ReconstructionOptions{});
+  const Eigen::MatrixXd V = rec.reconstruct(rec.signal(), ReconstructionTarget::Delta);
+  ASSERT_TRUE(V.allFinite());
+  EXPECT_LT((V - ci.mesh.V).cwiseAbs().maxCoeff() / ci.ops.mean_edge_length, 1e-8);
 }
 
 TEST(Reconstruct, PaperTargetDisplacementAndBoundaryRows) {
