@@ -37,6 +37,9 @@ if(MESHEMD_WITH_CHOLMOD)
   else()
     message(WARNING "METIS not found (libmetis-dev): orderings run on one thread")
   endif()
+  # The BLAS CHOLMOD calls (Debian's libblas.so alternative, OpenBLAS here): the Woodbury
+  # capacitance's dense part as one symmetric rank-k update (dsyrk). Eigen's product without it.
+  find_library(BLAS_LIBRARY NAMES blas openblas)
 endif()
 
 # glibc's vector math library (libmvec, in libc6-dev): exp of two doubles per call for the

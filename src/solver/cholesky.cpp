@@ -18,6 +18,12 @@
 #include <Eigen/SparseCholesky>
 #endif
 
+#ifdef MESHEMD_WITH_BLAS
+// The reference BLAS interface (Fortran calling convention) of the library CHOLMOD uses.
+extern "C" void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha,
+                       const double* a, const int* lda, const double* beta, double* c, const int* ldc);
+#endif
+
 namespace meshemd {
 
 namespace {
@@ -205,6 +211,26 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
       const Eigen::Map<const Eigen::SparseMatrix<double>> Ys(n, m, outer.back(), outer.data(), inner.data(), values.data());
       const Eigen::SparseMatrix<double> Yst = Ys.transpose();
       G.resize(m, m);
+#ifdef MESHEMD_WITH_BLAS
+      // Yd^T Yd as one symmetric rank-r update (half the flops of a product, in the BLAS's
+      // kernels for the processor), mirrored; then the sparse part on both cores.
+      Eigen::MatrixXd Gd;
+      if (r > 0) {
+        Gd.resize(m, m);
+        const char uplo = 'L', trans = 'T';
+        const double one = 1.0, zero = 0.0;
+        dsyrk_(&uplo, &trans, &m, &r, &one, Yd.data(), &r, &zero, Gd.data(), &m);
+        Gd.triangularView<Eigen::StrictlyUpper>() = Gd.transpose();
+      }
+      parallel_chunks(
+          m,
+          [&](std::int64_t k0, std::int64_t k1) {
+            auto block = G.middleCols(k0, k1 - k0);
+            block = Eigen::MatrixXd(Yst * Ys.middleCols(k0, k1 - k0));
+            if (r > 0) block += Gd.middleCols(k0, k1 - k0);
+          },
+          0, 16);
+#else
       // Column blocks of G, also on both cores.
       parallel_chunks(
           m,
@@ -214,6 +240,7 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
             if (r > 0) block.noalias() += Yd.transpose() * Yd.middleCols(k0, k1 - k0);
           },
           0, 16);
+#endif
     }
     cholmod_free_factor(&L, &c);
     cholmod_finish(&c);

@@ -81,9 +81,10 @@ class CholeskySolver {
 
   /// B^T A^{-1} B (dense, m x m) for a sparse n x m B. With CHOLMOD: Y^T Y for Y = L^{-1} P B,
   /// one sparse triangular solve per column that visits only the column's elimination-tree
-  /// reach (on a simplicial copy of the factor), and Y^T Y from a sparse product plus a dense
-  /// one for Y's rows that are in a quarter of the columns or more (those near the tree's
-  /// root); otherwise dense solves of B's columns.
+  /// reach (on a simplicial copy of the factor), and Y^T Y from a sparse product plus, for Y's
+  /// rows that are in a quarter of the columns or more (those near the tree's root), a
+  /// symmetric rank-k update by the BLAS (dsyrk; Eigen's dense product in builds without a
+  /// BLAS found); otherwise dense solves of B's columns.
   Eigen::MatrixXd inverse_gram(const Eigen::SparseMatrix<double>& B) const;
   bool factorized() const;
   int rows() const;
