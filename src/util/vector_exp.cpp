@@ -21,7 +21,11 @@ std::size_t exp4_in_place(double* x, std::size_t n) {
 }  // namespace
 #pragma GCC pop_options
 namespace {
-const bool has_avx2 = __builtin_cpu_supports("avx2");
+// (__builtin_cpu_init: this initialiser may run before libgcc's own.)
+const bool has_avx2 = [] {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2") != 0;
+}();
 }
 #endif
 
