@@ -28,6 +28,7 @@ add_library(meshemd
   core/signal.cpp
   reconstruct/reconstruct.cpp
   solver/cholesky.cpp
+  solver/supernodal_solve.cpp
   solver/ordering.cpp
   solver/gram.cpp
   solver/blas_threads.cpp

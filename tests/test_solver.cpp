@@ -40,6 +40,44 @@ TEST(Cholesky, SolvesMatchADenseFactorisationInOneOrTwoThreads) {
   }
 }
 
+// The two-thread supernodal solve against CHOLMOD's and a direct residual: on one sphere (the
+// tree split below its top separators) and on two disjoint ones (a forest), for 1, 3 and 7
+// right-hand sides; a factor below the size limit takes CHOLMOD's solve.
+TEST(Cholesky, ParallelSolveMatchesTheSerialSolve) {
+  const Eigen::SparseMatrix<double> one = two_ring_system(0.01, 6);
+  Eigen::SparseMatrix<double> two(2 * one.rows(), 2 * one.cols());
+  {
+    std::vector<Eigen::Triplet<double>> t;
+    for (int c = 0; c < one.outerSize(); ++c)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(one, c); it; ++it) {
+        t.emplace_back(static_cast<int>(it.row()), c, it.value());
+        t.emplace_back(static_cast<int>(it.row() + one.rows()), static_cast<int>(c + one.cols()), 2 * it.value());
+      }
+    two.setFromTriplets(t.begin(), t.end());
+  }
+  for (const Eigen::SparseMatrix<double>* A : {&one, static_cast<const Eigen::SparseMatrix<double>*>(&two)}) {
+    CholeskySolver s(Ordering::Metis);
+    s.compute(*A);
+    ASSERT_GE(s.factor_nonzeros(), CholeskySolver::kParallelSolveMinNonzeros);
+    for (int cols : {1, 3, 7}) {
+      const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A->rows(), cols);
+      const auto before = s.parallel_solves();
+      const Eigen::MatrixXd X = s.solve_parallel(B), Xs = s.solve(B);
+      if (default_threads() > 1) {
+        EXPECT_EQ(s.parallel_solves(), before + 1);
+      }
+      EXPECT_LT((X - Xs).norm() / Xs.norm(), 1e-13) << cols;
+      EXPECT_LT((*A * X - B).norm() / B.norm(), 1e-11) << cols;
+    }
+  }
+  CholeskySolver small(Ordering::Metis);
+  small.compute(two_ring_system(0.01, 3));
+  ASSERT_LT(small.factor_nonzeros(), CholeskySolver::kParallelSolveMinNonzeros);
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Random(small.rows(), 3);
+  EXPECT_EQ(small.solve_parallel(B), small.solve(B));
+  EXPECT_EQ(small.parallel_solves(), 0);
+}
+
 // B^T A^{-1} B from sparse triangular solves (the Woodbury capacitance of the reconstruction)
 // against dense solves: on a small system (CHOLMOD picks a simplicial LDL' factor) and on a
 // 10k one (supernodal), with columns of B as sparse as the reconstruction's (a few entries).

@@ -123,7 +123,7 @@ void SurfaceReconstructor::build_capacitance() const {
 }
 
 Eigen::MatrixXd SurfaceReconstructor::precondition(const Eigen::MatrixXd& R) const {
-  Eigen::MatrixXd X0 = solver_.solve(R);
+  Eigen::MatrixXd X0 = solver_.solve_parallel(R);
   if (!woodbury_) return X0;
   const Eigen::MatrixXd LX = L_ * X0;
   const Eigen::Index m = static_cast<Eigen::Index>(dir_vertex_.size());
@@ -132,7 +132,7 @@ Eigen::MatrixXd SurfaceReconstructor::precondition(const Eigen::MatrixXd& R) con
   const Eigen::VectorXd y = capacitance_.solve(w);
   Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(R.rows(), 3);
   for (Eigen::Index k = 0; k < m; ++k) Y.row(dir_vertex_[static_cast<size_t>(k)]) += y[k] * dir_.row(k);
-  return X0 + solver_.solve(Lt_ * Y);
+  return X0 + solver_.solve_parallel(Lt_ * Y);
 }
 
 void SurfaceReconstructor::project(Eigen::MatrixXd& rows) const {

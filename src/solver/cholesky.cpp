@@ -14,6 +14,8 @@
 
 #ifdef MESHEMD_WITH_CHOLMOD
 #include <Eigen/CholmodSupport>
+
+#include "supernodal_solve.h"
 #else
 #include <Eigen/SparseCholesky>
 #endif
@@ -442,6 +444,29 @@ Eigen::MatrixXd CholeskySolver::solve(const Eigen::MatrixXd& B) const {
   if (impl_->solver.info() != Eigen::Success) throw SolverError("Cholesky: solve failed");
   if (!X.allFinite()) throw SolverError("Cholesky: solution is not finite");
   return X;
+}
+
+Eigen::MatrixXd CholeskySolver::solve_parallel(const Eigen::MatrixXd& B) const {
+#if defined(MESHEMD_WITH_CHOLMOD) && defined(MESHEMD_WITH_BLAS)
+  if (!impl_->factorized) throw SolverError("Cholesky: solve() before a successful factorize()");
+  if (B.rows() != impl_->n) throw SolverError("Cholesky: right-hand side has the wrong size");
+  if (impl_->lnz >= kParallelSolveMinNonzeros && default_threads() > 1) {
+    Eigen::MatrixXd X;
+    bool done = false;
+    {
+      const ScopedBlasThreads blas(blas_threads_for(impl_->flops));  // above the split
+      const ScopedNoOpenMP serial_openmp;
+      done = detail::supernodal_solve_two_threads(impl_->solver.factor(), B, X);
+    }
+    if (done) {
+      ++solves_;
+      ++parallel_solves_;
+      if (!X.allFinite()) throw SolverError("Cholesky: solution is not finite");
+      return X;
+    }
+  }
+#endif
+  return solve(B);
 }
 
 Eigen::MatrixXd CholeskySolver::solve_two_threads(const Eigen::MatrixXd& B) const {

@@ -78,6 +78,15 @@ class CholeskySolver {
   /// supernodal solve is compute-bound; falls back to solve() for fewer than 16 columns or
   /// without CHOLMOD.
   Eigen::MatrixXd solve_two_threads(const Eigen::MatrixXd& B) const;
+  /// The same solve on two cores for any number of columns: the supernodal elimination tree's
+  /// subtrees are split between two threads, each reading its part of the factor
+  /// (src/solver/supernodal_solve.h); a solve with a few right-hand sides is bound by what
+  /// one core can read of the factor. For callers not already running parallel work. Falls
+  /// back to solve() for factors below kParallelSolveMinNonzeros (CHOLMOD's lnz), one thread
+  /// (MESHEMD_THREADS=1), a simplicial factor or a build without CHOLMOD and BLAS. Agrees with
+  /// solve() to round-off.
+  Eigen::MatrixXd solve_parallel(const Eigen::MatrixXd& B) const;
+  static constexpr double kParallelSolveMinNonzeros = 1e6;
 
   /// B^T A^{-1} B (dense, m x m) for a sparse n x m B. With CHOLMOD: Y^T Y for Y = L^{-1} P B,
   /// one sparse triangular solve per column that visits only the column's elimination-tree
@@ -99,6 +108,8 @@ class CholeskySolver {
   std::int64_t analyses() const { return analyses_; }
   std::int64_t factorizations() const { return factorizations_; }
   std::int64_t solves() const { return solves_; }
+  /// Solves solve_parallel() did on two threads (also counted in solves()).
+  std::int64_t parallel_solves() const { return parallel_solves_; }
   /// "cholmod" or "eigen-simplicial-ldlt".
   static std::string backend();
 
@@ -111,7 +122,7 @@ class CholeskySolver {
   std::unique_ptr<Impl> impl_;
   Ordering ordering_ = Ordering::Default;
   std::int64_t analyses_ = 0, factorizations_ = 0;
-  mutable std::int64_t solves_ = 0;
+  mutable std::int64_t solves_ = 0, parallel_solves_ = 0;
 };
 
 /// S = the lower triangle of P A P^T for a symmetric pattern A and the permutation P of an
