@@ -37,8 +37,9 @@ if(MESHEMD_WITH_CHOLMOD)
   else()
     message(WARNING "METIS not found (libmetis-dev): orderings run on one thread")
   endif()
-  # The BLAS CHOLMOD calls (Debian's libblas.so alternative, OpenBLAS here): the Woodbury
-  # capacitance's dense part as one symmetric rank-k update (dsyrk). Eigen's product without it.
+  # The BLAS CHOLMOD calls (Debian's libblas.so alternative, OpenBLAS here), called directly by
+  # the two-thread supernodal solve (dtrsm, dgemm per supernode) and for the Woodbury
+  # capacitance's dense part (dsyrk). Without it: CHOLMOD's own solve and Eigen's product.
   find_library(BLAS_LIBRARY NAMES blas openblas)
 endif()
 
