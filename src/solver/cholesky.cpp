@@ -21,9 +21,7 @@
 #endif
 
 #ifdef MESHEMD_WITH_BLAS
-// The reference BLAS interface (Fortran calling convention) of the library CHOLMOD uses.
-extern "C" void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha,
-                       const double* a, const int* lda, const double* beta, double* c, const int* ldc);
+#include "blas.h"
 #endif
 
 namespace meshemd {

@@ -1,20 +1,12 @@
 #if defined(MESHEMD_WITH_CHOLMOD) && defined(MESHEMD_WITH_BLAS)
 #include "supernodal_solve.h"
 
-#include "meshemd/solver/blas_threads.h"
-
 #include <algorithm>
 #include <thread>
 #include <vector>
 
-// The reference BLAS interface (Fortran calling convention) of the library CHOLMOD uses.
-extern "C" {
-void dtrsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m, const int* n,
-            const double* alpha, const double* a, const int* lda, double* b, const int* ldb);
-void dgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k, const double* alpha,
-            const double* a, const int* lda, const double* b, const int* ldb, const double* beta, double* c,
-            const int* ldc);
-}
+#include "blas.h"
+#include "meshemd/solver/blas_threads.h"
 
 namespace meshemd::detail {
 
