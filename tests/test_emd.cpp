@@ -93,12 +93,16 @@ TEST(Envelope, ReducedSystemSolvesLikeTheFullFixedPattern) {
     many[static_cast<size_t>(i)] = h < 30;
     few[static_cast<size_t>(i)] = h >= 95;
   }
+  { ConstrainedQuadraticSolver unused(A, &ops.topology); }  // destroyed while it may still analyse
   ConstrainedQuadraticSolver reduced(A, &ops.topology), full(A, &ops.topology);
   full.set_reduced_systems(false);
   const auto [xa, xb] = reduced.solve_pair(b, many, values, few, values, true);
   const auto [ya, yb] = full.solve_pair(b, many, values, few, values, true);
   if (CholeskySolver::backend() == "cholmod") {
     EXPECT_EQ(reduced.reduced_solves(), 1);  // only the envelope with 30 % fixed
+    // The symbolic analysis ran in the background (METIS builds), and once for both solves.
+    EXPECT_EQ(reduced.analysis_in_background(), nested_dissection_available());
+    EXPECT_EQ(reduced.analyses(), 1);
   }
   EXPECT_EQ(full.reduced_solves(), 0);
   EXPECT_LT((xa - ya).norm() / ya.norm(), 1e-10);

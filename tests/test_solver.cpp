@@ -3,6 +3,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
+#include <algorithm>
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "meshemd/generators/generators.h"
 #include "meshemd/operators/surface_operators.h"
 #include "meshemd/solver/cholesky.h"
+#include "meshemd/solver/ordering.h"
 #include "meshemd/util/parallel.h"
 
 using namespace meshemd;
@@ -249,4 +251,48 @@ TEST(Cholesky, PrincipalSubmatrixInTheInheritedOrderFillsNoMore) {
   const Eigen::VectorXd x = inherited.solve(b), y = independent.solve(b);
   EXPECT_LT((x - y).norm() / y.norm(), 1e-10);
   EXPECT_LT((sub * x - b).norm() / b.norm(), 1e-10);
+}
+
+// The analysis read from S = tril(P A P^T) in S's own order against CHOLMOD's analysis of A
+// with P as the given ordering (what analyze() does with the nested dissection): the same
+// final permutation (P followed by the postorder), fill and flops; factorised, the same
+// solution. And the permuted pattern of that final order, renumbered from P's, against one
+// built from A: the same entries, taken from the same positions of A.
+TEST(Cholesky, AnalysisOfThePermutedLowerTriangleIsTheAnalysisWithThatOrdering) {
+  if (CholeskySolver::backend() != "cholmod" || !nested_dissection_available()) GTEST_SKIP() << "needs CHOLMOD, METIS";
+  const Eigen::SparseMatrix<double> A = two_ring_system(0.01, 5);
+  const std::vector<int> p0 = nested_dissection(A);
+  ASSERT_EQ(static_cast<Eigen::Index>(p0.size()), A.rows());
+  CholeskySolver direct(Ordering::Metis);
+  direct.analyze(A);  // the same nested dissection inside, then CHOLMOD's own permuting
+  const PermutedLower order = PermutedLower::build(A, p0);
+  Eigen::SparseMatrix<double> S;
+  order.shape(S);
+  std::fill_n(S.valuePtr(), S.nonZeros(), 1.0);  // only the pattern is read
+  CholeskySolver fromS(Ordering::Metis);
+  fromS.analyze_permuted(S, p0);
+  EXPECT_EQ(fromS.analyses(), 1);
+  const std::vector<int> pf = fromS.permutation();
+  EXPECT_EQ(pf, direct.permutation());
+  EXPECT_NE(pf, p0);  // the postorder did renumber (else this test shows little)
+  EXPECT_EQ(fromS.factor_nonzeros(), direct.factor_nonzeros());
+  EXPECT_EQ(fromS.factor_flops(), direct.factor_flops());
+  const PermutedLower final_order = order.reordered(pf), built = PermutedLower::build(A, pf);
+  ASSERT_TRUE(final_order.valid());
+  EXPECT_EQ(final_order.perm, built.perm);
+  EXPECT_EQ(final_order.outer, built.outer);
+  EXPECT_EQ(final_order.inner, built.inner);
+  EXPECT_EQ(final_order.source, built.source);
+  ASSERT_TRUE(fromS.accepts_permuted());
+  Eigen::SparseMatrix<double> F;
+  final_order.gather(A.valuePtr(), F);
+  fromS.factorize_permuted_lower(F);
+  direct.factorize(A);
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 2);
+  const Eigen::MatrixXd X = fromS.solve(B);
+  EXPECT_LT((X - direct.solve(B)).norm() / X.norm(), 1e-13);
+  EXPECT_LT((A * X - B).norm() / B.norm(), 1e-10);
+  // A renumbering that is not a postorder of S's tree (the reverse) is refused.
+  EXPECT_FALSE(order.reordered(std::vector<int>(p0.rbegin(), p0.rend())).valid());
+  EXPECT_FALSE(order.reordered(std::vector<int>(p0.begin(), p0.end() - 1)).valid());
 }

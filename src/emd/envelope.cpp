@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <future>
+#include <system_error>
 
 #include "meshemd/core/errors.h"
 #include "meshemd/solver/blas_threads.h"
@@ -52,9 +53,14 @@ ConstrainedQuadraticSolver::ConstrainedQuadraticSolver(Eigen::SparseMatrix<doubl
 }
 
 void ConstrainedQuadraticSolver::set_reuse_analysis(bool reuse) {
+  if (reuse == reuse_analysis_) return;  // (no wait for a background analysis)
+  join_analysis();
   reuse_analysis_ = reuse;
-  if (!reuse) permuted_.reset();  // the naive baseline takes CHOLMOD's own path
-  permuted_stale_ = reuse;
+  if (!reuse) {  // the naive baseline takes CHOLMOD's own path
+    permuted_.reset();
+    ordered_.reset();
+  }
+  permuted_stale_ = reuse && !permuted_;
 }
 
 SeparatorGraph ConstrainedQuadraticSolver::separator_graph() const {
@@ -68,13 +74,68 @@ SeparatorGraph ConstrainedQuadraticSolver::separator_graph() const {
 }
 
 void ConstrainedQuadraticSolver::analyze_pattern() {
-  const SeparatorGraph g = separator_graph();
-  solver_.analyze(A_, topology_ ? &g : nullptr);
+  join_analysis();
   work_ = Work{};
   work2_ = Work{};
   second_current_ = false;
   permuted_.reset();
+  ordered_.reset();
   permuted_stale_ = true;
+  const SeparatorGraph g = separator_graph();
+  if (!start_background_analysis(topology_ ? &g : nullptr)) solver_.analyze(A_, topology_ ? &g : nullptr);
+}
+
+// The nested dissection (most of an analysis: 1.7 of 2.1 s at 416k vertices) is done here;
+// CHOLMOD's symbolic pass over its order (0.3-0.4 s there, on one core) and the permuted
+// pattern of its final order then run in a thread of the lowest priority. A solve that
+// fixes enough vertices for the reduced path (every FPMD envelope) takes A_FF in the
+// dissection's own order from ordered_ and needs neither, so FPMD's first pair of
+// factorisations starts at once and the symbolic pass takes the cores the pair leaves idle;
+// any other solve waits for it (prepare). The analysis is the same as solver_.analyze() with
+// this ordering (CholeskySolver::analyze_permuted), so solves on the full pattern and the
+// analysis handed to the reconstruction do not change.
+bool ConstrainedQuadraticSolver::start_background_analysis(const SeparatorGraph* guide) {
+  if (!reuse_analysis_ || solver_.ordering() != Ordering::Metis || !nested_dissection_available() ||
+      !CholeskySolver::can_copy_analysis())
+    return false;
+  std::vector<int> perm = nested_dissection(A_, {}, guide);
+  if (static_cast<Eigen::Index>(perm.size()) != A_.rows()) return false;
+  auto order = std::make_shared<const PermutedLower>(PermutedLower::build(A_, std::move(perm)));
+  if (!order->valid()) return false;
+  ordered_ = order;
+  permuted_stale_ = false;  // set again by the task if it cannot make permuted_
+  auto task = [this, order] {
+    Eigen::SparseMatrix<double> S;
+    order->shape(S);
+    std::fill_n(S.valuePtr(), S.nonZeros(), 1.0);  // (the analysis reads the pattern only)
+    solver_.analyze_permuted(S, order->perm);
+    if (!solver_.accepts_permuted()) return;  // simplicial: solves go through A itself
+    auto p = std::make_shared<const PermutedLower>(order->reordered(solver_.permutation()));
+    if (p->valid()) permuted_ = std::move(p);
+    else permuted_stale_ = true;  // built from A after the join
+  };
+  if (default_threads() >= 2) {
+    try {
+      pending_ = std::async(std::launch::async, [task] {
+        lower_this_thread_priority();
+        task();
+      });
+      return true;
+    } catch (const std::system_error&) {  // no thread to be had: analyse here
+    }
+  }
+  task();
+  return true;
+}
+
+void ConstrainedQuadraticSolver::join_analysis() const {
+  if (pending_.valid()) pending_.get();
+}
+
+void ConstrainedQuadraticSolver::prepare(const std::vector<char>& fixed) {
+  if (ordered_ && reduce(fixed)) return;
+  join_analysis();
+  build_permuted();
 }
 
 void ConstrainedQuadraticSolver::build_permuted() {
@@ -92,6 +153,8 @@ void ConstrainedQuadraticSolver::set_matrix(const Eigen::SparseMatrix<double>& A
 
 void ConstrainedQuadraticSolver::set_matrix(Eigen::SparseMatrix<double>&& A) {
   set_full(A);
+  // (A background analysis reads ordered_, not A_: a matrix of the same pattern is swapped in
+  // while it runs.)
   const bool same = A.rows() == A_.rows() && A.nonZeros() == A_.nonZeros() &&
                     std::equal(A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1, A_.outerIndexPtr()) &&
                     std::equal(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros(), A_.innerIndexPtr());
@@ -116,13 +179,13 @@ void ConstrainedQuadraticSolver::eliminate(const Eigen::VectorXd& b, const std::
   for (Eigen::Index i = 0; i < n; ++i)
     if (fixed[static_cast<size_t>(i)]) w.rhs[i] = (diag_[i] > 0 ? diag_[i] : 1.0) * values[i];
   w.use_reduced = reduce(fixed);
-  if (permuted_) {
-    const PermutedLower& p = *permuted_;
+  if (const PermutedLower* order = w.use_reduced ? reduced_order() : permuted_.get()) {
+    const PermutedLower& p = *order;
     w.fixed_permuted.resize(static_cast<size_t>(n));
     for (Eigen::Index k = 0; k < n; ++k)
       w.fixed_permuted[static_cast<size_t>(k)] = fixed[static_cast<size_t>(p.perm[static_cast<size_t>(k)])];
     if (w.use_reduced) {
-      build_reduced(w, threads);
+      build_reduced(p, w, threads);
       return;
     }
     p.shape(w.permuted);
@@ -160,16 +223,16 @@ void ConstrainedQuadraticSolver::eliminate(const Eigen::VectorXd& b, const std::
 }
 
 bool ConstrainedQuadraticSolver::reduce(const std::vector<char>& fixed) const {
-  if (!permuted_ || reduced_min_fixed_ > 1) return false;
+  if (!reduced_order() || reduced_min_fixed_ > 1) return false;
   const auto n_fixed = std::count_if(fixed.begin(), fixed.end(), [](char c) { return c != 0; });
   return n_fixed < static_cast<std::ptrdiff_t>(fixed.size()) &&
          static_cast<double>(n_fixed) >= reduced_min_fixed_ * static_cast<double>(fixed.size());
 }
 
-void ConstrainedQuadraticSolver::build_reduced(Work& w, int threads) const {
-  // A_FF's lower triangle in the analysis' order: the free permuted columns of the permuted
-  // lower pattern, renumbered by rank (a monotone map: rows stay sorted, diagonal first).
-  const PermutedLower& p = *permuted_;
+void ConstrainedQuadraticSolver::build_reduced(const PermutedLower& p, Work& w, int threads) const {
+  // A_FF's lower triangle in the order of p (the dissection's, or the analysis'): the free
+  // columns of the permuted lower pattern, renumbered by rank (a monotone map: rows stay
+  // sorted, diagonal first).
   const auto n = static_cast<Eigen::Index>(p.perm.size());
   const char* fp = w.fixed_permuted.data();
   std::vector<int> rank(static_cast<size_t>(n), -1);
@@ -244,7 +307,7 @@ Eigen::VectorXd ConstrainedQuadraticSolver::factor_and_solve(CholeskySolver& sol
 
 Eigen::VectorXd ConstrainedQuadraticSolver::solve(const Eigen::VectorXd& b, const std::vector<char>& fixed,
                                                   const Eigen::VectorXd& values) {
-  build_permuted();
+  prepare(fixed);
   eliminate(b, fixed, values, work_, 0);
   if (!reuse_analysis_) {
     const SeparatorGraph g = separator_graph();
@@ -256,6 +319,9 @@ Eigen::VectorXd ConstrainedQuadraticSolver::solve(const Eigen::VectorXd& b, cons
 }
 
 std::shared_ptr<const SharedAnalysis> ConstrainedQuadraticSolver::release_analysis() {
+  join_analysis();
+  build_permuted();
+  ordered_.reset();
   second_.reset();
   second_current_ = false;
   work_ = Work{};
@@ -269,6 +335,7 @@ std::shared_ptr<const SharedAnalysis> ConstrainedQuadraticSolver::release_analys
 }
 
 CholeskySolver& ConstrainedQuadraticSolver::second_solver() {
+  join_analysis();
   if (!second_) second_ = std::make_unique<CholeskySolver>(solver_.ordering());
   if (!second_current_) {
     if (CholeskySolver::can_copy_analysis()) second_->copy_analysis(solver_);
@@ -286,7 +353,8 @@ std::pair<Eigen::VectorXd, Eigen::VectorXd> ConstrainedQuadraticSolver::solve_pa
     Eigen::VectorXd xb = solve(b, fixed_b, values_b);
     return {std::move(xa), std::move(xb)};
   }
-  build_permuted();
+  prepare(fixed_a);
+  prepare(fixed_b);
   // The second envelope needs a solver with the analysis only off the reduced path.
   CholeskySolver& other = reduce(fixed_b) ? solver_ : second_solver();
   const ScopedBlasThreads one_each(1);

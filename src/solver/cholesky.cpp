@@ -68,6 +68,18 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
     m_info = m_analysisIsOk ? Eigen::Success : Eigen::NumericalIssue;
     return m_analysisIsOk;
   }
+  // After an analysis of S = P A P^T in S's own order: the factor's permutation, S's
+  // numbering, becomes A's (perm[k] = the row of A numbered k in S).
+  bool compose_permutation(const std::vector<int>& perm) {
+    if (!m_cholmodFactor || !m_cholmodFactor->Perm || m_cholmodFactor->n != perm.size()) return false;
+    auto* p = static_cast<int*>(m_cholmodFactor->Perm);
+    for (size_t k = 0; k < perm.size(); ++k) p[k] = perm[static_cast<size_t>(p[k])];
+    if (m_cholmodFactor->IPerm) {
+      auto* ip = static_cast<int*>(m_cholmodFactor->IPerm);
+      for (size_t k = 0; k < perm.size(); ++k) ip[p[k]] = static_cast<int>(k);
+    }
+    return true;
+  }
   bool supernodal() const { return m_cholmodFactor != nullptr && m_cholmodFactor->is_super; }
   const cholmod_factor* factor() const { return m_cholmodFactor; }
   // cholmod_super_numeric on S = tril(P A P^T), as cholmod_factorize does after its
@@ -339,6 +351,21 @@ void CholeskySolver::analyze_in_order(const Eigen::SparseMatrix<double>& A) {
   record_analysis(A.rows());
 }
 
+void CholeskySolver::analyze_permuted(const Eigen::SparseMatrix<double>& S, const std::vector<int>& perm) {
+  if (S.rows() != S.cols()) throw SolverError("Cholesky: matrix is not square");
+  if (static_cast<Eigen::Index>(perm.size()) != S.rows()) throw SolverError("Cholesky: the permutation does not fit");
+  const ScopedNoOpenMP serial_openmp;
+#ifdef MESHEMD_WITH_CHOLMOD
+  std::vector<int> identity(static_cast<size_t>(S.rows()));
+  std::iota(identity.begin(), identity.end(), 0);
+  if (impl_->solver.analyze_given(S, identity) && !impl_->solver.compose_permutation(perm))
+    throw SolverError("Cholesky: symbolic analysis failed");
+#else
+  impl_->solver.analyzePattern(S);
+#endif
+  record_analysis(S.rows());
+}
+
 void CholeskySolver::record_analysis(Eigen::Index rows) {
   if (impl_->solver.info() != Eigen::Success) throw SolverError("Cholesky: symbolic analysis failed");
 #ifdef MESHEMD_WITH_CHOLMOD
@@ -578,6 +605,51 @@ PermutedLower PermutedLower::build(const Eigen::SparseMatrix<double>& A, std::ve
   });
   p.perm = std::move(perm);
   return p;
+}
+
+PermutedLower PermutedLower::reordered(const std::vector<int>& to) const {
+  PermutedLower q;
+  const auto n = static_cast<int>(perm.size());
+  if (static_cast<int>(to.size()) != n) return q;
+  // Index k here is vertex perm[k]; there, index k is vertex to[k]: here -> there.
+  std::vector<int> there(static_cast<size_t>(n), -1), here_of(static_cast<size_t>(n), -1);
+  for (int k = 0; k < n; ++k) {
+    const int v = to[static_cast<size_t>(k)];
+    if (v < 0 || v >= n || there[static_cast<size_t>(v)] >= 0) return q;
+    there[static_cast<size_t>(v)] = k;  // (vertex -> index there, for now)
+  }
+  std::vector<int> map(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    map[static_cast<size_t>(k)] = there[static_cast<size_t>(perm[static_cast<size_t>(k)])];
+    here_of[static_cast<size_t>(map[static_cast<size_t>(k)])] = k;  // column there -> column here
+  }
+  q.outer.assign(static_cast<size_t>(n) + 1, 0);
+  for (int k = 0; k < n; ++k) {
+    const auto j = static_cast<size_t>(here_of[static_cast<size_t>(k)]);
+    q.outer[static_cast<size_t>(k) + 1] = q.outer[static_cast<size_t>(k)] + (outer[j + 1] - outer[j]);
+  }
+  q.inner.resize(inner.size());
+  q.source.resize(source.size());
+  std::atomic<bool> ok{true};
+  parallel_chunks(n, [&](std::int64_t k0, std::int64_t k1) {
+    bool chunk_ok = true;
+    for (auto k = static_cast<int>(k0); k < static_cast<int>(k1); ++k) {
+      const auto j = static_cast<size_t>(here_of[static_cast<size_t>(k)]);
+      auto out = static_cast<size_t>(q.outer[static_cast<size_t>(k)]);
+      int previous = k - 1;  // rows strictly ascending from the diagonal on
+      for (auto e = static_cast<size_t>(outer[j]); e < static_cast<size_t>(outer[j + 1]); ++e, ++out) {
+        const int row = map[static_cast<size_t>(inner[e])];
+        chunk_ok = chunk_ok && row > previous;
+        previous = row;
+        q.inner[out] = row;
+        q.source[out] = source[e];
+      }
+    }
+    if (!chunk_ok) ok = false;
+  });
+  if (!ok) return PermutedLower{};
+  q.perm = to;
+  return q;
 }
 
 void PermutedLower::shape(Eigen::SparseMatrix<double>& S) const {

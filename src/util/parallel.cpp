@@ -6,6 +6,12 @@
 #include <thread>
 #include <vector>
 
+#if defined(__linux__)
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
+
 namespace meshemd {
 
 int default_threads() {
@@ -43,6 +49,14 @@ void parallel_chunks(std::int64_t n, const std::function<void(std::int64_t, std:
   for (auto& w : workers) w.join();
   for (auto& err : errors)
     if (err) std::rethrow_exception(err);
+}
+
+void lower_this_thread_priority() {
+#if defined(__linux__)
+  // Linux keeps a nice value per thread; PRIO_PROCESS with a thread id sets that thread's.
+  const auto tid = static_cast<id_t>(syscall(SYS_gettid));
+  (void)setpriority(PRIO_PROCESS, tid, 19);  // best effort: the work is the same either way
+#endif
 }
 
 }  // namespace meshemd

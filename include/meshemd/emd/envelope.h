@@ -12,12 +12,15 @@
 /// solve). A solve that fixes many vertices (FPMD's envelopes: a quarter of the vertices and
 /// more) instead factorises the free vertices' system A_FF alone, taken in the order of the
 /// same analysis (set_reduced_min_fixed): a third to a half of the flops, after a symbolic
-/// pass without ordering.
+/// pass without ordering. With CHOLMOD and METIS, only the ordering (the nested dissection)
+/// is computed up front; CHOLMOD's symbolic pass over it runs in a low-priority thread while
+/// reduced solves, which need the ordering only, go ahead (envelope.cpp, analyze_pattern).
 ///
 /// ThinPlateInterpolator (paper §4.1.2, Eq. 6-8; SPEC §3): A = Q = L^T M^{-1} L (L the cotan
 /// Laplacian, M the mixed Voronoi mass matrix), the discrete integral of (Delta_M Phi)^2 and
 /// the symmetric form of "L^2" in Eq. 8; b = 0.
 #include <cstdint>
+#include <future>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -43,6 +46,10 @@ class ConstrainedQuadraticSolver {
   /// The same, taking A's storage (Eigen 3.4's SparseMatrix has no move operations: a
   /// std::move'd matrix is copied; this swaps it in, and leaves A empty).
   explicit ConstrainedQuadraticSolver(Eigen::SparseMatrix<double>&& A, const MeshTopology* topology = nullptr);
+  /// (Not copied or moved: a background analysis may be working on this object.)
+  ConstrainedQuadraticSolver(const ConstrainedQuadraticSolver&) = delete;
+  ConstrainedQuadraticSolver& operator=(const ConstrainedQuadraticSolver&) = delete;
+  ~ConstrainedQuadraticSolver() = default;  // waits for a background analysis (pending_)
   /// false: every solve analyses its system afresh (the "naive" baseline of the benchmarks;
   /// the result is the same).
   void set_reuse_analysis(bool reuse);
@@ -86,9 +93,16 @@ class ConstrainedQuadraticSolver {
   /// (Reduced solves count as factorisations; their symbolic passes keep the analysis' order
   /// and are not counted as analyses.)
   std::int64_t factorizations() const {
+    join_analysis();
     return solver_.factorizations() + (second_ ? second_->factorizations() : 0) + reduced_solves_;
   }
-  std::int64_t analyses() const { return solver_.analyses() + (second_ ? second_->analyses() : 0); }
+  std::int64_t analyses() const {
+    join_analysis();
+    return solver_.analyses() + (second_ ? second_->analyses() : 0);
+  }
+  /// Whether the symbolic analysis of the current pattern runs (or ran) in the background
+  /// (see analyze_pattern in envelope.cpp): CHOLMOD and METIS builds that reuse the analysis.
+  bool analysis_in_background() const { return ordered_ != nullptr; }
 
  private:
   struct Work {
@@ -108,12 +122,22 @@ class ConstrainedQuadraticSolver {
   };
   SeparatorGraph separator_graph() const;  ///< from topology_ (empty without)
   void analyze_pattern();
+  /// The ordering now, and the symbolic analysis in a background thread; false where that
+  /// path does not apply (the caller then analyses the usual way).
+  bool start_background_analysis(const SeparatorGraph* guide);
+  /// Waits for a background analysis (rethrows its error).
+  void join_analysis() const;
+  /// Before a solve with these constraints: the full analysis and its permuted pattern,
+  /// unless the solve takes the reduced path on ordered_ (which does not need them).
+  void prepare(const std::vector<char>& fixed);
   void build_permuted();  ///< the permuted pattern of the current analysis, if stale
   void eliminate(const Eigen::VectorXd& b, const std::vector<char>& fixed, const Eigen::VectorXd& values, Work& w,
                  int threads) const;
   /// Whether a solve with these constraints takes the reduced path.
   bool reduce(const std::vector<char>& fixed) const;
-  void build_reduced(Work& w, int threads) const;
+  /// The pattern the reduced path takes A_FF from: ordered_ when there is one, else permuted_.
+  const PermutedLower* reduced_order() const { return ordered_ ? ordered_.get() : permuted_.get(); }
+  void build_reduced(const PermutedLower& p, Work& w, int threads) const;
   Eigen::VectorXd factor_and_solve(CholeskySolver& solver, Work& w, const std::vector<char>& fixed,
                                    const Eigen::VectorXd& values) const;
   CholeskySolver& second_solver();
@@ -130,6 +154,12 @@ class ConstrainedQuadraticSolver {
   bool reuse_analysis_ = true;
   double reduced_min_fixed_ = kReducedMinFixed;
   std::int64_t reduced_solves_ = 0;
+  /// A's pattern in the nested dissection's order (before CHOLMOD's postorder), when the
+  /// symbolic analysis runs in the background: the reduced systems are taken from it, so
+  /// they need not wait for the analysis.
+  std::shared_ptr<const PermutedLower> ordered_;
+  /// The background analysis (solver_'s, then permuted_), last so that it is joined first.
+  mutable std::future<void> pending_;
 };
 
 /// Fixes every vertex of a component that has no fixed vertex (and, if `anchored` is given, no

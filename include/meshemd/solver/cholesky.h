@@ -46,6 +46,13 @@ class CholeskySolver {
   /// taken in the order of an analysis of the whole matrix: its fill is a subset of the
   /// whole's, and no ordering is computed (ConstrainedQuadraticSolver's reduced systems).
   void analyze_in_order(const Eigen::SparseMatrix<double>& A);
+  /// Symbolic analysis of a symmetric matrix A with the fill-reducing permutation `perm`
+  /// (perm[k] = the row of A numbered k), read from S = the lower triangle of P A P^T
+  /// (PermutedLower's form; only S's pattern is read): the same analysis as analyze() would
+  /// give with that ordering (CHOLMOD postorders S's elimination tree, and permutation() is
+  /// `perm` followed by that postorder), without CHOLMOD permuting A itself. CHOLMOD builds;
+  /// the fallback analyses S with AMD (its permutation() is then empty).
+  void analyze_permuted(const Eigen::SparseMatrix<double>& S, const std::vector<int>& perm);
   /// Takes a copy of `other`'s symbolic analysis instead of analysing again (CHOLMOD builds
   /// only; the fallback analyses each solver itself). The orderings of the two solvers must
   /// agree for the counters to mean anything; the copy itself does not count as an analysis.
@@ -140,6 +147,12 @@ struct PermutedLower {
   void gather(const double* values, Eigen::SparseMatrix<double>& S, int threads = 0) const;
   /// S's pattern only (values unset); the same precondition.
   void shape(Eigen::SparseMatrix<double>& S) const;
+  /// The PermutedLower of the same A for the permutation `to`, when `to` is this one's
+  /// followed by a postorder of the elimination tree of its S (what analyze_permuted() makes
+  /// of it): each column is one of this one's with its rows renumbered, which stay in the
+  /// lower triangle and in order, so no sort and no pass over A. Empty if `to` is not of that
+  /// kind (the caller then builds it from A).
+  PermutedLower reordered(const std::vector<int>& to) const;
 };
 
 /// The symbolic analysis of one sparsity pattern, kept so that a later solver of the same

@@ -18,4 +18,10 @@ int default_threads();
 void parallel_chunks(std::int64_t n, const std::function<void(std::int64_t, std::int64_t)>& body,
                      int threads = 0, std::int64_t min_chunk = 2048);
 
+/// Lowers the calling thread's scheduling priority to the lowest (Linux: nice 19 for this
+/// thread alone), so that work it does in the background takes what the other threads leave
+/// of the cores and slows them by little. Cannot be undone by the thread (raising a priority
+/// needs privileges): for threads that end with their task. No effect elsewhere.
+void lower_this_thread_priority();
+
 }  // namespace meshemd
