@@ -1,6 +1,7 @@
 #include "meshemd/solver/ordering.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <functional>
 #include <limits>
@@ -190,7 +191,36 @@ struct Guided {
   const Graph& g1;
   const Graph& g2;
   const NestedDissectionOptions& o;
+  /// Every edge of g2 joins vertices at most two g1 edges apart (g2 is within g1's square, as
+  /// the 2-ring pattern is the 1-ring's): then only vertices next to the separator or to a
+  /// vertex outside the part can have a g2 edge across a split (guided_split).
+  bool g2_within_square = false;
 };
+
+// Whether every edge of g2 joins vertices at most two edges of g1 apart (on both cores).
+bool within_square(const Graph& g1, const Graph& g2) {
+  const idx_t n = g1.size();
+  if (g2.size() != n) return false;
+  std::atomic<bool> ok{true};
+  parallel_chunks(n, [&](std::int64_t v0, std::int64_t v1) {
+    std::vector<idx_t> mark(static_cast<size_t>(n), -1);
+    for (auto v = static_cast<idx_t>(v0); v < static_cast<idx_t>(v1) && ok; ++v) {
+      mark[static_cast<size_t>(v)] = v;
+      for (idx_t q = g1.xadj[static_cast<size_t>(v)]; q < g1.xadj[static_cast<size_t>(v) + 1]; ++q) {
+        const idx_t u = g1.adj[static_cast<size_t>(q)];
+        mark[static_cast<size_t>(u)] = v;
+        for (idx_t r = g1.xadj[static_cast<size_t>(u)]; r < g1.xadj[static_cast<size_t>(u) + 1]; ++r)
+          mark[static_cast<size_t>(g1.adj[static_cast<size_t>(r)])] = v;
+      }
+      for (idx_t q = g2.xadj[static_cast<size_t>(v)]; q < g2.xadj[static_cast<size_t>(v) + 1]; ++q)
+        if (mark[static_cast<size_t>(g2.adj[static_cast<size_t>(q)])] != v) {
+          ok = false;
+          break;
+        }
+    }
+  });
+  return ok;
+}
 
 // verts by METIS_NodeND on their g2 subgraph, appended to out. pos: -1 everywhere on entry and exit.
 void guided_leaf(const Guided& c, const std::vector<idx_t>& verts, std::vector<idx_t>& pos, std::vector<idx_t>& out) {
@@ -218,13 +248,24 @@ bool guided_split(const Guided& c, const std::vector<idx_t>& verts, int ufactor,
   }
   std::vector<char> across;
   if (ok) {
-    // Vertices of each side with a g2 neighbour on the other side.
+    // Vertices of each side with a g2 neighbour on the other side. With g2 within g1's
+    // square such an edge runs through a common g1 neighbour, which is in neither side (no
+    // g1 edge crosses the separator): in the separator or outside this part. Only vertices
+    // with such a g1 neighbour need their g2 edges looked at; the result is the same.
     across.assign(static_cast<size_t>(n), 0);
     size_t count[2] = {0, 0};
     for (idx_t k = 0; k < n; ++k) {
       const idx_t side = part[static_cast<size_t>(k)];
       if (side == 2) continue;
       const idx_t v = verts[static_cast<size_t>(k)];
+      if (c.g2_within_square) {
+        bool near = false;
+        for (idx_t q = c.g1.xadj[static_cast<size_t>(v)]; q < c.g1.xadj[static_cast<size_t>(v) + 1] && !near; ++q) {
+          const idx_t l = pos[static_cast<size_t>(c.g1.adj[static_cast<size_t>(q)])];
+          near = l < 0 || part[static_cast<size_t>(l)] == 2;
+        }
+        if (!near) continue;
+      }
       for (idx_t q = c.g2.xadj[static_cast<size_t>(v)]; q < c.g2.xadj[static_cast<size_t>(v) + 1]; ++q) {
         const idx_t l = pos[static_cast<size_t>(c.g2.adj[static_cast<size_t>(q)])];
         if (l >= 0 && part[static_cast<size_t>(l)] == 1 - side) {
@@ -340,7 +381,7 @@ std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>& A, const N
     if (hint && hint->vertices == n && hint->offsets && hint->adjacency && guide_graph(*hint, g1)) {
       std::vector<idx_t> all(static_cast<size_t>(n));
       std::iota(all.begin(), all.end(), idx_t{0});
-      const Guided c{g1, g, o};
+      const Guided c{g1, g, o, within_square(g1, g)};
       const std::vector<idx_t> p = guided_parallel(c, all, depth);
       if (static_cast<Eigen::Index>(p.size()) == n) return {p.begin(), p.end()};
       return {};
