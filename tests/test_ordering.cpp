@@ -194,6 +194,9 @@ TEST(Ordering, OneRingGuidedDissectionOrdersTheTwoRingPattern) {
   NestedDissectionOptions in_process = o;
   in_process.separate_processes = false;
   EXPECT_EQ(nested_dissection(A, in_process, &ring), p);
+  NestedDissectionOptions every_vertex = o;  // the across-check without its shortcut
+  every_vertex.square_shortcut = false;
+  EXPECT_EQ(nested_dissection(A, every_vertex, &ring), p);
   // In a separator, no vertex ordered before it is joined (by A) to both halves: checked
   // through the fill, which stays within 10 % of METIS's on A's own graph.
   CholeskySolver guided(Ordering::Metis), plain(Ordering::Metis);

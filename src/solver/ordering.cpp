@@ -381,7 +381,7 @@ std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>& A, const N
     if (hint && hint->vertices == n && hint->offsets && hint->adjacency && guide_graph(*hint, g1)) {
       std::vector<idx_t> all(static_cast<size_t>(n));
       std::iota(all.begin(), all.end(), idx_t{0});
-      const Guided c{g1, g, o, within_square(g1, g)};
+      const Guided c{g1, g, o, o.square_shortcut && within_square(g1, g)};
       const std::vector<idx_t> p = guided_parallel(c, all, depth);
       if (static_cast<Eigen::Index>(p.size()) == n) return {p.begin(), p.end()};
       return {};

@@ -42,6 +42,11 @@ struct NestedDissectionOptions {
   std::int64_t leaf_vertices = 200;
   int leaf_imbalance = 200;
   int refine_iterations = 3;
+  /// With a separator graph whose square holds A's graph (checked once; the mesh's 1-ring
+  /// for a 2-ring pattern): each split looks for A's edges across it only at the vertices next
+  /// to the separator or to the part's edge, where all of them are. The same permutation
+  /// either way (false: every vertex is looked at; for tests).
+  bool square_shortcut = true;
 };
 
 /// A sparser graph on A's vertices in which to look for separators (compressed adjacency, both
