@@ -266,11 +266,8 @@ TEST(Cholesky, AnalysisOfThePermutedLowerTriangleIsTheAnalysisWithThatOrdering) 
   CholeskySolver direct(Ordering::Metis);
   direct.analyze(A);  // the same nested dissection inside, then CHOLMOD's own permuting
   const PermutedLower order = PermutedLower::build(A, p0);
-  Eigen::SparseMatrix<double> S;
-  order.shape(S);
-  std::fill_n(S.valuePtr(), S.nonZeros(), 1.0);  // only the pattern is read
   CholeskySolver fromS(Ordering::Metis);
-  fromS.analyze_permuted(S, p0);
+  fromS.analyze_permuted(order);  // its pattern only
   EXPECT_EQ(fromS.analyses(), 1);
   const std::vector<int> pf = fromS.permutation();
   EXPECT_EQ(pf, direct.permutation());

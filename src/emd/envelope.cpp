@@ -105,10 +105,7 @@ bool ConstrainedQuadraticSolver::start_background_analysis(const SeparatorGraph*
   ordered_ = order;
   permuted_stale_ = false;  // set again by the task if it cannot make permuted_
   auto task = [this, order] {
-    Eigen::SparseMatrix<double> S;
-    order->shape(S);
-    std::fill_n(S.valuePtr(), S.nonZeros(), 1.0);  // (the analysis reads the pattern only)
-    solver_.analyze_permuted(S, order->perm);
+    solver_.analyze_permuted(*order);  // (reads order's pattern in place)
     if (!solver_.accepts_permuted()) return;  // simplicial: solves go through A itself
     auto p = std::make_shared<const PermutedLower>(order->reordered(solver_.permutation()));
     if (p->valid()) permuted_ = std::move(p);

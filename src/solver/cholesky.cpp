@@ -48,11 +48,14 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
   // Eigen's analyzePattern with a fill-reducing permutation given by the caller (perm[k] is
   // the row numbered k); CHOLMOD still postorders the elimination tree.
   bool analyze_given(const Eigen::SparseMatrix<double>& A, const std::vector<int>& perm) {
+    cholmod_sparse a = Eigen::viewAsCholmod(A.selfadjointView<Eigen::Lower>());
+    return analyze_view(a, perm);
+  }
+  bool analyze_view(cholmod_sparse& a, const std::vector<int>& perm) {
     if (m_cholmodFactor) {
       cholmod_free_factor(&m_cholmodFactor, &cholmod());
       m_cholmodFactor = nullptr;
     }
-    cholmod_sparse a = Eigen::viewAsCholmod(A.selfadjointView<Eigen::Lower>());
     cholmod_common& c = cholmod();
     const int nmethods = c.nmethods, ordering = c.method[0].ordering, postorder = c.postorder;
     c.nmethods = 1;
@@ -67,6 +70,25 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
     m_factorizationIsOk = false;
     m_info = m_analysisIsOk ? Eigen::Success : Eigen::NumericalIssue;
     return m_analysisIsOk;
+  }
+  // The analysis of a lower-triangular pattern (compressed columns, rows sorted) in its own
+  // order (CHOLMOD postorders its tree), read in place: a pattern-only view, no values.
+  bool analyze_pattern_in_order(const std::vector<int>& outer, const std::vector<int>& inner) {
+    const size_t n = outer.size() - 1;
+    cholmod_sparse a{};
+    a.nrow = a.ncol = n;
+    a.nzmax = inner.size();
+    a.p = const_cast<int*>(outer.data());
+    a.i = const_cast<int*>(inner.data());
+    a.stype = -1;
+    a.itype = CHOLMOD_INT;
+    a.xtype = CHOLMOD_PATTERN;
+    a.dtype = CHOLMOD_DOUBLE;
+    a.sorted = 1;
+    a.packed = 1;
+    std::vector<int> identity(n);
+    std::iota(identity.begin(), identity.end(), 0);
+    return analyze_view(a, identity);
   }
   // After an analysis of S = P A P^T in S's own order: the factor's permutation, S's
   // numbering, becomes A's (perm[k] = the row of A numbered k in S).
@@ -351,19 +373,21 @@ void CholeskySolver::analyze_in_order(const Eigen::SparseMatrix<double>& A) {
   record_analysis(A.rows());
 }
 
-void CholeskySolver::analyze_permuted(const Eigen::SparseMatrix<double>& S, const std::vector<int>& perm) {
-  if (S.rows() != S.cols()) throw SolverError("Cholesky: matrix is not square");
-  if (static_cast<Eigen::Index>(perm.size()) != S.rows()) throw SolverError("Cholesky: the permutation does not fit");
+void CholeskySolver::analyze_permuted(const PermutedLower& order) {
+  const auto n = static_cast<Eigen::Index>(order.perm.size());
+  if (!order.valid() || static_cast<Eigen::Index>(order.outer.size()) != n + 1)
+    throw SolverError("Cholesky: analyze_permuted() without a permuted pattern");
   const ScopedNoOpenMP serial_openmp;
 #ifdef MESHEMD_WITH_CHOLMOD
-  std::vector<int> identity(static_cast<size_t>(S.rows()));
-  std::iota(identity.begin(), identity.end(), 0);
-  if (impl_->solver.analyze_given(S, identity) && !impl_->solver.compose_permutation(perm))
+  if (impl_->solver.analyze_pattern_in_order(order.outer, order.inner) && !impl_->solver.compose_permutation(order.perm))
     throw SolverError("Cholesky: symbolic analysis failed");
 #else
+  Eigen::SparseMatrix<double> S;
+  order.shape(S);
+  std::fill_n(S.valuePtr(), S.nonZeros(), 1.0);
   impl_->solver.analyzePattern(S);
 #endif
-  record_analysis(S.rows());
+  record_analysis(n);
 }
 
 void CholeskySolver::record_analysis(Eigen::Index rows) {

@@ -15,6 +15,7 @@
 namespace meshemd {
 
 struct SeparatorGraph;
+struct PermutedLower;
 
 /// Fill-reducing ordering of the symbolic analysis (CHOLMOD only; Eigen's fallback uses AMD).
 enum class Ordering {
@@ -46,13 +47,13 @@ class CholeskySolver {
   /// taken in the order of an analysis of the whole matrix: its fill is a subset of the
   /// whole's, and no ordering is computed (ConstrainedQuadraticSolver's reduced systems).
   void analyze_in_order(const Eigen::SparseMatrix<double>& A);
-  /// Symbolic analysis of a symmetric matrix A with the fill-reducing permutation `perm`
-  /// (perm[k] = the row of A numbered k), read from S = the lower triangle of P A P^T
-  /// (PermutedLower's form; only S's pattern is read): the same analysis as analyze() would
-  /// give with that ordering (CHOLMOD postorders S's elimination tree, and permutation() is
-  /// `perm` followed by that postorder), without CHOLMOD permuting A itself. CHOLMOD builds;
-  /// the fallback analyses S with AMD (its permutation() is then empty).
-  void analyze_permuted(const Eigen::SparseMatrix<double>& S, const std::vector<int>& perm);
+  /// Symbolic analysis of a symmetric matrix A with the fill-reducing permutation order.perm,
+  /// read from order's pattern of S = the lower triangle of P A P^T (no copy, no values): the
+  /// same analysis as analyze() would give with that ordering (CHOLMOD postorders S's
+  /// elimination tree, and permutation() is order.perm followed by that postorder), without
+  /// CHOLMOD permuting A itself. CHOLMOD builds; the fallback analyses S with AMD (its
+  /// permutation() is then empty).
+  void analyze_permuted(const PermutedLower& order);
   /// Takes a copy of `other`'s symbolic analysis instead of analysing again (CHOLMOD builds
   /// only; the fallback analyses each solver itself). The orderings of the two solvers must
   /// agree for the counters to mean anything; the copy itself does not count as an analysis.
