@@ -37,10 +37,13 @@ struct NestedDissectionOptions {
   /// METIS_NodeND on their subgraph of A; larger ones are split by a separator of the
   /// separator graph's subgraph with imbalance `leaf_imbalance` (METIS's ufactor; the parallel
   /// splits keep `split_imbalance`) and `refine_iterations` refinement passes (METIS's niter).
-  /// Chosen on armadillo-416k (BENCHMARKS.md): leaves of 200, ufactor 200, 3 passes gave the
-  /// least fill of the settings tried (21.9 GFlop against 23.1 with METIS_NodeND on the halves).
+  /// Chosen on armadillo-416k (BENCHMARKS.md, seventh session): leaves of 200, ufactor 200, 3
+  /// passes gave the least fill of the settings tried (21.9 GFlop against 23.1 with
+  /// METIS_NodeND on the halves); eleventh session: ufactor 400 needs 1.5-7.5 % fewer flops
+  /// than 200 on lion-30k, mannequin-52k, bunny-150k and armadillo-416k (means over METIS
+  /// seeds; 600 and more are erratic).
   std::int64_t leaf_vertices = 200;
-  int leaf_imbalance = 200;
+  int leaf_imbalance = 400;
   int refine_iterations = 3;
   /// With a separator graph whose square holds A's graph (checked once; the mesh's 1-ring
   /// for a 2-ring pattern): each split looks for A's edges across it only at the vertices next
