@@ -86,7 +86,11 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
     a.dtype = CHOLMOD_DOUBLE;
     a.sorted = 1;
     a.packed = 1;
-    std::vector<int> identity(n);
+    return analyze_view_in_order(a);
+  }
+  // The analysis of `a` with its own order as the fill-reducing ordering.
+  bool analyze_view_in_order(cholmod_sparse& a) {
+    std::vector<int> identity(a.nrow);
     std::iota(identity.begin(), identity.end(), 0);
     return analyze_view(a, identity);
   }
@@ -365,9 +369,8 @@ void CholeskySolver::analyze_in_order(const Eigen::SparseMatrix<double>& A) {
   const ScopedNoOpenMP serial_openmp;
   bool given = false;
 #ifdef MESHEMD_WITH_CHOLMOD
-  std::vector<int> identity(static_cast<size_t>(A.rows()));
-  std::iota(identity.begin(), identity.end(), 0);
-  given = impl_->solver.analyze_given(A, identity);
+  cholmod_sparse a = Eigen::viewAsCholmod(A.selfadjointView<Eigen::Lower>());
+  given = impl_->solver.analyze_view_in_order(a);
 #endif
   if (!given) impl_->solver.analyzePattern(A);
   record_analysis(A.rows());
