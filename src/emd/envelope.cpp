@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <future>
+#include <numeric>
 #include <system_error>
 
 #include "meshemd/core/errors.h"
@@ -176,6 +177,7 @@ void ConstrainedQuadraticSolver::eliminate(const Eigen::VectorXd& b, const std::
   for (Eigen::Index i = 0; i < n; ++i)
     if (fixed[static_cast<size_t>(i)]) w.rhs[i] = (diag_[i] > 0 ? diag_[i] : 1.0) * values[i];
   w.use_reduced = reduce(fixed);
+  w.threads = threads;
   if (const PermutedLower* order = w.use_reduced ? reduced_order() : permuted_.get()) {
     const PermutedLower& p = *order;
     w.fixed_permuted.resize(static_cast<size_t>(n));
@@ -229,7 +231,7 @@ bool ConstrainedQuadraticSolver::reduce(const std::vector<char>& fixed) const {
 void ConstrainedQuadraticSolver::build_reduced(const PermutedLower& p, Work& w, int threads) const {
   // A_FF's lower triangle in the order of p (the dissection's, or the analysis'): the free
   // columns of the permuted lower pattern, renumbered by rank (a monotone map: rows stay
-  // sorted, diagonal first).
+  // sorted, diagonal first), each entry's value by its position in A's value array.
   const auto n = static_cast<Eigen::Index>(p.perm.size());
   const char* fp = w.fixed_permuted.data();
   std::vector<int> rank(static_cast<size_t>(n), -1);
@@ -240,7 +242,11 @@ void ConstrainedQuadraticSolver::build_reduced(const PermutedLower& p, Work& w, 
       w.reduced_vertex.push_back(p.perm[static_cast<size_t>(j)]);
     }
   const auto m = static_cast<Eigen::Index>(w.reduced_vertex.size());
-  std::vector<int> outer(static_cast<size_t>(m) + 1, 0);
+  PermutedLower& R = w.reduced_pattern;
+  R.perm.resize(static_cast<size_t>(m));
+  std::iota(R.perm.begin(), R.perm.end(), 0);  // already in the order to analyse
+  std::vector<int>& outer = R.outer;
+  outer.assign(static_cast<size_t>(m) + 1, 0);
   parallel_chunks(
       n,
       [&](std::int64_t j0, std::int64_t j1) {
@@ -253,26 +259,19 @@ void ConstrainedQuadraticSolver::build_reduced(const PermutedLower& p, Work& w, 
       },
       threads);
   for (Eigen::Index k = 0; k < m; ++k) outer[static_cast<size_t>(k) + 1] += outer[static_cast<size_t>(k)];
-  Eigen::SparseMatrix<double>& R = w.reduced;
-  if (R.rows() != m || R.nonZeros() != outer.back()) {
-    R = Eigen::SparseMatrix<double>(m, m);
-    R.resizeNonZeros(outer.back());
-  }
-  std::copy(outer.begin(), outer.end(), R.outerIndexPtr());
-  int* inner = R.innerIndexPtr();
-  double* val = R.valuePtr();
-  const double* a = A_.valuePtr();
+  R.inner.resize(static_cast<size_t>(outer.back()));
+  R.source.resize(static_cast<size_t>(outer.back()));
   parallel_chunks(
       n,
       [&](std::int64_t j0, std::int64_t j1) {
         for (auto j = static_cast<size_t>(j0); j < static_cast<size_t>(j1); ++j) {
           if (fp[j]) continue;
-          int out = outer[static_cast<size_t>(rank[j])];
+          auto out = static_cast<size_t>(outer[static_cast<size_t>(rank[j])]);
           for (int q = p.outer[j]; q < p.outer[j + 1]; ++q) {
             const auto row = static_cast<size_t>(p.inner[static_cast<size_t>(q)]);
             if (fp[row]) continue;
-            inner[out] = rank[row];
-            val[out++] = a[p.source[static_cast<size_t>(q)]];
+            R.inner[out] = rank[row];
+            R.source[out++] = p.source[static_cast<size_t>(q)];
           }
         }
       },
@@ -283,8 +282,26 @@ Eigen::VectorXd ConstrainedQuadraticSolver::factor_and_solve(CholeskySolver& sol
                                                              const std::vector<char>& fixed,
                                                              const Eigen::VectorXd& values) const {
   if (w.use_reduced) {
-    w.reduced_solver.analyze_in_order(w.reduced);
-    w.reduced_solver.factorize(w.reduced);
+    // The analysis from the pattern alone; the matrix then gathered straight into the
+    // analysis' final order (its postorder of the elimination tree), as the full path's is
+    // (PermutedLower::reordered), so that the factorisation reads it without CHOLMOD's two
+    // transposes (60-100 ms of a 0.6-0.9 s reduced factorisation at 416k vertices).
+    // Simplicial analyses and any other case factorise the matrix in its own numbering.
+    w.reduced_solver.analyze_permuted(w.reduced_pattern);
+    Eigen::SparseMatrix<double>().swap(w.reduced);  // (gather keeps a pattern of the same size)
+    bool done = false;
+    if (w.reduced_solver.accepts_permuted()) {
+      const PermutedLower final_order = w.reduced_pattern.reordered(w.reduced_solver.permutation());
+      if (final_order.valid()) {
+        final_order.gather(A_.valuePtr(), w.reduced, w.threads);
+        w.reduced_solver.factorize_permuted_lower(w.reduced);
+        done = true;
+      }
+    }
+    if (!done) {
+      w.reduced_pattern.gather(A_.valuePtr(), w.reduced, w.threads);
+      w.reduced_solver.factorize(w.reduced);
+    }
     const auto m = static_cast<Eigen::Index>(w.reduced_vertex.size());
     Eigen::VectorXd rhs(m);
     for (Eigen::Index k = 0; k < m; ++k) rhs[k] = w.rhs[w.reduced_vertex[static_cast<size_t>(k)]];

@@ -113,9 +113,14 @@ class ConstrainedQuadraticSolver {
     Eigen::SparseMatrix<double> permuted;
     std::vector<char> fixed_permuted;  ///< the constraints by permuted index
     Eigen::VectorXd rhs;
-    /// Reduced path: A_FF alone (the free vertices), its lower triangle in the order of the
-    /// analysis, analysed in that order and factorised by `reduced_solver`.
+    /// Reduced path: A_FF alone (the free vertices, numbered in the order of the analysis or
+    /// dissection). `reduced_pattern`: its lower triangle in that numbering, each entry's
+    /// value at A's source index, analysed in that order (pattern only) by `reduced_solver`;
+    /// `reduced`: the matrix the factorisation reads, gathered in the analysis' final order
+    /// (its postorder), so CHOLMOD transposes nothing.
     bool use_reduced = false;
+    int threads = 0;  ///< for the gathers (1 in each thread of a pair)
+    PermutedLower reduced_pattern;
     Eigen::SparseMatrix<double> reduced;
     std::vector<int> reduced_vertex;  ///< reduced index -> vertex
     CholeskySolver reduced_solver{Ordering::Default};
