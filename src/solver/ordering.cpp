@@ -6,6 +6,8 @@
 #include <functional>
 #include <limits>
 #include <numeric>
+#include <future>
+#include <system_error>
 
 #include "meshemd/util/parallel.h"
 
@@ -230,64 +232,75 @@ void guided_leaf(const Guided& c, const std::vector<idx_t>& verts, std::vector<i
   for (const idx_t k : node_nd(s)) out.push_back(verts[static_cast<size_t>(k)]);
 }
 
-// One split of verts: a vertex separator of g1's subgraph (METIS, imbalance ufactor),
-// thickened on the side with fewer g2 edges across. False if it splits nothing.
-bool guided_split(const Guided& c, const std::vector<idx_t>& verts, int ufactor, std::vector<idx_t>& pos,
-                  std::vector<idx_t>& p0, std::vector<idx_t>& p1, std::vector<idx_t>& sep) {
+// A vertex separator of g1's subgraph on verts (METIS, imbalance ufactor): part[k] is 0 or 1
+// for the two sides and 2 for the separator. False if METIS failed or the subgraph has no edge.
+bool g1_separator(const Guided& c, const std::vector<idx_t>& verts, int ufactor, std::vector<idx_t>& pos,
+                  std::vector<idx_t>& part) {
   idx_t n = static_cast<idx_t>(verts.size());
   for (idx_t k = 0; k < n; ++k) pos[static_cast<size_t>(verts[static_cast<size_t>(k)])] = k;
   Graph s = subgraph(c.g1, verts, pos);
-  std::vector<idx_t> part(static_cast<size_t>(n));
-  bool ok = !s.adj.empty();
-  if (ok) {
-    idx_t opt[METIS_NOPTIONS], sepsize = 0;
-    METIS_SetDefaultOptions(opt);
-    opt[METIS_OPTION_UFACTOR] = ufactor;
-    opt[METIS_OPTION_NITER] = c.o.refine_iterations;
-    ok = METIS_ComputeVertexSeparator(&n, s.xadj.data(), s.adj.data(), nullptr, opt, &sepsize, part.data()) == METIS_OK;
+  for (const idx_t v : verts) pos[static_cast<size_t>(v)] = -1;
+  part.assign(static_cast<size_t>(n), 0);
+  if (s.adj.empty()) return false;
+  idx_t opt[METIS_NOPTIONS], sepsize = 0;
+  METIS_SetDefaultOptions(opt);
+  opt[METIS_OPTION_UFACTOR] = ufactor;
+  opt[METIS_OPTION_NITER] = c.o.refine_iterations;
+  return METIS_ComputeVertexSeparator(&n, s.xadj.data(), s.adj.data(), nullptr, opt, &sepsize, part.data()) ==
+         METIS_OK;
+}
+
+// The split of verts by a separator `part` of g1's subgraph (g1_separator), thickened on the
+// side with fewer g2 edges across so that it separates g2. False if it splits nothing.
+bool thicken(const Guided& c, const std::vector<idx_t>& verts, const std::vector<idx_t>& part,
+             std::vector<idx_t>& pos, std::vector<idx_t>& p0, std::vector<idx_t>& p1, std::vector<idx_t>& sep) {
+  const idx_t n = static_cast<idx_t>(verts.size());
+  for (idx_t k = 0; k < n; ++k) pos[static_cast<size_t>(verts[static_cast<size_t>(k)])] = k;
+  // Vertices of each side with a g2 neighbour on the other side. With g2 within g1's
+  // square such an edge runs through a common g1 neighbour, which is in neither side (no
+  // g1 edge crosses the separator): in the separator or outside this part. Only vertices
+  // with such a g1 neighbour need their g2 edges looked at; the result is the same.
+  std::vector<char> across(static_cast<size_t>(n), 0);
+  size_t count[2] = {0, 0};
+  for (idx_t k = 0; k < n; ++k) {
+    const idx_t side = part[static_cast<size_t>(k)];
+    if (side == 2) continue;
+    const idx_t v = verts[static_cast<size_t>(k)];
+    if (c.g2_within_square) {
+      bool near = false;
+      for (idx_t q = c.g1.xadj[static_cast<size_t>(v)]; q < c.g1.xadj[static_cast<size_t>(v) + 1] && !near; ++q) {
+        const idx_t l = pos[static_cast<size_t>(c.g1.adj[static_cast<size_t>(q)])];
+        near = l < 0 || part[static_cast<size_t>(l)] == 2;
+      }
+      if (!near) continue;
+    }
+    for (idx_t q = c.g2.xadj[static_cast<size_t>(v)]; q < c.g2.xadj[static_cast<size_t>(v) + 1]; ++q) {
+      const idx_t l = pos[static_cast<size_t>(c.g2.adj[static_cast<size_t>(q)])];
+      if (l >= 0 && part[static_cast<size_t>(l)] == 1 - side) {
+        across[static_cast<size_t>(k)] = 1;
+        ++count[side];
+        break;
+      }
+    }
   }
-  std::vector<char> across;
-  if (ok) {
-    // Vertices of each side with a g2 neighbour on the other side. With g2 within g1's
-    // square such an edge runs through a common g1 neighbour, which is in neither side (no
-    // g1 edge crosses the separator): in the separator or outside this part. Only vertices
-    // with such a g1 neighbour need their g2 edges looked at; the result is the same.
-    across.assign(static_cast<size_t>(n), 0);
-    size_t count[2] = {0, 0};
-    for (idx_t k = 0; k < n; ++k) {
-      const idx_t side = part[static_cast<size_t>(k)];
-      if (side == 2) continue;
-      const idx_t v = verts[static_cast<size_t>(k)];
-      if (c.g2_within_square) {
-        bool near = false;
-        for (idx_t q = c.g1.xadj[static_cast<size_t>(v)]; q < c.g1.xadj[static_cast<size_t>(v) + 1] && !near; ++q) {
-          const idx_t l = pos[static_cast<size_t>(c.g1.adj[static_cast<size_t>(q)])];
-          near = l < 0 || part[static_cast<size_t>(l)] == 2;
-        }
-        if (!near) continue;
-      }
-      for (idx_t q = c.g2.xadj[static_cast<size_t>(v)]; q < c.g2.xadj[static_cast<size_t>(v) + 1]; ++q) {
-        const idx_t l = pos[static_cast<size_t>(c.g2.adj[static_cast<size_t>(q)])];
-        if (l >= 0 && part[static_cast<size_t>(l)] == 1 - side) {
-          across[static_cast<size_t>(k)] = 1;
-          ++count[side];
-          break;
-        }
-      }
-    }
-    const idx_t thick = count[0] <= count[1] ? 0 : 1;
-    p0.clear();
-    p1.clear();
-    sep.clear();
-    for (idx_t k = 0; k < n; ++k) {
-      const idx_t v = verts[static_cast<size_t>(k)], side = part[static_cast<size_t>(k)];
-      if (side == 2 || (side == thick && across[static_cast<size_t>(k)])) sep.push_back(v);
-      else (side == 0 ? p0 : p1).push_back(v);
-    }
-    ok = p0.size() < verts.size() && p1.size() < verts.size() && sep.size() < verts.size();
+  const idx_t thick = count[0] <= count[1] ? 0 : 1;
+  p0.clear();
+  p1.clear();
+  sep.clear();
+  for (idx_t k = 0; k < n; ++k) {
+    const idx_t v = verts[static_cast<size_t>(k)], side = part[static_cast<size_t>(k)];
+    if (side == 2 || (side == thick && across[static_cast<size_t>(k)])) sep.push_back(v);
+    else (side == 0 ? p0 : p1).push_back(v);
   }
   for (const idx_t v : verts) pos[static_cast<size_t>(v)] = -1;
-  return ok;
+  return p0.size() < verts.size() && p1.size() < verts.size() && sep.size() < verts.size();
+}
+
+// One split of verts: g1_separator, then thicken.
+bool guided_split(const Guided& c, const std::vector<idx_t>& verts, int ufactor, std::vector<idx_t>& pos,
+                  std::vector<idx_t>& p0, std::vector<idx_t>& p1, std::vector<idx_t>& sep) {
+  std::vector<idx_t> part;
+  return g1_separator(c, verts, ufactor, pos, part) && thicken(c, verts, part, pos, p0, p1, sep);
 }
 
 void guided_order(const Guided& c, const std::vector<idx_t>& verts, std::vector<idx_t>& pos, std::vector<idx_t>& out) {
@@ -303,12 +316,21 @@ void guided_order(const Guided& c, const std::vector<idx_t>& verts, std::vector<
   out.insert(out.end(), sep.begin(), sep.end());
 }
 
+// Whether guided_parallel splits a part of this size at this depth (with split_imbalance).
+bool parallel_split(const NestedDissectionOptions& o, size_t vertices, int depth) {
+  return depth > 0 && static_cast<std::int64_t>(vertices) >= o.parallel_min_vertices;
+}
+
 // The same with `depth` levels of splits whose halves are ordered in child processes.
-std::vector<idx_t> guided_parallel(const Guided& c, const std::vector<idx_t>& verts, int depth) {
+// first_part: g1_separator's result for verts at this depth, if the caller has it already.
+std::vector<idx_t> guided_parallel(const Guided& c, const std::vector<idx_t>& verts, int depth,
+                                   const std::vector<idx_t>* first_part = nullptr) {
   std::vector<idx_t> pos(static_cast<size_t>(c.g2.size()), -1), out, p0, p1, sep;
   out.reserve(verts.size());
-  if (depth <= 0 || static_cast<std::int64_t>(verts.size()) < c.o.parallel_min_vertices ||
-      !guided_split(c, verts, c.o.split_imbalance, pos, p0, p1, sep)) {
+  const bool split = parallel_split(c.o, verts.size(), depth) &&
+                     (first_part ? thicken(c, verts, *first_part, pos, p0, p1, sep)
+                                 : guided_split(c, verts, c.o.split_imbalance, pos, p0, p1, sep));
+  if (!split) {
     guided_order(c, verts, pos, out);
     return out;
   }
@@ -341,15 +363,10 @@ bool guide_graph(const SeparatorGraph& h, Graph& g) {
   return true;
 }
 
-}  // namespace
-
-bool nested_dissection_available() { return true; }
-
-std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>& A, const NestedDissectionOptions& o,
-                                   const SeparatorGraph* hint) {
+// The symmetric adjacency of A's lower triangle, as CHOLMOD reads it (no self loops); false if
+// it has more entries than idx_t holds.
+bool lower_graph(const Eigen::SparseMatrix<double>& A, Graph& g) {
   const Eigen::Index n = A.cols();
-  if (A.rows() != n || n > std::numeric_limits<idx_t>::max() / 2) return {};
-  // Symmetric adjacency of the lower triangle, as CHOLMOD reads it.
   std::vector<idx_t> degree(static_cast<size_t>(n) + 1, 0);
   for (Eigen::Index c = 0; c < n; ++c)
     for (Eigen::SparseMatrix<double>::InnerIterator it(A, c); it; ++it)
@@ -357,12 +374,11 @@ std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>& A, const N
         ++degree[static_cast<size_t>(c)];
         ++degree[static_cast<size_t>(it.row())];
       }
-  Graph g;
   g.xadj.assign(static_cast<size_t>(n) + 1, 0);
   std::int64_t total = 0;
   for (Eigen::Index v = 0; v < n; ++v) {
     total += degree[static_cast<size_t>(v)];
-    if (total > std::numeric_limits<idx_t>::max()) return {};
+    if (total > std::numeric_limits<idx_t>::max()) return false;
     g.xadj[static_cast<size_t>(v) + 1] = static_cast<idx_t>(total);
   }
   g.adj.resize(static_cast<size_t>(total));
@@ -373,19 +389,55 @@ std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>& A, const N
         g.adj[static_cast<size_t>(next[static_cast<size_t>(c)]++)] = static_cast<idx_t>(it.row());
         g.adj[static_cast<size_t>(next[static_cast<size_t>(it.row())]++)] = static_cast<idx_t>(c);
       }
+  return true;
+}
+
+}  // namespace
+
+bool nested_dissection_available() { return true; }
+
+std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>& A, const NestedDissectionOptions& o,
+                                   const SeparatorGraph* hint) {
+  const Eigen::Index n = A.cols();
+  if (A.rows() != n || n > std::numeric_limits<idx_t>::max() / 2) return {};
   const int threads = o.threads > 0 ? o.threads : default_threads();
   int depth = 0;
   while ((1 << depth) < threads) ++depth;
   try {
-    Graph g1;
+    Graph g, g1;
     if (hint && hint->vertices == n && hint->offsets && hint->adjacency && guide_graph(*hint, g1)) {
       std::vector<idx_t> all(static_cast<size_t>(n));
       std::iota(all.begin(), all.end(), idx_t{0});
-      const Guided c{g1, g, o, o.square_shortcut && within_square(g1, g)};
-      const std::vector<idx_t> p = guided_parallel(c, all, depth);
+      Guided c{g1, g, o};
+      // The first (parallel) split's separator needs only g1: METIS computes it here while
+      // A's graph is built in a second thread (at 416k vertices 0.2 s and 0.08 s, both
+      // serial, formerly one after the other). The fork for the halves comes after the join.
+      std::vector<idx_t> first;
+      bool have_first = false, graph_ok = false, square = false;
+      auto build = [&] {
+        graph_ok = lower_graph(A, g);
+        square = graph_ok && o.square_shortcut && within_square(g1, g);
+      };
+      if (parallel_split(o, all.size(), depth)) {
+        std::future<void> builder;  // (joined by its destructor if the separator throws)
+        try {
+          builder = std::async(std::launch::async, build);
+        } catch (const std::system_error&) {  // no thread to be had: built afterwards
+        }
+        std::vector<idx_t> pos(static_cast<size_t>(n), -1);
+        have_first = g1_separator(c, all, o.split_imbalance, pos, first);
+        if (builder.valid()) builder.get();
+        else build();
+      } else {
+        build();
+      }
+      if (!graph_ok) return {};
+      c.g2_within_square = square;
+      const std::vector<idx_t> p = guided_parallel(c, all, depth, have_first ? &first : nullptr);
       if (static_cast<Eigen::Index>(p.size()) == n) return {p.begin(), p.end()};
       return {};
     }
+    if (!lower_graph(A, g)) return {};
     const std::vector<idx_t> p = order(std::move(g), depth, o);
     return {p.begin(), p.end()};
   } catch (const MetisFailed&) {
