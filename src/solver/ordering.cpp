@@ -232,48 +232,67 @@ void guided_leaf(const Guided& c, const std::vector<idx_t>& verts, std::vector<i
   for (const idx_t k : node_nd(s)) out.push_back(verts[static_cast<size_t>(k)]);
 }
 
-// A vertex separator of g1's subgraph on verts (METIS, imbalance ufactor): part[k] is 0 or 1
-// for the two sides and 2 for the separator. False if METIS failed or the subgraph has no edge.
-bool g1_separator(const Guided& c, const std::vector<idx_t>& verts, int ufactor, std::vector<idx_t>& pos,
-                  std::vector<idx_t>& part) {
+// A vertex separator of g1's subgraph on verts: part[k] is 0 or 1 for the two sides and 2 for
+// the separator; outside[k] whether verts[k] has a g1 neighbour outside verts.
+struct Separation {
+  std::vector<idx_t> part;
+  std::vector<char> outside;
+};
+
+// g1's subgraph on verts and its separator by METIS (imbalance ufactor). pos holds the index
+// of each of verts on entry (-1 elsewhere) and is left so. False if METIS failed or the
+// subgraph has no edge.
+bool g1_separator(const Guided& c, const std::vector<idx_t>& verts, int ufactor, const std::vector<idx_t>& pos,
+                  Separation& r) {
   idx_t n = static_cast<idx_t>(verts.size());
-  for (idx_t k = 0; k < n; ++k) pos[static_cast<size_t>(verts[static_cast<size_t>(k)])] = k;
   Graph s = subgraph(c.g1, verts, pos);
-  for (const idx_t v : verts) pos[static_cast<size_t>(v)] = -1;
-  part.assign(static_cast<size_t>(n), 0);
+  // (A vertex lost a neighbour in the subgraph exactly when one lies outside verts.)
+  r.outside.resize(static_cast<size_t>(n));
+  for (idx_t k = 0; k < n; ++k) {
+    const auto v = static_cast<size_t>(verts[static_cast<size_t>(k)]);
+    r.outside[static_cast<size_t>(k)] = s.xadj[static_cast<size_t>(k) + 1] - s.xadj[static_cast<size_t>(k)] <
+                                        c.g1.xadj[v + 1] - c.g1.xadj[v];
+  }
+  r.part.assign(static_cast<size_t>(n), 0);
   if (s.adj.empty()) return false;
   idx_t opt[METIS_NOPTIONS], sepsize = 0;
   METIS_SetDefaultOptions(opt);
   opt[METIS_OPTION_UFACTOR] = ufactor;
   opt[METIS_OPTION_NITER] = c.o.refine_iterations;
-  return METIS_ComputeVertexSeparator(&n, s.xadj.data(), s.adj.data(), nullptr, opt, &sepsize, part.data()) ==
+  return METIS_ComputeVertexSeparator(&n, s.xadj.data(), s.adj.data(), nullptr, opt, &sepsize, r.part.data()) ==
          METIS_OK;
 }
 
-// The split of verts by a separator `part` of g1's subgraph (g1_separator), thickened on the
-// side with fewer g2 edges across so that it separates g2. False if it splits nothing.
-bool thicken(const Guided& c, const std::vector<idx_t>& verts, const std::vector<idx_t>& part,
-             std::vector<idx_t>& pos, std::vector<idx_t>& p0, std::vector<idx_t>& p1, std::vector<idx_t>& sep) {
+// The split of verts by a separation of g1's subgraph (g1_separator), its separator thickened
+// on the side with fewer g2 edges across so that it separates g2; pos as for g1_separator.
+// False if it splits nothing.
+bool thicken(const Guided& c, const std::vector<idx_t>& verts, const Separation& r, const std::vector<idx_t>& pos,
+             std::vector<idx_t>& p0, std::vector<idx_t>& p1, std::vector<idx_t>& sep) {
   const idx_t n = static_cast<idx_t>(verts.size());
-  for (idx_t k = 0; k < n; ++k) pos[static_cast<size_t>(verts[static_cast<size_t>(k)])] = k;
+  const std::vector<idx_t>& part = r.part;
   // Vertices of each side with a g2 neighbour on the other side. With g2 within g1's
   // square such an edge runs through a common g1 neighbour, which is in neither side (no
   // g1 edge crosses the separator): in the separator or outside this part. Only vertices
-  // with such a g1 neighbour need their g2 edges looked at; the result is the same.
+  // with such a g1 neighbour (`near`: found from the separator's neighbours and the
+  // outside flags, not by a pass over every vertex's neighbours) need their g2 edges looked
+  // at; the result is the same.
+  std::vector<char> near;
+  if (c.g2_within_square) {
+    near = r.outside;
+    for (idx_t k = 0; k < n; ++k) {
+      if (part[static_cast<size_t>(k)] != 2) continue;
+      const auto v = static_cast<size_t>(verts[static_cast<size_t>(k)]);
+      for (idx_t q = c.g1.xadj[v]; q < c.g1.xadj[v + 1]; ++q)
+        if (const idx_t l = pos[static_cast<size_t>(c.g1.adj[static_cast<size_t>(q)])]; l >= 0)
+          near[static_cast<size_t>(l)] = 1;
+    }
+  }
   std::vector<char> across(static_cast<size_t>(n), 0);
   size_t count[2] = {0, 0};
   for (idx_t k = 0; k < n; ++k) {
     const idx_t side = part[static_cast<size_t>(k)];
-    if (side == 2) continue;
+    if (side == 2 || (c.g2_within_square && !near[static_cast<size_t>(k)])) continue;
     const idx_t v = verts[static_cast<size_t>(k)];
-    if (c.g2_within_square) {
-      bool near = false;
-      for (idx_t q = c.g1.xadj[static_cast<size_t>(v)]; q < c.g1.xadj[static_cast<size_t>(v) + 1] && !near; ++q) {
-        const idx_t l = pos[static_cast<size_t>(c.g1.adj[static_cast<size_t>(q)])];
-        near = l < 0 || part[static_cast<size_t>(l)] == 2;
-      }
-      if (!near) continue;
-    }
     for (idx_t q = c.g2.xadj[static_cast<size_t>(v)]; q < c.g2.xadj[static_cast<size_t>(v) + 1]; ++q) {
       const idx_t l = pos[static_cast<size_t>(c.g2.adj[static_cast<size_t>(q)])];
       if (l >= 0 && part[static_cast<size_t>(l)] == 1 - side) {
@@ -292,15 +311,25 @@ bool thicken(const Guided& c, const std::vector<idx_t>& verts, const std::vector
     if (side == 2 || (side == thick && across[static_cast<size_t>(k)])) sep.push_back(v);
     else (side == 0 ? p0 : p1).push_back(v);
   }
-  for (const idx_t v : verts) pos[static_cast<size_t>(v)] = -1;
   return p0.size() < verts.size() && p1.size() < verts.size() && sep.size() < verts.size();
 }
 
-// One split of verts: g1_separator, then thicken.
+// pos[verts[k]] = k (set) or -1 (reset).
+void mark_positions(const std::vector<idx_t>& verts, std::vector<idx_t>& pos, bool set) {
+  for (size_t k = 0; k < verts.size(); ++k) pos[static_cast<size_t>(verts[k])] = set ? static_cast<idx_t>(k) : -1;
+}
+
+// One split of verts: g1_separator, then thicken (first: the separation, if already made).
+// pos: -1 everywhere on entry and exit.
 bool guided_split(const Guided& c, const std::vector<idx_t>& verts, int ufactor, std::vector<idx_t>& pos,
-                  std::vector<idx_t>& p0, std::vector<idx_t>& p1, std::vector<idx_t>& sep) {
-  std::vector<idx_t> part;
-  return g1_separator(c, verts, ufactor, pos, part) && thicken(c, verts, part, pos, p0, p1, sep);
+                  std::vector<idx_t>& p0, std::vector<idx_t>& p1, std::vector<idx_t>& sep,
+                  const Separation* first = nullptr) {
+  mark_positions(verts, pos, true);
+  Separation r;
+  const bool ok = first ? thicken(c, verts, *first, pos, p0, p1, sep)
+                        : g1_separator(c, verts, ufactor, pos, r) && thicken(c, verts, r, pos, p0, p1, sep);
+  mark_positions(verts, pos, false);
+  return ok;
 }
 
 void guided_order(const Guided& c, const std::vector<idx_t>& verts, std::vector<idx_t>& pos, std::vector<idx_t>& out) {
@@ -322,14 +351,13 @@ bool parallel_split(const NestedDissectionOptions& o, size_t vertices, int depth
 }
 
 // The same with `depth` levels of splits whose halves are ordered in child processes.
-// first_part: g1_separator's result for verts at this depth, if the caller has it already.
+// first: g1_separator's result for verts at this depth, if the caller has it already.
 std::vector<idx_t> guided_parallel(const Guided& c, const std::vector<idx_t>& verts, int depth,
-                                   const std::vector<idx_t>* first_part = nullptr) {
+                                   const Separation* first = nullptr) {
   std::vector<idx_t> pos(static_cast<size_t>(c.g2.size()), -1), out, p0, p1, sep;
   out.reserve(verts.size());
   const bool split = parallel_split(c.o, verts.size(), depth) &&
-                     (first_part ? thicken(c, verts, *first_part, pos, p0, p1, sep)
-                                 : guided_split(c, verts, c.o.split_imbalance, pos, p0, p1, sep));
+                     guided_split(c, verts, c.o.split_imbalance, pos, p0, p1, sep, first);
   if (!split) {
     guided_order(c, verts, pos, out);
     return out;
@@ -412,7 +440,7 @@ std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>& A, const N
       // The first (parallel) split's separator needs only g1: METIS computes it here while
       // A's graph is built in a second thread (at 416k vertices 0.2 s and 0.08 s, both
       // serial, formerly one after the other). The fork for the halves comes after the join.
-      std::vector<idx_t> first;
+      Separation first;
       bool have_first = false, graph_ok = false, square = false;
       auto build = [&] {
         graph_ok = lower_graph(A, g);
@@ -424,8 +452,7 @@ std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>& A, const N
           builder = std::async(std::launch::async, build);
         } catch (const std::system_error&) {  // no thread to be had: built afterwards
         }
-        std::vector<idx_t> pos(static_cast<size_t>(n), -1);
-        have_first = g1_separator(c, all, o.split_imbalance, pos, first);
+        have_first = g1_separator(c, all, o.split_imbalance, all, first);  // (all: its own positions)
         if (builder.valid()) builder.get();
         else build();
       } else {
