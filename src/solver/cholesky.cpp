@@ -51,7 +51,13 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
     cholmod_sparse a = Eigen::viewAsCholmod(A.selfadjointView<Eigen::Lower>());
     return analyze_view(a, perm);
   }
-  bool analyze_view(cholmod_sparse& a, const std::vector<int>& perm) {
+  bool analyze_view(cholmod_sparse& a, const std::vector<int>& perm) { return analyze_with(a, perm.data()); }
+  // The analysis of `a` with its own order as the fill-reducing ordering: CHOLMOD's natural
+  // ordering, which copies the pattern once less than the identity given as a permutation
+  // (the same analysis; 15-25 ms of 0.11-0.13 s for an envelope's reduced system at 416k).
+  bool analyze_view_in_order(cholmod_sparse& a) { return analyze_with(a, nullptr); }
+  // perm: the fill-reducing permutation, or null for the matrix's own order.
+  bool analyze_with(cholmod_sparse& a, const int* perm) {
     if (m_cholmodFactor) {
       cholmod_free_factor(&m_cholmodFactor, &cholmod());
       m_cholmodFactor = nullptr;
@@ -59,9 +65,9 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
     cholmod_common& c = cholmod();
     const int nmethods = c.nmethods, ordering = c.method[0].ordering, postorder = c.postorder;
     c.nmethods = 1;
-    c.method[0].ordering = CHOLMOD_GIVEN;
+    c.method[0].ordering = perm ? CHOLMOD_GIVEN : CHOLMOD_NATURAL;
     c.postorder = 1;
-    m_cholmodFactor = cholmod_analyze_p(&a, const_cast<int*>(perm.data()), nullptr, 0, &c);
+    m_cholmodFactor = cholmod_analyze_p(&a, const_cast<int*>(perm), nullptr, 0, &c);
     c.nmethods = nmethods;
     c.method[0].ordering = ordering;
     c.postorder = postorder;
@@ -87,12 +93,6 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
     a.sorted = 1;
     a.packed = 1;
     return analyze_view_in_order(a);
-  }
-  // The analysis of `a` with its own order as the fill-reducing ordering.
-  bool analyze_view_in_order(cholmod_sparse& a) {
-    std::vector<int> identity(a.nrow);
-    std::iota(identity.begin(), identity.end(), 0);
-    return analyze_view(a, identity);
   }
   // After an analysis of S = P A P^T in S's own order: the factor's permutation, S's
   // numbering, becomes A's (perm[k] = the row of A numbered k in S).
