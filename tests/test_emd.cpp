@@ -141,6 +141,35 @@ TEST(Envelope, ReducedSystemSolvesLikeTheFullFixedPattern) {
     }
 }
 
+// The reduced path on small systems too, where CHOLMOD's analysis of A_FF is simplicial (the
+// factorisation then reads A_FF in its own numbering instead of the analysis' final order):
+// the same solution as the full fixed pattern, the fixed vertices exact.
+TEST(Envelope, ReducedSystemOfASmallMeshSolvesLikeTheFullFixedPattern) {
+  for (int level = 1; level <= 3; ++level) {
+    const Mesh m = test::jitter(icosphere(level), 0.01, 5);
+    const SurfaceOperators ops = build_surface_operators(m);
+    const Eigen::Index n = m.num_vertices();
+    Eigen::SparseMatrix<double> I(n, n);
+    I.setIdentity();
+    const Eigen::SparseMatrix<double> A = Eigen::SparseMatrix<double>(ops.L.transpose()) * ops.L + 1e-3 * I;
+    const Eigen::VectorXd b = Eigen::VectorXd::Random(n), values = Eigen::VectorXd::Random(n);
+    std::vector<char> fixed(static_cast<size_t>(n), 0);
+    for (Eigen::Index i = 0; i < n; ++i) fixed[static_cast<size_t>(i)] = (static_cast<std::uint64_t>(i) * 2654435761u) % 100 < 40;
+    ConstrainedQuadraticSolver reduced(A, &ops.topology), full(A, &ops.topology);
+    full.set_reduced_systems(false);
+    const Eigen::VectorXd x = reduced.solve(b, fixed, values), y = full.solve(b, fixed, values);
+    if (CholeskySolver::backend() == "cholmod") {
+      EXPECT_EQ(reduced.reduced_solves(), 1) << "icosphere " << level;
+    }
+    EXPECT_LT((x - y).norm() / y.norm(), 1e-10) << "icosphere " << level;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (fixed[static_cast<size_t>(i)]) {
+        ASSERT_EQ(x[i], values[i]);
+      }
+    }
+  }
+}
+
 TEST(Envelope, ComponentWithoutConstraintsGetsItsFallback) {
   const Mesh a = icosphere(1);
   const Mesh two = test::disjoint_union(a, a, 5.0);
