@@ -4,9 +4,9 @@
 #include <atomic>
 #include <cerrno>
 #include <functional>
+#include <future>
 #include <limits>
 #include <numeric>
-#include <future>
 #include <system_error>
 
 #include "meshemd/util/parallel.h"
