@@ -79,13 +79,21 @@ TEST(Envelope, InterpolatesAndMinimisesThinPlateEnergy) {
 // pattern and an independent factorisation of A_FF x_F = b_F - A_FC g_C, on a 10k-vertex
 // 2-ring system (supernodal): one envelope with 30 % of its vertices fixed (reduced), one with
 // 5 % (full pattern), in one parallel pair and serially.
+namespace {
+// L^T L + 1e-3 I: a 2-ring system of the envelopes' kind, positive definite.
+Eigen::SparseMatrix<double> shifted_bilaplacian(const SurfaceOperators& ops) {
+  const Eigen::Index n = ops.L.rows();
+  Eigen::SparseMatrix<double> I(n, n);
+  I.setIdentity();
+  return Eigen::SparseMatrix<double>(ops.L.transpose()) * ops.L + 1e-3 * I;
+}
+}  // namespace
+
 TEST(Envelope, ReducedSystemSolvesLikeTheFullFixedPattern) {
   const Mesh m = test::jitter(icosphere(5), 0.01, 3);
   const SurfaceOperators ops = build_surface_operators(m);
   const Eigen::Index n = m.num_vertices();
-  Eigen::SparseMatrix<double> I(n, n);
-  I.setIdentity();
-  const Eigen::SparseMatrix<double> A = Eigen::SparseMatrix<double>(ops.L.transpose()) * ops.L + 1e-3 * I;
+  const Eigen::SparseMatrix<double> A = shifted_bilaplacian(ops);
   const Eigen::VectorXd b = Eigen::VectorXd::Random(n), values = Eigen::VectorXd::Random(n);
   std::vector<char> many(static_cast<size_t>(n), 0), few(static_cast<size_t>(n), 0);
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -149,9 +157,7 @@ TEST(Envelope, ReducedSystemOfASmallMeshSolvesLikeTheFullFixedPattern) {
     const Mesh m = test::jitter(icosphere(level), 0.01, 5);
     const SurfaceOperators ops = build_surface_operators(m);
     const Eigen::Index n = m.num_vertices();
-    Eigen::SparseMatrix<double> I(n, n);
-    I.setIdentity();
-    const Eigen::SparseMatrix<double> A = Eigen::SparseMatrix<double>(ops.L.transpose()) * ops.L + 1e-3 * I;
+    const Eigen::SparseMatrix<double> A = shifted_bilaplacian(ops);
     const Eigen::VectorXd b = Eigen::VectorXd::Random(n), values = Eigen::VectorXd::Random(n);
     std::vector<char> fixed(static_cast<size_t>(n), 0);
     for (Eigen::Index i = 0; i < n; ++i) fixed[static_cast<size_t>(i)] = (static_cast<std::uint64_t>(i) * 2654435761u) % 100 < 40;
