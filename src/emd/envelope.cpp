@@ -291,9 +291,16 @@ Eigen::VectorXd ConstrainedQuadraticSolver::factor_and_solve(CholeskySolver& sol
     Eigen::SparseMatrix<double>().swap(w.reduced);  // (gather keeps a pattern of the same size)
     bool done = false;
     if (w.reduced_solver.accepts_permuted()) {
-      const PermutedLower final_order = w.reduced_pattern.reordered(w.reduced_solver.permutation());
-      if (final_order.valid()) {
-        final_order.gather(A_.valuePtr(), w.reduced, w.threads);
+      bool gathered = false;
+      {  // (the renumbered pattern is freed before the factor is allocated)
+        const PermutedLower final_order = w.reduced_pattern.reordered(w.reduced_solver.permutation());
+        if (final_order.valid()) {
+          final_order.gather(A_.valuePtr(), w.reduced, w.threads);
+          gathered = true;
+        }
+      }
+      if (gathered) {
+        w.reduced_pattern = PermutedLower{};  // (not needed again for this solve)
         w.reduced_solver.factorize_permuted_lower(w.reduced);
         done = true;
       }
