@@ -285,27 +285,19 @@ Eigen::VectorXd ConstrainedQuadraticSolver::factor_and_solve(CholeskySolver& sol
     // The analysis from the pattern alone; the matrix then gathered straight into the
     // analysis' final order (its postorder of the elimination tree), as the full path's is
     // (PermutedLower::reordered), so that the factorisation reads it without CHOLMOD's two
-    // transposes (60-100 ms of a 0.6-0.9 s reduced factorisation at 416k vertices).
-    // Simplicial analyses and any other case factorise the matrix in its own numbering.
+    // transposes (~70 ms of a 0.6-0.9 s reduced factorisation at 416k vertices). Simplicial
+    // analyses factorise the matrix in its own numbering.
     w.reduced_solver.analyze_permuted(w.reduced_pattern);
     Eigen::SparseMatrix<double>().swap(w.reduced);  // (gather keeps a pattern of the same size)
-    bool done = false;
-    if (w.reduced_solver.accepts_permuted()) {
-      bool gathered = false;
-      {  // (the renumbered pattern is freed before the factor is allocated)
-        const PermutedLower final_order = w.reduced_pattern.reordered(w.reduced_solver.permutation());
-        if (final_order.valid()) {
-          final_order.gather(A_.valuePtr(), w.reduced, w.threads);
-          gathered = true;
-        }
-      }
-      if (gathered) {
-        w.reduced_pattern = PermutedLower{};  // (not needed again for this solve)
-        w.reduced_solver.factorize_permuted_lower(w.reduced);
-        done = true;
-      }
-    }
-    if (!done) {
+    PermutedLower final_order;
+    if (w.reduced_solver.accepts_permuted())
+      final_order = w.reduced_pattern.reordered(w.reduced_solver.permutation());
+    if (final_order.valid()) {
+      final_order.gather(A_.valuePtr(), w.reduced, w.threads);
+      final_order = PermutedLower{};  // both patterns freed before the factor is allocated
+      w.reduced_pattern = PermutedLower{};
+      w.reduced_solver.factorize_permuted_lower(w.reduced);
+    } else {
       w.reduced_pattern.gather(A_.valuePtr(), w.reduced, w.threads);
       w.reduced_solver.factorize(w.reduced);
     }
