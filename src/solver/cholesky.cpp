@@ -48,9 +48,8 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
   // the row numbered k); CHOLMOD still postorders the elimination tree.
   bool analyze_given(const Eigen::SparseMatrix<double>& A, const std::vector<int>& perm) {
     cholmod_sparse a = Eigen::viewAsCholmod(A.selfadjointView<Eigen::Lower>());
-    return analyze_view(a, perm);
+    return analyze_with(a, perm.data());
   }
-  bool analyze_view(cholmod_sparse& a, const std::vector<int>& perm) { return analyze_with(a, perm.data()); }
   // The analysis of `a` with its own order as the fill-reducing ordering: CHOLMOD's natural
   // ordering, which copies the pattern once less than the identity given as a permutation
   // (the same analysis; 15-25 ms of 0.11-0.13 s for an envelope's reduced system at 416k).
