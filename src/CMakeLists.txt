@@ -32,6 +32,7 @@ add_library(meshemd
   solver/ordering.cpp
   solver/gram.cpp
   solver/blas_threads.cpp
+  solver/inline_openmp.cpp
   generators/generators.cpp
   generators/subdivision.cpp
   util/colormap.cpp

@@ -1,19 +1,27 @@
 // CholeskySolver against an independent dense factorisation; parallel_chunks.
 #include <gtest/gtest.h>
 
+#include <dlfcn.h>
+
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cstdint>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "meshemd/core/errors.h"
 #include "meshemd/generators/generators.h"
 #include "meshemd/operators/surface_operators.h"
+#include "meshemd/solver/blas_threads.h"
 #include "meshemd/solver/cholesky.h"
 #include "meshemd/solver/ordering.h"
 #include "meshemd/util/parallel.h"
+
+#ifdef MESHEMD_TEST_OPENMP
+#include <omp.h>
+#endif
 
 using namespace meshemd;
 
@@ -191,6 +199,50 @@ TEST(Cholesky, FactorisingThePermutedLowerTriangleSolvesLikeTheMatrix) {
   CholeskySolver c(Ordering::Metis);
   EXPECT_FALSE(c.accepts_permuted());
   EXPECT_THROW(c.factorize_permuted_lower(S), SolverError);
+}
+
+// CHOLMOD's OpenMP regions (Debian's build opens them in its supernodal factorisation) run
+// inline inside the solver (solver/inline_openmp.cpp). Called from a thread of a team of two
+// (a caller's own parallel region), where an inline body would see two threads and do half of
+// each loop, they go through libgomp as nested teams of one: the same arithmetic, so the same
+// solution bit for bit.
+TEST(Cholesky, OpenMPRegionsRunInlineOutsideATeamAndThroughLibgompInOne) {
+  if (CholeskySolver::backend() != "cholmod") GTEST_SKIP() << "needs CHOLMOD";
+  if (!dlsym(RTLD_DEFAULT, "omp_get_num_threads")) GTEST_SKIP() << "no OpenMP runtime in the process";
+  const Eigen::SparseMatrix<double> A = two_ring_system(0.01, 5);
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 3);
+  CholeskySolver s(Ordering::Metis);
+  s.analyze(A);
+  ASSERT_GT(s.factor_flops(), 0.0);
+  const long before = inline_openmp_regions_run();
+  s.factorize(A);
+  const Eigen::MatrixXd X1 = s.solve(B);
+  EXPECT_GT(inline_openmp_regions_run() - before, 100);  // one or more per supernode
+  EXPECT_LT((A * X1 - B).norm() / B.norm(), 1e-10);
+#ifdef MESHEMD_TEST_OPENMP
+  Eigen::MatrixXd X2;
+  int team = 0;
+  long inlined = -1;
+  std::string error;
+#pragma omp parallel num_threads(2)
+  {
+    if (omp_get_thread_num() == 0) {
+      team = omp_get_num_threads();
+      const long b = inline_openmp_regions_run();
+      try {  // an exception must not leave the region
+        s.factorize(A);
+        X2 = s.solve(B);
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+      inlined = inline_openmp_regions_run() - b;
+    }
+  }
+  if (team != 2) GTEST_SKIP() << "OpenMP gave a team of " << team;
+  ASSERT_EQ(error, "");
+  EXPECT_EQ(inlined, 0);
+  EXPECT_EQ((X2 - X1).cwiseAbs().maxCoeff(), 0.0);
+#endif
 }
 
 TEST(Parallel, ChunksCoverEveryIndexOnceAndRethrow) {

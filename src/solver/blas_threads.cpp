@@ -2,6 +2,8 @@
 
 #include <dlfcn.h>
 
+#include "inline_openmp.h"
+
 namespace meshemd {
 
 namespace {
@@ -22,7 +24,8 @@ GetFn omp_get_levels_fn() { static const GetFn f = lookup<GetFn>("omp_get_max_ac
 SetFn omp_set_levels_fn() { static const SetFn f = lookup<SetFn>("omp_set_max_active_levels"); return f; }
 }  // namespace
 
-ScopedNoOpenMP::ScopedNoOpenMP() {
+ScopedNoOpenMP::ScopedNoOpenMP() : inline_previous_(detail::inline_openmp_regions()) {
+  detail::set_inline_openmp_regions(true);
   const GetFn get = omp_get_levels_fn();
   const SetFn set = omp_set_levels_fn();
   if (!get || !set) return;
@@ -31,9 +34,12 @@ ScopedNoOpenMP::ScopedNoOpenMP() {
 }
 
 ScopedNoOpenMP::~ScopedNoOpenMP() {
+  detail::set_inline_openmp_regions(inline_previous_);
   if (previous_ > 0)
     if (const SetFn set = omp_set_levels_fn(); set) set(previous_);
 }
+
+long inline_openmp_regions_run() { return detail::inline_openmp_region_count(); }
 
 int blas_threads() {
   const GetFn get = get_fn();

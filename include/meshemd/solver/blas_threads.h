@@ -33,7 +33,10 @@ class ScopedBlasThreads {
 /// (max-active-levels 0) for its lifetime. CholeskySolver wraps CHOLMOD's calls in it: Debian's
 /// CHOLMOD opens OpenMP regions in its supernodal factorisation, and on this 2-core machine
 /// they cost more than they give (EMD of lion-30k, serial envelopes: 2.91 s with them, 1.83 s
-/// with OMP_THREAD_LIMIT=1; BENCHMARKS.md). The BLAS's own threads are not affected.
+/// with OMP_THREAD_LIMIT=1; BENCHMARKS.md). The BLAS's own threads are not affected. Where
+/// libgomp is the OpenMP runtime, a region opened inside the guard by a thread that is not in
+/// a team of its own runs its body directly on the thread (the library's GOMP_parallel,
+/// solver/inline_openmp.cpp): a team of one without libgomp's per-region system call.
 class ScopedNoOpenMP {
  public:
   ScopedNoOpenMP();
@@ -43,6 +46,11 @@ class ScopedNoOpenMP {
 
  private:
   int previous_ = -1;
+  bool inline_previous_ = false;
 };
+
+/// Number of OpenMP regions run inline by ScopedNoOpenMP's threads since the process started
+/// (0 where the runtime is not libgomp or nothing opened one): for tests and diagnostics.
+long inline_openmp_regions_run();
 
 }  // namespace meshemd
