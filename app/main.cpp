@@ -9,7 +9,7 @@
 #include "meshemd/util/memory.h"
 
 int main(int argc, char** argv) {
-  meshemd::retain_freed_memory();  // large, repeated factorisations: see memory.h
+  meshemd::heap_on_huge_pages();  // large, repeated factorisations: see memory.h
   CLI::App app{"meshemd: Empirical Mode Decomposition of triangle meshes (Hu, Wang, Qin 2014)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "meshemd 0.1.0");

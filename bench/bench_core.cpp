@@ -203,7 +203,7 @@ BENCHMARK(BM_Signal)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReconstructPrecompute)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReconstructSolve)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 int main(int argc, char** argv) {
-  meshemd::retain_freed_memory();  // as the CLI does
+  meshemd::heap_on_huge_pages();  // as the CLI does
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -125,7 +125,8 @@ int main(int argc, char** argv) {
     setenv("MESHEMD_THREADS", "1", 1);  // orderings and loops on one thread too (parallel.h)
   }
   // The allocator policy of the CLI (memory.h); the naive pipeline keeps the C library's default.
-  const bool retained = mode != "naive" && retain_freed_memory();
+  const std::size_t huge_heap = mode != "naive" ? heap_on_huge_pages() : 0;
+  const bool retained = mode != "naive" && (huge_heap > 0 || retain_freed_memory());
   try {
     const Mesh mesh = read_mesh(path).mesh;
     std::vector<double> t_ops, t_sig, t_dec, t_rec, t_total, t_floor;
@@ -161,10 +162,11 @@ int main(int argc, char** argv) {
     std::printf("{\"mesh\": \"%s\", \"vertices\": %d, \"method\": \"%s\", \"mode\": \"%s\", \"levels\": %d, "
                 "\"repeat\": %d, \"operators_s\": %.4f, \"signal_s\": %.4f, \"decomposition_s\": %.4f, "
                 "\"reconstruction_s\": %.4f, \"total_s\": %.4f, \"floor_s\": %.4f, \"peak_rss_mb\": %.1f, "
-                "\"retained_memory\": %s}\n",
+                "\"retained_memory\": %s, \"huge_page_heap_mb\": %.0f}\n",
                 path.c_str(), mesh.num_vertices(), method.c_str(), mode.c_str(), levels, repeat, median(t_ops),
                 median(t_sig), median(t_dec), median(t_rec), median(t_total), median(t_floor),
-                static_cast<double>(ru.ru_maxrss) / 1024.0, retained ? "true" : "false");
+                static_cast<double>(ru.ru_maxrss) / 1024.0, retained ? "true" : "false",
+                static_cast<double>(huge_heap) / (1 << 20));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "meshemd_table1: error: %s\n", e.what());
     return 1;

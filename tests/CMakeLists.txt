@@ -11,6 +11,7 @@ add_executable(meshemd_tests
   test_vertex_update.cpp
   test_solver.cpp
   test_ordering.cpp
+  test_memory.cpp
   test_helpers.cpp
 )
 target_link_libraries(meshemd_tests PRIVATE meshemd::meshemd GTest::gtest GTest::gtest_main meshemd_warnings)

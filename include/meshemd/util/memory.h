@@ -1,6 +1,7 @@
 #pragma once
 /// \file memory.h
 /// Process-wide allocator policy for long runs on large meshes.
+#include <cstddef>
 
 namespace meshemd {
 
@@ -11,8 +12,21 @@ namespace meshemd {
 /// is faulted in and zeroed page by page by the kernel again. Measured (BENCHMARKS.md,
 /// meshemd_table1, median of 3, same session): FPMD + reconstruction of armadillo Loop x1
 /// (104k) 5.30-5.40 s -> 4.14-4.17 s, EMD of bunny00 Loop x1 (151k) 10.1-11.0 s -> 8.2-9.5 s,
-/// for 18-25 % more peak RSS. The CLI and the benchmarks call it first; a library user may.
-/// Returns false where the C library offers no such control (nothing changes then).
+/// for 18-25 % more peak RSS. All threads allocate from one heap: glibc's per-thread arenas
+/// map every block above 64 MB on its own and unmap it when freed. The CLI and the benchmarks
+/// call it first; a library user may. Returns false where the C library offers no such
+/// control (nothing changes then).
 bool retain_freed_memory();
+
+/// retain_freed_memory(), and the heap's next half of the physical memory marked for
+/// transparent huge pages (a block of that size allocated, madvise(MADV_HUGEPAGE), freed back
+/// to the heap's top untouched: address space, not memory), so that what the factorisations
+/// allocate from it is faulted in 2 MB at a time instead of 4 kB. Where page faults are dear
+/// this is most of the difference: on the project's current virtual machines a fault costs
+/// several microseconds and FPMD of armadillo-416k made 0.75M of them (BENCHMARKS.md,
+/// thirteenth session). Only where the kernel gives huge pages on request (transparent_hugepage
+/// "madvise") and does not charge reserved memory (overcommit_memory != 2); MESHEMD_HUGE_PAGES=0
+/// turns it off. Returns the bytes marked (0 if none). Call it before starting threads.
+std::size_t heap_on_huge_pages();
 
 }  // namespace meshemd
