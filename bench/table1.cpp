@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
   }
   // The allocator policy of the CLI (memory.h); the naive pipeline keeps the C library's default.
   const std::size_t huge_heap = mode != "naive" ? heap_on_huge_pages() : 0;
-  const bool retained = mode != "naive" && (huge_heap > 0 || retain_freed_memory());
+  const bool retained = mode != "naive" && retain_freed_memory();  // already applied: reports it
   try {
     const Mesh mesh = read_mesh(path).mesh;
     std::vector<double> t_ops, t_sig, t_dec, t_rec, t_total, t_floor;

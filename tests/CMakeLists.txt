@@ -14,14 +14,15 @@ add_executable(meshemd_tests
   test_memory.cpp
   test_helpers.cpp
 )
-target_link_libraries(meshemd_tests PRIVATE meshemd::meshemd GTest::gtest GTest::gtest_main meshemd_warnings)
+target_link_libraries(meshemd_tests PRIVATE meshemd::meshemd GTest::gtest GTest::gtest_main meshemd_warnings
+  ${CMAKE_DL_LIBS})
 target_compile_definitions(meshemd_tests PRIVATE
   MESHEMD_DATA_DIR="${PROJECT_SOURCE_DIR}/data/cgal/meshes"
   MESHEMD_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 # An OpenMP region of the tests' own calls the solver from inside a team (test_solver.cpp).
 find_package(OpenMP COMPONENTS CXX)
 if(OpenMP_CXX_FOUND)
-  target_link_libraries(meshemd_tests PRIVATE OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
+  target_link_libraries(meshemd_tests PRIVATE OpenMP::OpenMP_CXX)
   target_compile_definitions(meshemd_tests PRIVATE MESHEMD_TEST_OPENMP=1)
 endif()
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)

@@ -61,8 +61,8 @@ extern "C" __attribute__((visibility("default"))) void GOMP_parallel(RegionFn fn
   const ParallelFn next = next_parallel();
   const CountFn size = team_size();
   if (!next || (meshemd::detail::inline_openmp_regions() && size && size() == 1)) {
-    // No libgomp to forward to: whoever called this was compiled for it, and with no
-    // runtime a team of one is all there can be.
+    // The team of one, inline (and without a libgomp to forward to, a team of one is all
+    // there can be).
     meshemd::detail::inline_count.fetch_add(1, std::memory_order_relaxed);
     fn(data);
     return;

@@ -45,12 +45,12 @@ std::string first_line(const char* path) {
 
 std::size_t heap_on_huge_pages() {
 #if defined(__GLIBC__) && defined(__linux__) && defined(MADV_HUGEPAGE)
+  if (!retain_freed_memory()) return 0;
   if (const char* e = std::getenv("MESHEMD_HUGE_PAGES"); e && std::strcmp(e, "0") == 0) return 0;
   // Only where huge pages are given on request: with "[always]" the heap has them anyway,
   // with "[never]" not at all; under strict overcommit the reservation would be charged.
   if (first_line("/sys/kernel/mm/transparent_hugepage/enabled").find("[madvise]") == std::string::npos) return 0;
   if (first_line("/proc/sys/vm/overcommit_memory") == "2") return 0;
-  if (!retain_freed_memory()) return 0;
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
   if (pages <= 0 || page <= 0) return 0;
   const std::size_t bytes = static_cast<std::size_t>(pages) * static_cast<std::size_t>(page) / 2;
@@ -65,6 +65,7 @@ std::size_t heap_on_huge_pages() {
   std::free(p);
   return ok ? end - begin : 0;
 #else
+  retain_freed_memory();
   return 0;
 #endif
 }

@@ -26,7 +26,8 @@ bool retain_freed_memory();
 /// several microseconds and FPMD of armadillo-416k made 0.75M of them (BENCHMARKS.md,
 /// thirteenth session). Only where the kernel gives huge pages on request (transparent_hugepage
 /// "madvise") and does not charge reserved memory (overcommit_memory != 2); MESHEMD_HUGE_PAGES=0
-/// turns it off. Returns the bytes marked (0 if none). Call it before starting threads.
+/// turns it off. Returns the bytes marked (0 if none; retain_freed_memory() applies in every
+/// case). Call it before starting threads.
 std::size_t heap_on_huge_pages();
 
 }  // namespace meshemd
