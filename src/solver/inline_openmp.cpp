@@ -24,18 +24,17 @@
 
 #include <dlfcn.h>
 
-#include <atomic>
-
 namespace meshemd::detail {
 
 namespace {
 thread_local bool inline_here = false;
-std::atomic<long> inline_count{0};
+thread_local long inline_count = 0;  // per thread: no shared cache line on this hot path
 }  // namespace
 
 bool inline_openmp_regions() { return inline_here; }
 void set_inline_openmp_regions(bool on) { inline_here = on; }
-long inline_openmp_region_count() { return inline_count.load(std::memory_order_relaxed); }
+long inline_openmp_region_count() { return inline_count; }
+void count_inline_openmp_region() { ++inline_count; }
 
 }  // namespace meshemd::detail
 
@@ -63,7 +62,7 @@ extern "C" __attribute__((visibility("default"))) void GOMP_parallel(RegionFn fn
   if (!next || (meshemd::detail::inline_openmp_regions() && size && size() == 1)) {
     // The team of one, inline (and without a libgomp to forward to, a team of one is all
     // there can be).
-    meshemd::detail::inline_count.fetch_add(1, std::memory_order_relaxed);
+    meshemd::detail::count_inline_openmp_region();
     fn(data);
     return;
   }

@@ -8,7 +8,8 @@ namespace meshemd::detail {
 bool inline_openmp_regions();
 void set_inline_openmp_regions(bool on);
 
-// Number of regions run inline by any thread since the process started (for the tests).
+// Number of regions the calling thread has run inline (for the tests), and its increment.
 long inline_openmp_region_count();
+void count_inline_openmp_region();
 
 }  // namespace meshemd::detail

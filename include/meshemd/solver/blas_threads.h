@@ -49,8 +49,8 @@ class ScopedNoOpenMP {
   bool inline_previous_ = false;
 };
 
-/// Number of OpenMP regions run inline by ScopedNoOpenMP's threads since the process started
-/// (0 where the runtime is not libgomp or nothing opened one): for tests and diagnostics.
+/// Number of OpenMP regions the calling thread has run inline inside a ScopedNoOpenMP (0 where
+/// the runtime is not libgomp or nothing opened one): for tests and diagnostics.
 long inline_openmp_regions_run();
 
 }  // namespace meshemd
