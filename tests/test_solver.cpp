@@ -7,6 +7,7 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -344,4 +345,37 @@ TEST(Cholesky, AnalysisOfThePermutedLowerTriangleIsTheAnalysisWithThatOrdering) 
   // A renumbering that is not a postorder of S's tree (the reverse) is refused.
   EXPECT_FALSE(order.reordered(std::vector<int>(p0.rbegin(), p0.rend())).valid());
   EXPECT_FALSE(order.reordered(std::vector<int>(p0.begin(), p0.end() - 1)).valid());
+}
+
+// Wide amalgamation (the default up to kWideAmalgamationMaxRows rows) against CHOLMOD's: fewer
+// supernodes for the same system, and the same solution to round-off (both against a direct
+// residual); a factor of more entries, since zeros are stored. Auto follows the size.
+TEST(Cholesky, WideAmalgamationMergesSupernodesAndSolvesTheSame) {
+  const Eigen::SparseMatrix<double> A = two_ring_system(0.01, 5);  // 10,242 vertices
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(A.rows());
+  CholeskySolver cholmod(Ordering::Metis), wide(Ordering::Metis);
+  cholmod.set_amalgamation(Amalgamation::Cholmod);
+  wide.set_amalgamation(Amalgamation::Wide);
+  cholmod.compute(A);
+  wide.compute(A);
+  if (CholeskySolver::backend() == "cholmod") {
+    ASSERT_GT(cholmod.supernodes(), 0);
+    ASSERT_GT(wide.supernodes(), 0);
+    EXPECT_LT(wide.supernodes(), cholmod.supernodes() * 3 / 4);
+  }
+  const Eigen::VectorXd x1 = cholmod.solve(b), x2 = wide.solve(b);
+  EXPECT_LT((A * x1 - b).norm() / b.norm(), 1e-10);
+  EXPECT_LT((A * x2 - b).norm() / b.norm(), 1e-10);
+  EXPECT_LT((x2 - x1).norm() / x1.norm(), 1e-11);
+
+  CholeskySolver automatic;
+  automatic.set_amalgamation(Amalgamation::Cholmod);
+  EXPECT_FALSE(automatic.wide_amalgamation(1000));
+  automatic.set_amalgamation(Amalgamation::Wide);
+  EXPECT_TRUE(automatic.wide_amalgamation(CholeskySolver::kWideAmalgamationMaxRows + 1));
+  if (!std::getenv("MESHEMD_AMALGAMATION")) {
+    automatic.set_amalgamation(Amalgamation::Auto);
+    EXPECT_TRUE(automatic.wide_amalgamation(CholeskySolver::kWideAmalgamationMaxRows));
+    EXPECT_FALSE(automatic.wide_amalgamation(CholeskySolver::kWideAmalgamationMaxRows + 1));
+  }
 }

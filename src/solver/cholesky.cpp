@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
+#include <string>
 #include <thread>
 #include <utility>
 
@@ -336,6 +337,43 @@ Ordering CholeskySolver::ordering_or_env(Ordering preferred) {
   if (s == "default") return Ordering::Default;
   return preferred;
 }
+bool CholeskySolver::wide_amalgamation(Eigen::Index rows) const {
+  Amalgamation a = amalgamation_;
+  if (a == Amalgamation::Auto) {
+    static const Amalgamation from_env = [] {
+      const char* e = std::getenv("MESHEMD_AMALGAMATION");
+      const std::string s = e ? e : "";
+      return s == "wide" ? Amalgamation::Wide : s == "cholmod" ? Amalgamation::Cholmod : Amalgamation::Auto;
+    }();
+    a = from_env;
+  }
+  if (a == Amalgamation::Auto) return rows <= kWideAmalgamationMaxRows;
+  return a == Amalgamation::Wide;
+}
+
+void CholeskySolver::prepare_analysis([[maybe_unused]] Eigen::Index rows) {
+#ifdef MESHEMD_WITH_CHOLMOD
+  cholmod_common& c = impl_->solver.cholmod();
+  static constexpr size_t kCholmodN[3] = {4, 16, 48}, kWideN[3] = {16, 64, 128};
+  static constexpr double kCholmodZ[3] = {0.8, 0.1, 0.05}, kWideZ[3] = {0.8, 0.3, 0.1};
+  const bool wide = wide_amalgamation(rows);
+  for (int k = 0; k < 3; ++k) {
+    c.nrelax[k] = wide ? kWideN[k] : kCholmodN[k];
+    c.zrelax[k] = wide ? kWideZ[k] : kCholmodZ[k];
+  }
+#endif
+}
+
+std::int64_t CholeskySolver::supernodes() const {
+#ifdef MESHEMD_WITH_CHOLMOD
+  const cholmod_factor* f = impl_->analyzed ? impl_->solver.factor() : nullptr;
+  if (!f) return -1;
+  return f->is_super ? static_cast<std::int64_t>(f->nsuper) : 0;
+#else
+  return -1;
+#endif
+}
+
 CholeskySolver::~CholeskySolver() = default;
 CholeskySolver::CholeskySolver(CholeskySolver&&) noexcept = default;
 CholeskySolver& CholeskySolver::operator=(CholeskySolver&&) noexcept = default;
@@ -350,6 +388,7 @@ std::string CholeskySolver::backend() {
 
 void CholeskySolver::analyze(const Eigen::SparseMatrix<double>& A, const SeparatorGraph* separators) {
   if (A.rows() != A.cols()) throw SolverError("Cholesky: matrix is not square");
+  prepare_analysis(A.rows());
   const ScopedNoOpenMP serial_openmp;
   bool given = false;
 #ifdef MESHEMD_WITH_CHOLMOD
@@ -364,6 +403,7 @@ void CholeskySolver::analyze(const Eigen::SparseMatrix<double>& A, const Separat
 
 void CholeskySolver::analyze_in_order(const Eigen::SparseMatrix<double>& A) {
   if (A.rows() != A.cols()) throw SolverError("Cholesky: matrix is not square");
+  prepare_analysis(A.rows());
   const ScopedNoOpenMP serial_openmp;
   bool given = false;
 #ifdef MESHEMD_WITH_CHOLMOD
@@ -378,6 +418,7 @@ void CholeskySolver::analyze_permuted(const PermutedLower& order) {
   const auto n = static_cast<Eigen::Index>(order.perm.size());
   if (!order.valid() || static_cast<Eigen::Index>(order.outer.size()) != n + 1)
     throw SolverError("Cholesky: analyze_permuted() without a permuted pattern");
+  prepare_analysis(n);
   const ScopedNoOpenMP serial_openmp;
 #ifdef MESHEMD_WITH_CHOLMOD
   if (impl_->solver.analyze_pattern_in_order(order.outer, order.inner) && !impl_->solver.compose_permutation(order.perm))

@@ -26,12 +26,41 @@ enum class Ordering {
   MetisCholmod,  ///< METIS nested dissection called by CHOLMOD (one thread)
 };
 
+/// Supernodal amalgamation of the symbolic analysis (CHOLMOD's relaxed supernodes; CHOLMOD
+/// builds only). Two adjacent supernodes of ns columns in all are merged when ns <= nrelax[0],
+/// or the merge adds no zero entry, or z (the merged supernode's fraction of zero entries)
+/// < zrelax[0] with ns <= nrelax[1], or z < zrelax[1] with ns <= nrelax[2], or z < zrelax[2].
+enum class Amalgamation {
+  Auto,     ///< Wide for matrices of at most kWideAmalgamationMaxRows rows, else Cholmod
+  Cholmod,  ///< CHOLMOD's defaults: nrelax 4 / 16 / 48, zrelax 0.8 / 0.1 / 0.05
+  Wide,     ///< nrelax 16 / 64 / 128, zrelax 0.8 / 0.3 / 0.1: fewer, larger supernodes, more
+            ///< zeros stored and multiplied
+};
+
 class CholeskySolver {
  public:
+  /// The size up to which Amalgamation::Auto merges supernodes widely. A factorisation makes
+  /// BLAS calls per supernode and per update between supernodes, and each call of OpenBLAS
+  /// takes a process-wide lock: with two factorisations at once (the envelope pairs) the lock
+  /// is contended and each wait a system call. Fewer, larger supernodes pay where the calls are
+  /// small: lion-30k's sifting pairs 61-64 -> 45-46 ms, EMD of mannequin-devil 27 %, bunny-150k
+  /// 12 %, FPMD of mannequin-52k 9 % and of armadillo Loop x1 (104k) 5 % faster; at 416k no
+  /// faster, the reconstruction's single factorisation 10 % slower, and the factor 20 % larger
+  /// (BENCHMARKS.md, fourteenth session).
+  static constexpr Eigen::Index kWideAmalgamationMaxRows = 200000;
   explicit CholeskySolver(Ordering ordering = Ordering::Default);
   /// `preferred`, unless the environment variable MESHEMD_ORDERING (default|amd|metis|metis-cholmod)
   /// overrides it (for benchmarks that compare orderings).
   static Ordering ordering_or_env(Ordering preferred);
+  /// The amalgamation of the analyses that follow (Auto unless set; the environment variable
+  /// MESHEMD_AMALGAMATION=auto|cholmod|wide overrides Auto, for benchmarks that compare them).
+  void set_amalgamation(Amalgamation a) { amalgamation_ = a; }
+  Amalgamation amalgamation() const { return amalgamation_; }
+  /// Whether an analysis of a matrix of this many rows merges supernodes widely.
+  bool wide_amalgamation(Eigen::Index rows) const;
+  /// Supernodes of the current analysis (CHOLMOD's nsuper; 0 for a simplicial analysis, -1
+  /// without CHOLMOD or analysis).
+  std::int64_t supernodes() const;
   ~CholeskySolver();
   CholeskySolver(CholeskySolver&&) noexcept;
   CholeskySolver& operator=(CholeskySolver&&) noexcept;
@@ -128,7 +157,10 @@ class CholeskySolver {
   /// After a numeric factorisation: counts it, and throws if it failed.
   void record_factorization();
   std::unique_ptr<Impl> impl_;
+  /// Sets the amalgamation parameters for an analysis of this many rows.
+  void prepare_analysis(Eigen::Index rows);
   Ordering ordering_ = Ordering::Default;
+  Amalgamation amalgamation_ = Amalgamation::Auto;
   std::int64_t analyses_ = 0, factorizations_ = 0;
   mutable std::int64_t solves_ = 0, parallel_solves_ = 0;
 };
