@@ -30,6 +30,7 @@ add_library(meshemd
   solver/cholesky.cpp
   solver/supernodal_solve.cpp
   solver/ordering.cpp
+  solver/thread_rand.cpp
   solver/gram.cpp
   solver/blas_threads.cpp
   solver/inline_openmp.cpp

@@ -4,7 +4,9 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cstdlib>
 #include <random>
+#include <thread>
 #include <vector>
 
 #include "meshemd/generators/generators.h"
@@ -131,6 +133,9 @@ TEST(Ordering, ParallelNestedDissectionIsAPermutationWithMetisFill) {
   NestedDissectionOptions in_process = o;  // the same halves, one after the other
   in_process.separate_processes = false;
   EXPECT_EQ(nested_dissection(A, in_process), p);
+  NestedDissectionOptions forked = o;  // the halves in child processes
+  forked.in_threads = false;
+  EXPECT_EQ(nested_dissection(A, forked), p);
   // Fill within a few per cent of METIS's own ordering (armadillo-416k: +0.4 %), and well
   // below AMD's; the solutions agree.
   CholeskySolver par(Ordering::Metis), ser(Ordering::MetisCholmod), amd(Ordering::Amd);
@@ -194,6 +199,9 @@ TEST(Ordering, OneRingGuidedDissectionOrdersTheTwoRingPattern) {
   NestedDissectionOptions in_process = o;
   in_process.separate_processes = false;
   EXPECT_EQ(nested_dissection(A, in_process, &ring), p);
+  NestedDissectionOptions forked = o;
+  forked.in_threads = false;
+  EXPECT_EQ(nested_dissection(A, forked, &ring), p);
   NestedDissectionOptions every_vertex = o;  // the across-check without its shortcut
   every_vertex.square_shortcut = false;
   EXPECT_EQ(nested_dissection(A, every_vertex, &ring), p);
@@ -245,4 +253,58 @@ TEST(Ordering, OneRingGuidedDissectionOrdersTheTwoRingPattern) {
   bad[bad.size() / 2] = n;  // an index out of range: the guide is not used
   const SeparatorGraph invalid{t.vv_offsets.data(), bad.data(), n};
   EXPECT_EQ(nested_dissection(A, o, &invalid), nested_dissection(A, o));
+}
+
+// rand() and srand() inside a ScopedThreadRand: the C library's generator (its first numbers
+// after no srand, the well-known 1804289383, 846930886, and the sequence of any seed as the C
+// library draws it outside the scope), on a state of the thread's own: draws inside leave the
+// process-wide sequence where it was, and two threads drawing at once each get the whole
+// sequence of their seed. Then the halves of a dissection run in two threads (when the
+// process's rand() is the library's, as in this test program, which links METIS).
+TEST(Ordering, ThreadRandIsTheCLibrarysGeneratorOnAStateOfTheThreadsOwn) {
+  std::thread([] {  // a fresh thread: its state not yet seeded
+    const ScopedThreadRand own;
+    EXPECT_EQ(rand(), 1804289383);
+    EXPECT_EQ(rand(), 846930886);
+  }).join();
+  constexpr int kDraws = 20000;
+  auto draws = [](unsigned seed) {
+    srand(seed);
+    std::vector<int> r(kDraws);
+    for (int& x : r) x = rand();
+    return r;
+  };
+  const std::vector<int> reference = draws(4321);  // outside any scope: the C library's
+  {
+    const ScopedThreadRand own;
+    EXPECT_EQ(draws(4321), reference);
+  }
+  // The process-wide state is untouched by draws inside a scope.
+  srand(7);
+  const int first = rand();
+  {
+    const ScopedThreadRand own;
+    draws(99);
+  }
+  const int second = rand();
+  srand(7);
+  EXPECT_EQ(rand(), first);
+  EXPECT_EQ(rand(), second);
+  // Two threads at once, each in a scope, both with seed 4321.
+  std::vector<int> a, b;
+  std::thread ta([&] {
+    const ScopedThreadRand own;
+    a = draws(4321);
+  });
+  std::thread tb([&] {
+    const ScopedThreadRand own;
+    b = draws(4321);
+  });
+  ta.join();
+  tb.join();
+  EXPECT_EQ(a, reference);
+  EXPECT_EQ(b, reference);
+  if (nested_dissection_available()) {
+    EXPECT_TRUE(thread_rand_available());
+  }
 }

@@ -390,6 +390,7 @@ void CholeskySolver::analyze(const Eigen::SparseMatrix<double>& A, const Separat
   if (A.rows() != A.cols()) throw SolverError("Cholesky: matrix is not square");
   prepare_analysis(A.rows());
   const ScopedNoOpenMP serial_openmp;
+  const ScopedThreadRand own_rand;  // CHOLMOD's METIS calls too draw from this thread's state
   bool given = false;
 #ifdef MESHEMD_WITH_CHOLMOD
   if (ordering_ == Ordering::Metis && nested_dissection_available()) {

@@ -155,6 +155,36 @@ void run_in_two_children(bool separate, size_t n0, const std::function<std::vect
   if (second_running && !finish_child(c1, r1, static_cast<idx_t>(n1))) r1 = job1();
 }
 
+// job0 and job1 at the same time: in two threads, each with a rand() state of its own
+// (ScopedThreadRand), when this process's rand() is the library's; else in two child
+// processes (run_in_two_children); or one after the other in this thread.
+void run_halves(const NestedDissectionOptions& o, size_t n0, const std::function<std::vector<idx_t>()>& job0,
+                std::vector<idx_t>& r0, size_t n1, const std::function<std::vector<idx_t>()>& job1,
+                std::vector<idx_t>& r1) {
+  if (o.separate_processes && o.in_threads && thread_rand_available()) {
+    std::future<std::vector<idx_t>> second;
+    try {
+      second = std::async(std::launch::async, [&job1] {
+        const ScopedThreadRand own;
+        return job1();
+      });
+    } catch (const std::system_error&) {  // no thread to be had: both here
+    }
+    {
+      const ScopedThreadRand own;
+      r0 = job0();  // (a throw waits for the second thread: the future's destructor)
+    }
+    if (second.valid()) {
+      r1 = second.get();
+    } else {
+      const ScopedThreadRand own;
+      r1 = job1();
+    }
+    return;
+  }
+  run_in_two_children(o.separate_processes, n0, job0, r0, n1, job1, r1);
+}
+
 std::vector<idx_t> order(Graph g, int depth, const NestedDissectionOptions& o);
 
 // Nested dissection of g with `depth` levels of parallel splits: a balanced vertex separator,
@@ -172,8 +202,8 @@ std::vector<idx_t> order(Graph g, int depth, const NestedDissectionOptions& o) {
   Graph g0 = induced(g, part, 0, ids0), g1 = induced(g, part, 1, ids1);
   g = Graph{};  // the halves hold what is still needed
   std::vector<idx_t> p0, p1;
-  run_in_two_children(
-      o.separate_processes, static_cast<size_t>(g0.size()), [&] { return order(std::move(g0), depth - 1, o); }, p0,
+  run_halves(
+      o, static_cast<size_t>(g0.size()), [&] { return order(std::move(g0), depth - 1, o); }, p0,
       static_cast<size_t>(g1.size()), [&] { return order(std::move(g1), depth - 1, o); }, p1);
   std::vector<idx_t> perm;
   perm.reserve(static_cast<size_t>(n));
@@ -363,8 +393,8 @@ std::vector<idx_t> guided_parallel(const Guided& c, const std::vector<idx_t>& ve
     return out;
   }
   std::vector<idx_t> o0, o1;
-  run_in_two_children(
-      c.o.separate_processes, p0.size(), [&] { return guided_parallel(c, p0, depth - 1); }, o0, p1.size(),
+  run_halves(
+      c.o, p0.size(), [&] { return guided_parallel(c, p0, depth - 1); }, o0, p1.size(),
       [&] { return guided_parallel(c, p1, depth - 1); }, o1);
   out = std::move(o0);
   out.insert(out.end(), o1.begin(), o1.end());
@@ -429,6 +459,9 @@ std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>& A, const N
   const Eigen::Index n = A.cols();
   if (A.rows() != n || n > std::numeric_limits<idx_t>::max() / 2) return {};
   const int threads = o.threads > 0 ? o.threads : default_threads();
+  // Every METIS call below draws from this thread's own rand() state (where the library's
+  // rand() is the process's), so that other threads' use of rand() cannot change the order.
+  const ScopedThreadRand own_rand;
   int depth = 0;
   while ((1 << depth) < threads) ++depth;
   try {

@@ -6,12 +6,16 @@
 /// 416k vertices). Nested dissection splits the graph by a vertex separator and orders the
 /// two halves independently, so the halves can be ordered at the same time: one
 /// METIS_ComputeVertexSeparator on the whole graph (balanced, ~7 % of the sequential time),
-/// then METIS_NodeND on each half at the same time, the separator numbered last. Each half is
-/// ordered in a child process (fork), not a thread: METIS draws random numbers from the C
-/// library's process-wide rand(), so two threads would change each other's orderings from run
-/// to run; a child has its own, and the permutation is exactly that of ordering the halves one
-/// after the other in this process (the fallback if a child cannot be started or fails).
-/// MESHEMD_THREADS=1 (parallel.h) orders with one METIS_NodeND call and starts no process.
+/// then METIS_NodeND on each half at the same time, the separator numbered last. METIS draws
+/// random numbers from the C library's rand(), whose state is process-wide, so two threads
+/// would change each other's orderings from run to run: the library defines rand() and srand()
+/// with a state per thread inside a ScopedThreadRand (below), and the halves are ordered in two
+/// threads each in one. Where this process's rand() is not the library's (a build whose
+/// definition the dynamic linker did not choose), each half is ordered in a child process
+/// (fork), which has a state of its own. Either way the permutation is exactly that of
+/// ordering the halves one after the other in this process (the fallback if a thread or child
+/// cannot be started or fails). MESHEMD_THREADS=1 (parallel.h) orders with one METIS_NodeND
+/// call and starts neither.
 /// Given a SeparatorGraph (the mesh's 1-ring for a 2-ring pattern), the dissection is done by
 /// this file's own recursion instead: separators of the sparser graph, thickened, and
 /// METIS_NodeND only on the small parts at the bottom (fewer flops and a faster analysis on
@@ -30,9 +34,12 @@ struct NestedDissectionOptions {
   /// within 3 % of the smaller, so both orderings finish together (METIS's default, 200, left
   /// armadillo-416k at 244k / 171k).
   int split_imbalance = 30;
-  /// Order the halves of each split in child processes (false: one after the other in this
-  /// process; the same permutation, for tests and for hosts that must not fork).
+  /// Order the halves of each split at the same time (false: one after the other in this
+  /// thread; the same permutation, for tests and for hosts that must not fork).
   bool separate_processes = true;
+  /// With separate_processes: the halves in two threads when thread_rand_available(), else
+  /// (or with false) in two child processes. The same permutation either way.
+  bool in_threads = true;
   /// With a separator graph (below): parts of at most this many vertices are ordered by
   /// METIS_NodeND on their subgraph of A; larger ones are split by a separator of the
   /// separator graph's subgraph with imbalance `leaf_imbalance` (METIS's ufactor; the parallel
@@ -51,6 +58,24 @@ struct NestedDissectionOptions {
   /// either way (false: every vertex is looked at; for tests).
   bool square_shortcut = true;
 };
+
+/// Within its scope, the calling thread's rand() and srand() (those METIS calls) draw from and
+/// seed a state of the thread's own, with the C library's generator: a METIS call there draws
+/// exactly the numbers it would draw alone in the process (src/solver/thread_rand.cpp). Outside
+/// any such scope rand() and srand() are the C library's, with its process-wide state.
+class ScopedThreadRand {
+ public:
+  ScopedThreadRand();
+  ~ScopedThreadRand();
+  ScopedThreadRand(const ScopedThreadRand&) = delete;
+  ScopedThreadRand& operator=(const ScopedThreadRand&) = delete;
+
+ private:
+  bool previous_;
+};
+/// Whether the process's rand() and srand(), those libmetis calls, are the library's (then
+/// ScopedThreadRand applies to METIS).
+bool thread_rand_available();
 
 /// A sparser graph on A's vertices in which to look for separators (compressed adjacency, both
 /// directions, no self loops; the arrays stay the caller's): the mesh's 1-ring for the 2-ring
