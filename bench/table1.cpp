@@ -4,8 +4,9 @@
 //        [--repeat 3] [--mode optimised|serial|naive] [--own-analysis] [--no-reduced]
 // Modes: optimised (the library's defaults), serial (envelopes one after the other, one
 // shared analysis), naive (every envelope system analysed and factorised from scratch, one
-// thread, BLAS, orderings and loops included). Also measures the floor: one analysis + factorisation + solve of the
-// decomposition's first envelope system (the cost of a single direct solve of that matrix).
+// thread, BLAS, orderings and loops included, CHOLMOD's own supernodal amalgamation). Also
+// measures the floor: one analysis + factorisation + solve of the decomposition's first
+// envelope system (the cost of a single direct solve of that matrix).
 // Prints one JSON object. scripts/table1.sh runs every row in its own process, so that the
 // peak RSS (getrusage) is the row's own.
 #include <sys/resource.h>
@@ -123,6 +124,10 @@ int main(int argc, char** argv) {
   if (mode == "naive") {
     one_thread.emplace(1);
     setenv("MESHEMD_THREADS", "1", 1);  // orderings and loops on one thread too (parallel.h)
+    // CHOLMOD's own supernodal amalgamation (cholesky.h): the library's wider one up to 200k
+    // rows pays for two factorisations at once on one heap, and made this pipeline, whose
+    // factors are faulted in afresh each time, 25-50 % slower at 30k vertices.
+    setenv("MESHEMD_AMALGAMATION", "cholmod", 1);
   }
   // The allocator policy of the CLI (memory.h); the naive pipeline keeps the C library's default.
   const std::size_t huge_heap = mode != "naive" ? heap_on_huge_pages() : 0;

@@ -78,11 +78,12 @@ Graph induced(const Graph& g, const std::vector<idx_t>& part, idx_t which, std::
 }
 
 // Orders g in a child process and returns true with its permutation in `out`, or false if
-// the child could not be started or did not finish (the caller then orders g itself). METIS
-// draws its random numbers from the C library's rand(), whose state is process-wide and
-// reseeded at every METIS call: two orderings in two threads would interleave their draws
-// and change from run to run, while a child process has a state of its own and gives
-// exactly the permutation of an in-process call. The child only runs METIS (malloc, rand)
+// the child could not be started or did not finish (the caller then orders g itself). The
+// fallback of run_halves where this process's rand() is not the library's: METIS draws its
+// random numbers from rand(), reseeded at every METIS call, and with the C library's
+// process-wide state two orderings in two threads would interleave their draws and change
+// from run to run, while a child process has a state of its own and gives exactly the
+// permutation of an in-process call. The child only runs METIS (malloc, rand)
 // on the parent's copy-on-write memory, writes into a shared mapping and leaves with _exit.
 struct ChildOrdering {
   pid_t pid = -1;
