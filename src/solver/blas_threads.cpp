@@ -1,8 +1,7 @@
 #include "meshemd/solver/blas_threads.h"
 
-#include <dlfcn.h>
-
 #include "inline_openmp.h"
+#include "symbols.h"
 
 namespace meshemd {
 
@@ -10,18 +9,15 @@ namespace {
 using GetFn = int (*)();
 using SetFn = void (*)(int);
 // Looked up once; null if the process has no such symbol (another BLAS, no OpenMP).
-template <class Fn>
-Fn lookup(const char* name) {
-  return reinterpret_cast<Fn>(dlsym(RTLD_DEFAULT, name));
-}
-GetFn get_fn() { static const GetFn f = lookup<GetFn>("openblas_get_num_threads"); return f; }
-SetFn set_fn() { static const SetFn f = lookup<SetFn>("openblas_set_num_threads"); return f; }
+using detail::process_symbol;
+GetFn get_fn() { static const GetFn f = process_symbol<GetFn>("openblas_get_num_threads"); return f; }
+SetFn set_fn() { static const SetFn f = process_symbol<SetFn>("openblas_set_num_threads"); return f; }
 // CHOLMOD's supernodal factorisation also opens OpenMP regions (Debian builds it with libgomp).
 // The OpenMP settings used here are per thread: they affect the calling thread only.
-GetFn omp_get_fn() { static const GetFn f = lookup<GetFn>("omp_get_max_threads"); return f; }
-SetFn omp_set_fn() { static const SetFn f = lookup<SetFn>("omp_set_num_threads"); return f; }
-GetFn omp_get_levels_fn() { static const GetFn f = lookup<GetFn>("omp_get_max_active_levels"); return f; }
-SetFn omp_set_levels_fn() { static const SetFn f = lookup<SetFn>("omp_set_max_active_levels"); return f; }
+GetFn omp_get_fn() { static const GetFn f = process_symbol<GetFn>("omp_get_max_threads"); return f; }
+SetFn omp_set_fn() { static const SetFn f = process_symbol<SetFn>("omp_set_num_threads"); return f; }
+GetFn omp_get_levels_fn() { static const GetFn f = process_symbol<GetFn>("omp_get_max_active_levels"); return f; }
+SetFn omp_set_levels_fn() { static const SetFn f = process_symbol<SetFn>("omp_set_max_active_levels"); return f; }
 }  // namespace
 
 ScopedNoOpenMP::ScopedNoOpenMP() : inline_previous_(detail::inline_openmp_regions()) {

@@ -22,7 +22,7 @@
 // through libgomp, which gives the nested region its team of one.
 #include "inline_openmp.h"
 
-#include <dlfcn.h>
+#include "symbols.h"
 
 namespace meshemd::detail {
 
@@ -46,11 +46,11 @@ using CountFn = int (*)();
 // libgomp's definitions (the next ones after this object's in the search order), looked up
 // once; null without libgomp in the process.
 ParallelFn next_parallel() {
-  static const auto f = reinterpret_cast<ParallelFn>(dlsym(RTLD_NEXT, "GOMP_parallel"));
+  static const auto f = meshemd::detail::next_symbol<ParallelFn>("GOMP_parallel");
   return f;
 }
 CountFn team_size() {
-  static const auto f = reinterpret_cast<CountFn>(dlsym(RTLD_DEFAULT, "omp_get_num_threads"));
+  static const auto f = meshemd::detail::process_symbol<CountFn>("omp_get_num_threads");
   return f;
 }
 }  // namespace

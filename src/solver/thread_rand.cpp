@@ -15,12 +15,11 @@
 // (initstate_r / srandom_r / random_r on a 128-byte state: the generator and state size that
 // rand() uses), so a METIS call there draws exactly the numbers it would draw alone in the
 // process. Everywhere else they forward to the C library's rand and srand.
-#include <dlfcn.h>
-
 #include <cstdint>
 #include <cstdlib>
 
 #include "meshemd/solver/ordering.h"
+#include "symbols.h"
 
 namespace {
 thread_local bool own_state = false;
@@ -44,11 +43,11 @@ using RandFn = int (*)();
 using SrandFn = void (*)(unsigned);
 // The C library's definitions (the next ones after this object's), looked up once.
 RandFn next_rand() {
-  static const auto f = reinterpret_cast<RandFn>(dlsym(RTLD_NEXT, "rand"));
+  static const auto f = meshemd::detail::next_symbol<RandFn>("rand");
   return f;
 }
 SrandFn next_srand() {
-  static const auto f = reinterpret_cast<SrandFn>(dlsym(RTLD_NEXT, "srand"));
+  static const auto f = meshemd::detail::next_symbol<SrandFn>("srand");
   return f;
 }
 }  // namespace
@@ -79,8 +78,8 @@ ScopedThreadRand::~ScopedThreadRand() { own_state = previous_; }
 
 bool thread_rand_available() {
   // Whether the process's rand (what libmetis's calls bind to) is the one above.
-  static const bool ours = dlsym(RTLD_DEFAULT, "rand") == reinterpret_cast<void*>(&rand) &&
-                           dlsym(RTLD_DEFAULT, "srand") == reinterpret_cast<void*>(&srand);
+  static const bool ours = detail::process_symbol<int (*)()>("rand") == &rand &&
+                           detail::process_symbol<void (*)(unsigned)>("srand") == &srand;
   return ours;
 }
 
