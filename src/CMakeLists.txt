@@ -29,6 +29,7 @@ add_library(meshemd
   reconstruct/reconstruct.cpp
   solver/cholesky.cpp
   solver/supernodal_solve.cpp
+  solver/inverse_gram.cpp
   solver/ordering.cpp
   solver/thread_rand.cpp
   solver/gram.cpp

@@ -92,33 +92,51 @@ TEST(Cholesky, ParallelSolveMatchesTheSerialSolve) {
 // B^T A^{-1} B from sparse triangular solves (the Woodbury capacitance of the reconstruction)
 // against dense solves: on a small system (CHOLMOD picks a simplicial LDL' factor) and on a
 // 10k one (supernodal), with columns of B as sparse as the reconstruction's (a few entries).
+// B^T A^{-1} B against dense solves, on supernodal factors (the blocked solve on the reaches:
+// 150 columns, so several blocks of 32 and groups of supernodes, one column empty, two
+// sharing a row) and on a simplicial one (sparse solves on the factor's simplicial copy).
 TEST(Cholesky, InverseGramMatchesDenseSolves) {
-  for (int sub : {3, 5}) {
-    const Eigen::SparseMatrix<double> A = two_ring_system(0.01, sub);
-    const Eigen::Index n = A.rows(), m = 50;
+  Eigen::SparseMatrix<double> path(3000, 3000);  // tridiagonal: CHOLMOD factors it simplicially
+  {
+    std::vector<Eigen::Triplet<double>> t;
+    for (int i = 0; i < 3000; ++i) {
+      t.emplace_back(i, i, 2.01);
+      if (i > 0) t.emplace_back(i, i - 1, -1.0);
+      if (i + 1 < 3000) t.emplace_back(i, i + 1, -1.0);
+    }
+    path.setFromTriplets(t.begin(), t.end());
+  }
+  const std::vector<std::pair<Eigen::SparseMatrix<double>, bool>> cases = {
+      {two_ring_system(0.01, 3), true}, {two_ring_system(0.01, 5), true}, {path, false}};
+  for (const auto& [A, supernodal] : cases) {
+    const Eigen::Index n = A.rows(), m = 150;
     std::vector<Eigen::Triplet<double>> trip;
     for (Eigen::Index k = 0; k < m; ++k)
-      for (Eigen::Index j = 0; j < 4; ++j)
+      for (Eigen::Index j = 0; j < 4 && k != 7; ++j)
         trip.emplace_back(static_cast<int>((k * 97 + j * 13) % n), static_cast<int>(k), 1.0 + 0.1 * static_cast<double>(j));
     trip.emplace_back(0, 3, -2.0);  // two columns sharing a row
     Eigen::SparseMatrix<double> B(n, m);
     B.setFromTriplets(trip.begin(), trip.end());
+    const Eigen::MatrixXd Bd = Eigen::MatrixXd(B);
     for (Ordering o : {Ordering::Amd, Ordering::Metis}) {
       CholeskySolver s(o);
       s.compute(A);
-      const Eigen::MatrixXd Bd = Eigen::MatrixXd(B);
-      const Eigen::MatrixXd ref = Bd.transpose() * (sub == 3 ? Eigen::MatrixXd(Eigen::MatrixXd(A).llt().solve(Bd)) : s.solve(Bd));
+      if (CholeskySolver::backend() == "cholmod") {
+        EXPECT_EQ(s.supernodes() > 0, supernodal) << n;
+      }
+      const Eigen::MatrixXd ref = Bd.transpose() * (n < 1000 ? Eigen::MatrixXd(Eigen::MatrixXd(A).llt().solve(Bd)) : s.solve(Bd));
       const std::int64_t before = s.solves();
       const Eigen::MatrixXd G = s.inverse_gram(B);
       // With CHOLMOD the sparse path itself ran (one call), not the dense fallback (2 per block).
       if (CholeskySolver::backend() == "cholmod") {
-        EXPECT_EQ(s.solves() - before, 1) << sub;
+        EXPECT_EQ(s.solves() - before, 1) << n;
       }
-      EXPECT_LT((G - ref).norm() / ref.norm(), 1e-10) << sub;
-      EXPECT_LT((G - G.transpose()).norm() / G.norm(), 1e-14) << sub;
+      EXPECT_LT((G - ref).norm() / ref.norm(), 1e-10) << n;
+      EXPECT_LT((G - G.transpose()).norm() / G.norm(), 1e-14) << n;
+      EXPECT_EQ(G.row(7).norm() + G.col(7).norm(), 0.0) << n;
       // The solver's own factor is untouched: a dense solve still works and agrees.
       const Eigen::VectorXd b = Eigen::VectorXd::Random(n);
-      EXPECT_LT((A * s.solve(b) - b).norm() / b.norm(), 1e-9) << sub;
+      EXPECT_LT((A * s.solve(b) - b).norm() / b.norm(), 1e-9) << n;
     }
   }
 }

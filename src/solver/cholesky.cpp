@@ -15,6 +15,7 @@
 #ifdef MESHEMD_WITH_CHOLMOD
 #include <Eigen/CholmodSupport>
 
+#include "inverse_gram.h"
 #include "supernodal_solve.h"
 #else
 #include <Eigen/SparseCholesky>
@@ -148,13 +149,18 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
     return ok;
   }
   // G = B^T A^{-1} B for a sparse B: with A = P^T L L^T P, G = Y^T Y for Y = L^{-1} P B, and
-  // each column of Y is a triangular solve with a sparse right-hand side (cholmod_solve2 with
-  // Bset) that visits only the column's reach in the elimination tree. CHOLMOD does such
-  // solves on simplicial LL' factors only, so they run on a converted copy (the solver's own
-  // supernodal factor stays as it is). The columns are split between the cores, each chunk
-  // with its own cholmod_common and workspace (the copy is only read).
+  // each column of Y is non-zero only on the column's reach in the elimination tree. On a
+  // supernodal factor the columns are solved in blocks on the supernodes of their reaches
+  // (inverse_gram.h). Otherwise each column is a triangular solve with a sparse right-hand
+  // side (cholmod_solve2 with Bset) that visits only its reach; CHOLMOD does such solves on
+  // simplicial LL' factors only, so they run on a converted copy of the factor (the solver's
+  // own stays as it is), the columns split between the cores, each chunk with its own
+  // cholmod_common and workspace (the copy is only read).
   bool inverse_gram(const Eigen::SparseMatrix<double>& B, Eigen::MatrixXd& G) const {
     if (!m_cholmodFactor || m_cholmodFactor->xtype != CHOLMOD_REAL) return false;
+#ifdef MESHEMD_WITH_BLAS
+    if (m_cholmodFactor->is_super && detail::supernodal_inverse_gram(m_cholmodFactor, B, G)) return true;
+#endif
     cholmod_common c;
     cholmod_start(&c);
     cholmod_factor* L = cholmod_copy_factor(m_cholmodFactor, &c);

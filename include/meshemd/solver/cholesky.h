@@ -126,11 +126,15 @@ class CholeskySolver {
   static constexpr double kParallelSolveMinNonzeros = 1e6;
 
   /// B^T A^{-1} B (dense, m x m) for a sparse n x m B. With CHOLMOD: Y^T Y for Y = L^{-1} P B,
-  /// one sparse triangular solve per column that visits only the column's elimination-tree
-  /// reach (on a simplicial copy of the factor), and Y^T Y from a sparse product plus, for Y's
-  /// rows that are in a quarter of the columns or more (those near the tree's root), a
-  /// symmetric rank-k update by the BLAS (dsyrk; Eigen's dense product in builds without a
-  /// BLAS found); otherwise dense solves of B's columns.
+  /// each column non-zero only on its elimination-tree reach. A supernodal factor (with the
+  /// BLAS): blocks of 32 columns with neighbouring reaches solved on the union of their reaches
+  /// by the BLAS, and Y^T Y as one symmetric rank-k update per set of supernodes that the same
+  /// blocks reach (src/solver/inverse_gram.h; lion Loop x3, 476k vertices, 1,640 columns: 0.36 s
+  /// against 3.5-4.5 s column by column). A simplicial factor: one sparse triangular solve per
+  /// column that visits only its reach (on a simplicial copy of the factor), and Y^T Y from a
+  /// sparse product plus, for Y's rows that are in a quarter of the columns or more (those near
+  /// the tree's root), a symmetric rank-k update by the BLAS (dsyrk; Eigen's dense product in
+  /// builds without a BLAS found). Otherwise dense solves of B's columns.
   Eigen::MatrixXd inverse_gram(const Eigen::SparseMatrix<double>& B) const;
   bool factorized() const;
   int rows() const;
