@@ -156,8 +156,8 @@ TEST(Reconstruct, MatchesIndependentDenseLeastSquares) {
       for (int d = 0; d < 3; ++d) err = std::max(err, std::abs(x[3 * i + d] - V(i, d)));
     EXPECT_LT(err / c.ops.mean_edge_length, 1e-8) << boundary_rows_name(rows);
     EXPECT_GT(rec.last_stats().cg_iterations, 2);  // PCG with M^{-1} needs many steps here
-    // Default options: after a few CG steps the Woodbury capacitance is built, and from then
-    // on the solve is exact at once.
+    // Default options: the first direct solve has not converged, so the Woodbury capacitance
+    // is built, and from then on the solve is exact at once.
     ReconstructionOptions d;
     d.boundary_rows = rows;
     const SurfaceReconstructor wb(c.mesh, c.ops, d);
@@ -169,11 +169,12 @@ TEST(Reconstruct, MatchesIndependentDenseLeastSquares) {
     EXPECT_LT(wb.last_stats().relative_residual, 1e-12);
     EXPECT_LT((Vw - V).cwiseAbs().maxCoeff() / c.ops.mean_edge_length, 1e-8) << boundary_rows_name(rows);
     EXPECT_EQ(wb.factorizations(), 1);
-    // Capacitance at the first solve: exact at once.
-    d.woodbury_after_cg_iterations = 0;
-    const SurfaceReconstructor first(c.mesh, c.ops, d);
-    EXPECT_LT((first.solve_targets(targets) - V).cwiseAbs().maxCoeff() / c.ops.mean_edge_length, 1e-8);
-    EXPECT_LE(first.last_stats().cg_iterations, 2);
+    // Capacitance after three CG steps with M^{-1}: then exact at once.
+    d.woodbury_after_cg_iterations = 3;
+    const SurfaceReconstructor later(c.mesh, c.ops, d);
+    EXPECT_LT((later.solve_targets(targets) - V).cwiseAbs().maxCoeff() / c.ops.mean_edge_length, 1e-8);
+    EXPECT_LE(later.last_stats().cg_iterations, 3 + 2);
+    EXPECT_GE(later.last_stats().cg_iterations, 3);
   }
 }
 

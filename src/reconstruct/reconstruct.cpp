@@ -161,7 +161,6 @@ Eigen::MatrixXd SurfaceReconstructor::solve_targets(const Eigen::MatrixXd& targe
     capacitance_tried_ = true;
     build_capacitance();
   };
-  if (may_build && options_.woodbury_after_cg_iterations == 0) build_once();
   Eigen::MatrixXd X = precondition(rhs);
   stats_ = {};
 
@@ -176,6 +175,9 @@ Eigen::MatrixXd SurfaceReconstructor::solve_targets(const Eigen::MatrixXd& targe
     stats_.relative_residual = rel;
     return X;
   }
+  // The first direct solve has not converged: with no CG steps allowed before it, the
+  // capacitance now (and the correction below is then exact).
+  if (may_build && options_.woodbury_after_cg_iterations == 0) build_once();
   Eigen::MatrixXd Z = precondition(R);
   Eigen::MatrixXd P = Z;
   double rz = (R.array() * Z.array()).sum();

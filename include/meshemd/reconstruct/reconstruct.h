@@ -14,11 +14,11 @@
 /// residual is above `cg_tolerance`). With projected
 /// boundary rows the system matrix is A = M - L^T (I - Pi) L = M - U U^T, a low-rank change of
 /// M (one column u = l_i e^T per direction e that P_i removes, l_i the i-th row of L). A solve
-/// is conjugate gradients on the space of #V by 3 matrices preconditioned with M^{-1}; when it
-/// has not converged after `woodbury_after_cg_iterations` steps (and there are at most
-/// `max_woodbury_directions` directions), the reconstructor forms the capacitance matrix
-/// C = I - U^T M^{-1} U once (CholeskySolver::inverse_gram: U^T M^{-1} U = Y^T Y from sparse
-/// triangular solves that visit only each column's elimination-tree reach) and from then on
+/// is conjugate gradients on the space of #V by 3 matrices preconditioned with M^{-1}; when the
+/// first direct solve and `woodbury_after_cg_iterations` steps after it (default none) have not
+/// converged (and there are at most `max_woodbury_directions` directions), the reconstructor
+/// forms the capacitance matrix C = I - U^T M^{-1} U once (CholeskySolver::inverse_gram:
+/// U^T M^{-1} U = Y^T Y from triangular solves on each column's elimination-tree reach) and from then on
 /// preconditions with the Woodbury identity A^{-1} = M^{-1} + M^{-1} U C^{-1} U^T M^{-1}, which
 /// is exact (two 3-column solves). Where the projection barely changes the system (a flat
 /// disk: the first direct solve has converged) the capacitance is never paid for. Still one
@@ -58,13 +58,14 @@ struct ReconstructionOptions {
   /// (e.g. mannequin-devil, 1e-10, whose degenerate triangles make M ill-conditioned).
   double cg_tolerance = 1e-11;
   int max_woodbury_directions = 4000;  ///< capacitance matrix up to this size (0: never)
-  /// CG steps with M^{-1} alone before the capacitance is built (0: at the first solve).
-  /// Measured (first reconstruction, one reconstructor per mesh): CG to convergence took
-  /// 1.25 s on lion-30k (410 directions) and 2.35 s on mannequin-52k (128) against 0.12-0.24 s
-  /// with the capacitance, while on a flat disk the direct solve is already converged and the
-  /// capacitance would cost 2.7 s (130k vertices, 512 directions) or 26 s (516k, 1024). With
-  /// one step: lion 0.215 s, mannequin-52k 0.154 s, disk-130k 0.08 s, disk-516k 0.56 s.
-  int woodbury_after_cg_iterations = 1;
+  /// CG steps with M^{-1} alone, after a first direct solve that has not converged, before the
+  /// capacitance is built (0: at once). A first solve that converges (a flat disk: the
+  /// projection barely changes the system) never builds it. Measured (first reconstruction, one
+  /// reconstructor per mesh): CG to convergence took 1.25 s on lion-30k (410 directions) and
+  /// 2.35 s on mannequin-52k (128) against 0.12-0.24 s with the capacitance. Until the blocked
+  /// capacitance (CholeskySolver::inverse_gram) this was 1 (lion-476k, 1,640 directions: the
+  /// first reconstruction 1.73-1.83 s with 1, 1.30-1.36 s with 0, AMD ordering).
+  int woodbury_after_cg_iterations = 0;
   int cg_max_iterations = 2000;
   /// Fill-reducing ordering of M. AMD: cheapest analysis, for one or a few solves. METIS:
   /// dearer analysis, faster solves; for interactive sessions with many filters on one mesh
