@@ -9,18 +9,19 @@
 // CHOLMOD's supernodal solve) instead of one sparse column at a time on a simplicial copy.
 // Then G is the sum over supernodes s of Y_s^T Y_s (Y_s: s's rows of the blocks whose reach
 // holds s); supernodes held by the same set of blocks (all of them near the root) are stacked
-// into one symmetric rank-k update of the BLAS. The blocks are solved on two threads, each
-// into its own storage, and summed in a fixed order: the result does not depend on timing.
+// into one symmetric rank-k update of the BLAS. The blocks are solved on the cores
+// (default_threads(), one BLAS thread each), each into its own storage, and summed in a fixed
+// order: the result does not depend on timing.
+#include <cholmod.h>
+
 #include <Eigen/Core>
 #include <Eigen/Sparse>
-
-#include <cholmod.h>
 
 namespace meshemd::detail {
 
 /// False (G untouched) if the factor is not a real supernodal LL' factor with int indices or B
 /// does not have its size.
-bool supernodal_inverse_gram(const cholmod_factor* L, const Eigen::SparseMatrix<double>& B, Eigen::MatrixXd& G,
-                             int block = 32);
+bool supernodal_inverse_gram(const cholmod_factor* L, const Eigen::SparseMatrix<double>& B,
+                             Eigen::MatrixXd& G, int block = 32);
 
 }  // namespace meshemd::detail

@@ -129,8 +129,8 @@ class CholeskySolver {
   /// each column non-zero only on its elimination-tree reach. A supernodal factor (with the
   /// BLAS): blocks of 32 columns with neighbouring reaches solved on the union of their reaches
   /// by the BLAS, and Y^T Y as one symmetric rank-k update per set of supernodes that the same
-  /// blocks reach (src/solver/inverse_gram.h; lion Loop x3, 476k vertices, 1,640 columns: 0.36 s
-  /// against 3.5-4.5 s column by column). A simplicial factor: one sparse triangular solve per
+  /// blocks reach (src/solver/inverse_gram.h; lion Loop x3, 476k vertices, 1,640 columns: 0.36 s,
+  /// where column by column took 3.5-4.6 s, the first reconstruction's difference). A simplicial factor: one sparse triangular solve per
   /// column that visits only its reach (on a simplicial copy of the factor), and Y^T Y from a
   /// sparse product plus, for Y's rows that are in a quarter of the columns or more (those near
   /// the tree's root), a symmetric rank-k update by the BLAS (dsyrk; Eigen's dense product in
