@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "blas.h"
+#include "supernodal_solve.h"
 #include "meshemd/solver/blas_threads.h"
 #include "meshemd/util/parallel.h"
 
@@ -26,16 +27,6 @@ struct Block {
   std::vector<double> Y;  // rows x width, column-major
 };
 
-struct Factor {
-  const int* super;  // first column of each supernode (nsuper + 1 entries)
-  const int* pi;     // row-index offsets
-  const int* px;     // value offsets
-  const int* s;      // row indices: the supernode's columns first, then the rows below
-  const double* x;   // values, column-major nrows x ncols per supernode
-  int ncols(int k) const { return super[k + 1] - super[k]; }
-  int nrows(int k) const { return pi[k + 1] - pi[k]; }
-};
-
 }  // namespace
 
 bool supernodal_inverse_gram(const cholmod_factor* F, const Eigen::SparseMatrix<double>& B,
@@ -46,9 +37,7 @@ bool supernodal_inverse_gram(const cholmod_factor* F, const Eigen::SparseMatrix<
   const auto n = static_cast<int>(F->n);
   const auto m = static_cast<int>(B.cols());
   if (B.rows() != n) return false;
-  const Factor S{static_cast<const int*>(F->super), static_cast<const int*>(F->pi),
-                 static_cast<const int*>(F->px), static_cast<const int*>(F->s),
-                 static_cast<const double*>(F->x)};
+  const Supernodes S(F);
   const auto ns = static_cast<int>(F->nsuper);
 
   // The supernodal elimination tree (parents above their children: CHOLMOD's postorder).

@@ -12,16 +12,6 @@ namespace meshemd::detail {
 
 namespace {
 
-struct Supernodes {
-  const int* super = nullptr;  // first column of each supernode (count + 1 entries)
-  const int* pi = nullptr;     // row-index offsets
-  const int* px = nullptr;     // value offsets
-  const int* s = nullptr;      // row indices: the supernode's columns first, then the rows below
-  const double* x = nullptr;   // values, column-major nrows x ncols per supernode
-  int ncols(int k) const { return super[k + 1] - super[k]; }
-  int nrows(int k) const { return pi[k + 1] - pi[k]; }
-};
-
 // Forward: supernode k of L Y = B on Y (n x m, column-major); updates to the rows flagged in
 // `other` go to T instead (T may be Y).
 void forward(const Supernodes& S, int k, double* Y, double* T, const char* other, int n, int m,
@@ -70,8 +60,7 @@ bool supernodal_solve_two_threads(const cholmod_factor* L, const Eigen::MatrixXd
   const auto n = static_cast<int>(L->n);
   const auto m = static_cast<int>(B.cols());
   if (B.rows() != n || n == 0 || m == 0) return false;
-  const Supernodes S{static_cast<const int*>(L->super), static_cast<const int*>(L->pi), static_cast<const int*>(L->px),
-                     static_cast<const int*>(L->s), static_cast<const double*>(L->x)};
+  const Supernodes S(L);
   const auto ns = static_cast<int>(L->nsuper);
   const int* perm = static_cast<const int*>(L->Perm);
 

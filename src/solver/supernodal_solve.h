@@ -15,6 +15,21 @@
 
 namespace meshemd::detail {
 
+/// The arrays of a CHOLMOD supernodal factor with int indices (also for inverse_gram.cpp).
+struct Supernodes {
+  const int* super = nullptr;  // first column of each supernode (count + 1 entries)
+  const int* pi = nullptr;     // row-index offsets
+  const int* px = nullptr;     // value offsets
+  const int* s = nullptr;      // row indices: the supernode's columns first, then the rows below
+  const double* x = nullptr;   // values, column-major nrows x ncols per supernode
+  explicit Supernodes(const cholmod_factor* L)
+      : super(static_cast<const int*>(L->super)), pi(static_cast<const int*>(L->pi)),
+        px(static_cast<const int*>(L->px)), s(static_cast<const int*>(L->s)),
+        x(static_cast<const double*>(L->x)) {}
+  int ncols(int k) const { return super[k + 1] - super[k]; }
+  int nrows(int k) const { return pi[k + 1] - pi[k]; }
+};
+
 /// False (X untouched) if the factor is not a real supernodal LL' factor with int indices.
 bool supernodal_solve_two_threads(const cholmod_factor* L, const Eigen::MatrixXd& B, Eigen::MatrixXd& X);
 
