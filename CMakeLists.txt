@@ -70,7 +70,7 @@ endif()
 # ---- install + find_package config -------------------------------------------------------
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/meshemd DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS meshemd EXPORT meshemdTargets
+install(TARGETS meshemd meshemd_runtime EXPORT meshemdTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

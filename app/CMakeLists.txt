@@ -1,3 +1,8 @@
+# The environment's settings of the executables (CLI and benchmarks).
+add_library(meshemd_app_environment STATIC environment.cpp)
+target_include_directories(meshemd_app_environment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(meshemd_app_environment PUBLIC meshemd::runtime PRIVATE meshemd_warnings)
+
 add_executable(meshemd_cli
   main.cpp
   cli_common.cpp
@@ -11,5 +16,5 @@ add_executable(meshemd_cli
   cmd_generate.cpp
 )
 set_target_properties(meshemd_cli PROPERTIES OUTPUT_NAME meshemd)
-target_link_libraries(meshemd_cli PRIVATE meshemd::meshemd CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(meshemd_cli PRIVATE meshemd::meshemd meshemd::runtime meshemd_app_environment CLI11::CLI11 nlohmann_json::nlohmann_json
   $<BUILD_INTERFACE:meshemd_warnings>)

@@ -52,7 +52,7 @@ Runner register_transfer(CLI::App& app) {
     timer.start("emd");
     const Decomposition d = emd(ops1, s1, o->emd, emd_progress(timer));
     timer.start("reconstruct");
-    const Eigen::VectorXd s2new = s2 + detail(d, o->emd.levels);
+    const Eigen::VectorXd s2new = s2 + detail_signal(d, o->emd.levels);
     const SurfaceReconstructor rec(dst.mesh, ops2, ro);
     const Mesh out{rec.reconstruct(s2new, target), dst.mesh.F};
     timer.start("write");

@@ -6,10 +6,22 @@
 #include <map>
 
 #include "commands.h"
-#include "meshemd/util/memory.h"
+#include "environment.h"
+#include "meshemd/runtime/process_runtime.h"
+#include "meshemd/solver/execution_policy.h"
 
 int main(int argc, char** argv) {
-  meshemd::heap_on_huge_pages();  // large, repeated factorisations: see memory.h
+  // The tool owns its process: the runtime's process-wide speed-ups (process_runtime.h) and a
+  // policy that lets the library set the BLAS's and OpenMP's threads, for the whole run.
+  meshemd::cli::ProcessSetup setup;
+  try {
+    setup = meshemd::cli::setup_from_environment();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "meshemd: error: %s\n", e.what());
+    return 1;
+  }
+  meshemd::runtime::install(setup.runtime);
+  const meshemd::ScopedExecutionPolicy policy(setup.policy);
   CLI::App app{"meshemd: Empirical Mode Decomposition of triangle meshes (Hu, Wang, Qin 2014)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "meshemd 0.1.0");

@@ -1,6 +1,10 @@
 find_package(benchmark REQUIRED)
 add_executable(meshemd_bench_core bench_core.cpp)
-target_link_libraries(meshemd_bench_core PRIVATE meshemd::meshemd benchmark::benchmark meshemd_warnings)
+target_link_libraries(meshemd_bench_core PRIVATE meshemd::meshemd meshemd_app_environment benchmark::benchmark meshemd_warnings ${CMAKE_DL_LIBS})
 target_compile_definitions(meshemd_bench_core PRIVATE MESHEMD_DATA_DIR="${PROJECT_SOURCE_DIR}/data/cgal/meshes")
 add_executable(meshemd_table1 table1.cpp)
-target_link_libraries(meshemd_table1 PRIVATE meshemd::meshemd meshemd_warnings)
+target_compile_definitions(meshemd_table1 PRIVATE MESHEMD_TABLE1_RUNTIME=1)
+target_link_libraries(meshemd_table1 PRIVATE meshemd::meshemd meshemd_app_environment meshemd_warnings ${CMAKE_DL_LIBS})
+# The same rows with the library alone: no process runtime, the default ExecutionPolicy.
+add_executable(meshemd_table1_library table1.cpp)
+target_link_libraries(meshemd_table1_library PRIVATE meshemd::meshemd meshemd_warnings ${CMAKE_DL_LIBS})

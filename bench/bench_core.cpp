@@ -9,7 +9,9 @@
 #include <map>
 #include <memory>
 
+#include "environment.h"
 #include "meshemd/meshemd.h"
+#include "meshemd/runtime/process_runtime.h"
 
 namespace {
 
@@ -203,7 +205,10 @@ BENCHMARK(BM_Signal)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReconstructPrecompute)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReconstructSolve)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 int main(int argc, char** argv) {
-  meshemd::heap_on_huge_pages();  // as the CLI does
+  // As the CLI does: the process runtime and the policy of an executable that owns its process.
+  const meshemd::cli::ProcessSetup setup = meshemd::cli::setup_from_environment();
+  meshemd::runtime::install(setup.runtime);
+  const meshemd::ScopedExecutionPolicy policy(setup.policy);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -2,9 +2,13 @@
 // reconstruction, total) and peak RSS for one mesh, median of --repeat runs.
 // Usage: meshemd_table1 MESH (emd|fpmd) [--t T] [--tau TAU] [--lambda L] [--mu MU] [--nu NU]
 //        [--repeat 3] [--mode optimised|serial|naive] [--own-analysis] [--no-reduced]
-// Modes: optimised (the library's defaults), serial (envelopes one after the other, one
-// shared analysis), naive (every envelope system analysed and factorised from scratch, one
-// thread, BLAS, orderings and loops included, CHOLMOD's own supernodal amalgamation). Also
+// Modes: optimised (the library's defaults under the policy of an executable that owns its
+// process, with the process runtime: what the CLI runs), serial (envelopes one after the
+// other, one shared analysis), naive (every envelope system analysed and factorised from
+// scratch, one thread, BLAS, orderings and loops included, CHOLMOD's own supernodal
+// amalgamation). The program meshemd_table1_library is the same without the process runtime
+// and with the library's default ExecutionPolicy (mode "library": what a host that only links
+// the library gets). Also
 // measures the floor: one analysis + factorisation + solve of the decomposition's first
 // envelope system (the cost of a single direct solve of that matrix).
 // Prints one JSON object. scripts/table1.sh runs every row in its own process, so that the
@@ -20,11 +24,15 @@
 #include <vector>
 
 #include "meshemd/denoise/denoise.h"
-#include "meshemd/util/memory.h"
 #include "meshemd/emd/envelope.h"
 #include "meshemd/emd/extrema.h"
 #include "meshemd/meshemd.h"
-#include "meshemd/solver/blas_threads.h"
+#ifdef MESHEMD_TABLE1_RUNTIME
+#include "environment.h"
+#include "meshemd/runtime/memory.h"
+#include "meshemd/runtime/process_runtime.h"
+#endif
+#include <dlfcn.h>
 
 namespace {
 
@@ -88,7 +96,11 @@ int main(int argc, char** argv) {
   EmdOptions eo;
   ReconstructionOptions ro;
   int repeat = 3;
+#ifdef MESHEMD_TABLE1_RUNTIME
   std::string mode = "optimised";
+#else
+  std::string mode = "library";
+#endif
   bool share_analysis = true;
   for (int a = 3; a < argc; ++a) {
     const std::string s = argv[a];
@@ -114,24 +126,42 @@ int main(int argc, char** argv) {
     else if (s == "--repeat") repeat = static_cast<int>(v);
     ++a;
   }
+#ifdef MESHEMD_TABLE1_RUNTIME
   if (mode != "optimised" && mode != "serial" && mode != "naive") {
     std::fprintf(stderr, "meshemd_table1: unknown mode %s\n", mode.c_str());
     return 2;
   }
   if (mode != "optimised") eo.parallel_envelopes = fo.parallel_envelopes = false;
   if (mode == "naive") eo.reuse_analysis = fo.reuse_analysis = false;
-  std::optional<ScopedBlasThreads> one_thread;
-  if (mode == "naive") {
-    one_thread.emplace(1);
-    setenv("MESHEMD_THREADS", "1", 1);  // orderings and loops on one thread too (parallel.h)
-    // CHOLMOD's own supernodal amalgamation (cholesky.h): the library's wider one up to 200k
-    // rows pays for two factorisations at once on one heap, and made this pipeline, whose
-    // factors are faulted in afresh each time, 25-50 % slower at 30k vertices.
-    setenv("MESHEMD_AMALGAMATION", "cholmod", 1);
+  cli::ProcessSetup setup;
+  try {
+    setup = cli::setup_from_environment();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "meshemd_table1: error: %s\n", e.what());
+    return 2;
   }
-  // The allocator policy of the CLI (memory.h); the naive pipeline keeps the C library's default.
-  const std::size_t huge_heap = mode != "naive" ? heap_on_huge_pages() : 0;
-  const bool retained = mode != "naive" && retain_freed_memory();  // already applied: reports it
+  if (mode == "naive") {
+    // Orderings, loops and the BLAS on one thread; CHOLMOD's own supernodal amalgamation
+    // (cholesky.h): the library's wider one up to 200k rows pays for two factorisations at once
+    // on one heap, and made this pipeline, whose factors are faulted in afresh each time, 25-50 %
+    // slower at 30k vertices. The allocator of the C library's default.
+    setup.policy.threads = 1;
+    setup.policy.amalgamation = Amalgamation::Cholmod;
+    setup.runtime.huge_pages = setup.runtime.retain_freed_memory = false;
+    if (const auto set = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) set(1);
+  }
+  const runtime::ProcessRuntimeStatus status = runtime::install(setup.runtime);
+  const std::size_t huge_heap = status.huge_page_bytes;
+  const bool retained = status.retained_heap;
+  const ScopedExecutionPolicy policy(setup.policy);
+#else
+  if (mode != "library") {
+    std::fprintf(stderr, "meshemd_table1_library: only mode library\n");
+    return 2;
+  }
+  const std::size_t huge_heap = 0;
+  const bool retained = false;
+#endif
   try {
     const Mesh mesh = read_mesh(path).mesh;
     std::vector<double> t_ops, t_sig, t_dec, t_rec, t_total, t_floor;

@@ -13,8 +13,9 @@ add_executable(meshemd_tests
   test_ordering.cpp
   test_memory.cpp
   test_helpers.cpp
+  test_main.cpp
 )
-target_link_libraries(meshemd_tests PRIVATE meshemd::meshemd GTest::gtest GTest::gtest_main meshemd_warnings
+target_link_libraries(meshemd_tests PRIVATE meshemd::meshemd meshemd::runtime GTest::gtest meshemd_warnings
   ${CMAKE_DL_LIBS})
 target_compile_definitions(meshemd_tests PRIVATE
   MESHEMD_DATA_DIR="${PROJECT_SOURCE_DIR}/data/cgal/meshes"
@@ -45,3 +46,20 @@ add_test(NAME install_and_find_package
       -DCMAKE_PREFIX_PATH='${CMAKE_CURRENT_BINARY_DIR}/tmp/prefix' -DCMAKE_BUILD_TYPE=Release >/dev/null && \
     '${CMAKE_COMMAND}' --build '${CMAKE_CURRENT_BINARY_DIR}/tmp/consumer' >/dev/null && \
     '${CMAKE_CURRENT_BINARY_DIR}/tmp/consumer/consumer'")
+
+# The library in a host process that links it alone (tests/host): the host's rand(), OpenMP,
+# BLAS settings untouched; loaded through dlopen; and its symbol table.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+add_library(meshemd_host_module MODULE host/host_module.cpp host/host_work.cpp)
+target_link_libraries(meshemd_host_module PRIVATE meshemd::meshemd meshemd_warnings)
+add_executable(meshemd_host_tests host/test_host.cpp host/host_work.cpp)
+target_link_libraries(meshemd_host_tests PRIVATE meshemd::meshemd GTest::gtest GTest::gtest_main OpenMP::OpenMP_CXX
+  meshemd_warnings ${CMAKE_DL_LIBS})
+target_compile_definitions(meshemd_host_tests PRIVATE
+  MESHEMD_DATA_DIR="${PROJECT_SOURCE_DIR}/data/cgal/meshes"
+  MESHEMD_HOST_MODULE="$<TARGET_FILE:meshemd_host_module>")
+add_dependencies(meshemd_host_tests meshemd_host_module)
+gtest_discover_tests(meshemd_host_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+add_test(NAME library_symbols
+  COMMAND ${CMAKE_COMMAND} -E env RUNTIME_ARCHIVE=$<TARGET_FILE:meshemd_runtime>
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/host/check_symbols.sh $<TARGET_FILE:meshemd> $<TARGET_FILE:meshemd_host_module>)

@@ -107,12 +107,12 @@ TEST(Transfer, AddsTheSourceDetailToTheTarget) {
   const Mesh dst{rec1.reconstruct(d.residue, ReconstructionTarget::Delta), src.F};
   const SurfaceOperators ops2 = build_surface_operators(dst);
   const Eigen::VectorXd s2 = mean_curvature_signal(ops2, dst.V);
-  const Eigen::VectorXd s2new = s2 + detail(d, 3);
+  const Eigen::VectorXd s2new = s2 + detail_signal(d, 3);
   const SurfaceReconstructor rec2(dst, ops2);
   const Mesh out{rec2.reconstruct(s2new, ReconstructionTarget::Delta), dst.F};
   const double before = (dst.V - src.V).rowwise().norm().mean(), after = (out.V - src.V).rowwise().norm().mean();
   std::printf("  transfer: distance to source %.4g -> %.4g mean edge lengths\n", before / ops1.mean_edge_length,
               after / ops1.mean_edge_length);
   EXPECT_LT(after, before);
-  EXPECT_LT((detail(d, 3) - (s1 - d.residue)).norm(), 1e-12 * s1.norm());
+  EXPECT_LT((detail_signal(d, 3) - (s1 - d.residue)).norm(), 1e-12 * s1.norm());
 }

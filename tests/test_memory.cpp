@@ -1,4 +1,4 @@
-// The allocator policy (memory.h), checked against the kernel's own account of the process's
+// The process runtime's allocator settings (runtime/memory.h), checked against the kernel's own account of the process's
 // mappings (/proc/self/smaps). Each test runs in a process of its own (gtest_discover_tests),
 // so the process-wide policy does not reach the other tests.
 #include <gtest/gtest.h>
@@ -10,7 +10,7 @@
 #include <sstream>
 #include <string>
 
-#include "meshemd/util/memory.h"
+#include "meshemd/runtime/memory.h"
 
 namespace {
 // The VmFlags line of the mapping that contains address a, or "" if none does.
@@ -33,9 +33,9 @@ std::string vm_flags_at(std::uintptr_t a) {
 }  // namespace
 
 TEST(Memory, LargeBlocksComeFromTheHeapMarkedForHugePagesAndStayMapped) {
-  const std::size_t marked = meshemd::heap_on_huge_pages();
+  const std::size_t marked = meshemd::runtime::heap_on_huge_pages();
   if (marked == 0) GTEST_SKIP() << "no huge pages on request here (transparent_hugepage not 'madvise', strict "
-                                   "overcommit, a C library other than glibc, or MESHEMD_HUGE_PAGES=0)";
+                                   "overcommit, or a C library other than glibc)";
   EXPECT_EQ(marked % (std::size_t{2} << 20), 0u);
   const std::size_t bytes = std::size_t{256} << 20;  // an envelope factor's size at 416k vertices
   auto* a = static_cast<char*>(std::malloc(bytes));
@@ -53,9 +53,4 @@ TEST(Memory, LargeBlocksComeFromTheHeapMarkedForHugePagesAndStayMapped) {
   ASSERT_NE(b, nullptr);
   EXPECT_NE(vm_flags_at(reinterpret_cast<std::uintptr_t>(b + bytes / 2)).find(" hg"), std::string::npos);
   std::free(b);
-}
-
-TEST(Memory, HugePagesCanBeTurnedOff) {
-  setenv("MESHEMD_HUGE_PAGES", "0", 1);
-  EXPECT_EQ(meshemd::heap_on_huge_pages(), 0u);
 }

@@ -130,12 +130,9 @@ TEST(Ordering, ParallelNestedDissectionIsAPermutationWithMetisFill) {
   std::sort(sorted.begin(), sorted.end());
   for (int k = 0; k < static_cast<int>(sorted.size()); ++k) ASSERT_EQ(sorted[static_cast<size_t>(k)], k);
   EXPECT_EQ(nested_dissection(A, o), p);  // deterministic
-  NestedDissectionOptions in_process = o;  // the same halves, one after the other
-  in_process.separate_processes = false;
-  EXPECT_EQ(nested_dissection(A, in_process), p);
-  NestedDissectionOptions forked = o;  // the halves in child processes
-  forked.in_threads = false;
-  EXPECT_EQ(nested_dissection(A, forked), p);
+  NestedDissectionOptions in_sequence = o;  // the same halves, one after the other
+  in_sequence.parallel = false;
+  EXPECT_EQ(nested_dissection(A, in_sequence), p);
   // Fill within a few per cent of METIS's own ordering (armadillo-416k: +0.4 %), and well
   // below AMD's; the solutions agree.
   CholeskySolver par(Ordering::Metis), ser(Ordering::MetisCholmod), amd(Ordering::Amd);
@@ -169,7 +166,7 @@ TEST(Ordering, SmallAndEdgelessPatternsGiveValidPermutations) {
 }
 
 // The dissection guided by the 1-ring graph (separators of the 1-ring, thickened for the
-// 2-ring pattern): a permutation, deterministic, forked == in-process, fill comparable with
+// 2-ring pattern): a permutation, deterministic, in two threads == one after the other, fill comparable with
 // METIS on the 2-ring graph (armadillo-416k: +0.5 %), the same solutions. A guide unrelated to
 // A (a ring of vertices in a shuffled order) still gives a valid ordering and solution, and a
 // guide of the wrong size or with an invalid index is ignored.
@@ -197,11 +194,8 @@ TEST(Ordering, OneRingGuidedDissectionOrdersTheTwoRingPattern) {
   EXPECT_NE(p, nested_dissection(A, o));  // the guide was used
   EXPECT_EQ(nested_dissection(A, o, &ring), p);  // deterministic
   NestedDissectionOptions in_process = o;
-  in_process.separate_processes = false;
+  in_process.parallel = false;
   EXPECT_EQ(nested_dissection(A, in_process, &ring), p);
-  NestedDissectionOptions forked = o;
-  forked.in_threads = false;
-  EXPECT_EQ(nested_dissection(A, forked, &ring), p);
   NestedDissectionOptions every_vertex = o;  // the across-check without its shortcut
   every_vertex.square_shortcut = false;
   EXPECT_EQ(nested_dissection(A, every_vertex, &ring), p);
@@ -259,8 +253,8 @@ TEST(Ordering, OneRingGuidedDissectionOrdersTheTwoRingPattern) {
 // after no srand, the well-known 1804289383, 846930886, and the sequence of any seed as the C
 // library draws it outside the scope), on a state of the thread's own: draws inside leave the
 // process-wide sequence where it was, and two threads drawing at once each get the whole
-// sequence of their seed. Then the halves of a dissection run in two threads (when the
-// process's rand() is the library's, as in this test program, which links METIS).
+// sequence of their seed. The halves of a dissection then run in two threads (the process's
+// rand() is the process runtime's in this test program: test_main.cpp installs it).
 TEST(Ordering, ThreadRandIsTheCLibrarysGeneratorOnAStateOfTheThreadsOwn) {
   std::thread([] {  // a fresh thread: its state not yet seeded
     const ScopedThreadRand own;

@@ -15,7 +15,7 @@
 #include "meshemd/core/errors.h"
 #include "meshemd/generators/generators.h"
 #include "meshemd/operators/surface_operators.h"
-#include "meshemd/solver/blas_threads.h"
+#include "meshemd/runtime/process_runtime.h"
 #include "meshemd/solver/cholesky.h"
 #include "meshemd/solver/ordering.h"
 #include "meshemd/util/parallel.h"
@@ -221,7 +221,8 @@ TEST(Cholesky, FactorisingThePermutedLowerTriangleSolvesLikeTheMatrix) {
 }
 
 // CHOLMOD's OpenMP regions (Debian's build opens them in its supernodal factorisation) run
-// inline inside the solver (solver/inline_openmp.cpp). Called from a thread of a team of two
+// inline inside the solver (the process runtime's GOMP_parallel, runtime/inline_openmp.cpp,
+// with ExecutionPolicy::serial_solver_openmp, as in this test program: test_main.cpp). Called from a thread of a team of two
 // (a caller's own parallel region), where an inline body would see two threads and do half of
 // each loop, they go through libgomp as nested teams of one: the same arithmetic, so the same
 // solution bit for bit.
@@ -233,10 +234,10 @@ TEST(Cholesky, OpenMPRegionsRunInlineOutsideATeamAndThroughLibgompInOne) {
   CholeskySolver s(Ordering::Metis);
   s.analyze(A);
   ASSERT_GT(s.factor_flops(), 0.0);
-  const long before = inline_openmp_regions_run();
+  const long before = meshemd::runtime::inline_openmp_regions_run();
   s.factorize(A);
   const Eigen::MatrixXd X1 = s.solve(B);
-  EXPECT_GT(inline_openmp_regions_run() - before, 100);  // one or more per supernode
+  EXPECT_GT(meshemd::runtime::inline_openmp_regions_run() - before, 100);  // one or more per supernode
   EXPECT_LT((A * X1 - B).norm() / B.norm(), 1e-10);
 #ifdef MESHEMD_TEST_OPENMP
   Eigen::MatrixXd X2;
@@ -247,14 +248,14 @@ TEST(Cholesky, OpenMPRegionsRunInlineOutsideATeamAndThroughLibgompInOne) {
   {
     if (omp_get_thread_num() == 0) {
       team = omp_get_num_threads();
-      const long b = inline_openmp_regions_run();
+      const long b = meshemd::runtime::inline_openmp_regions_run();
       try {  // an exception must not leave the region
         s.factorize(A);
         X2 = s.solve(B);
       } catch (const std::exception& e) {
         error = e.what();
       }
-      inlined = inline_openmp_regions_run() - b;
+      inlined = meshemd::runtime::inline_openmp_regions_run() - b;
     }
   }
   if (team != 2) GTEST_SKIP() << "OpenMP gave a team of " << team;
@@ -391,9 +392,13 @@ TEST(Cholesky, WideAmalgamationMergesSupernodesAndSolvesTheSame) {
   EXPECT_FALSE(automatic.wide_amalgamation(1000));
   automatic.set_amalgamation(Amalgamation::Wide);
   EXPECT_TRUE(automatic.wide_amalgamation(CholeskySolver::kWideAmalgamationMaxRows + 1));
-  if (!std::getenv("MESHEMD_AMALGAMATION")) {
-    automatic.set_amalgamation(Amalgamation::Auto);
-    EXPECT_TRUE(automatic.wide_amalgamation(CholeskySolver::kWideAmalgamationMaxRows));
-    EXPECT_FALSE(automatic.wide_amalgamation(CholeskySolver::kWideAmalgamationMaxRows + 1));
+  automatic.set_amalgamation(Amalgamation::Auto);
+  EXPECT_TRUE(automatic.wide_amalgamation(CholeskySolver::kWideAmalgamationMaxRows));
+  EXPECT_FALSE(automatic.wide_amalgamation(CholeskySolver::kWideAmalgamationMaxRows + 1));
+  {  // the execution policy's amalgamation applies where the solver's is Auto
+    ExecutionPolicy p;
+    p.amalgamation = Amalgamation::Cholmod;
+    const ScopedExecutionPolicy scope(p);
+    EXPECT_FALSE(automatic.wide_amalgamation(1000));
   }
 }

@@ -1,6 +1,7 @@
 #pragma once
 /// \file meshemd.h
-/// Umbrella header of the meshemd library.
+/// Umbrella header of the meshemd library (the process runtime, meshemd/runtime/, is not part
+/// of it: it is a separate target).
 #include "meshemd/core/errors.h"
 #include "meshemd/core/mesh.h"
 #include "meshemd/core/signal.h"
@@ -25,12 +26,11 @@
 #include "meshemd/operators/vertex_normals.h"
 #include "meshemd/operators/voronoi_areas.h"
 #include "meshemd/reconstruct/reconstruct.h"
-#include "meshemd/solver/blas_threads.h"
 #include "meshemd/solver/cholesky.h"
+#include "meshemd/solver/execution_policy.h"
 #include "meshemd/solver/gram.h"
 #include "meshemd/solver/ordering.h"
 #include "meshemd/util/colormap.h"
-#include "meshemd/util/memory.h"
 #include "meshemd/util/parallel.h"
 #include "meshemd/util/progress.h"
 #include "meshemd/util/spatial_order.h"

@@ -8,6 +8,7 @@
 #include "meshemd/operators/surface_operators.h"
 #include "meshemd/operators/vertex_normals.h"
 #include "meshemd/solver/cholesky.h"
+#include "solver/execution.h"
 
 namespace meshemd {
 
@@ -87,6 +88,7 @@ Eigen::MatrixXd updated_normals(const Mesh& m, const MeshTopology& t, const Eige
 
 DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std::vector<int>& given) {
   if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
+  const detail::ExecutionScope execution(o.execution);
   validate_mesh(noisy);
   DenoiseResult res;
   res.mesh = noisy;

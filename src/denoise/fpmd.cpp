@@ -10,6 +10,7 @@
 #include "meshemd/operators/kring.h"
 #include "meshemd/solver/gram.h"
 #include "meshemd/util/parallel.h"
+#include "solver/execution.h"
 
 namespace meshemd {
 
@@ -125,6 +126,7 @@ FpmdEnvelopeSystem fpmd_envelope_system(const SurfaceOperators& ops, const Eigen
 Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const std::vector<int>& features,
                    const FpmdOptions& o, const FpmdProgress& progress) {
   if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
+  const detail::ExecutionScope execution(o.execution);
   const MeshTopology& t = ops.topology;
   const int n = t.num_vertices;
   if (g.size() != n) throw InvalidInput("fpmd: the function needs one value per vertex");

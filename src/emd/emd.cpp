@@ -5,6 +5,7 @@
 #include "meshemd/core/errors.h"
 #include "meshemd/emd/envelope.h"
 #include "meshemd/emd/extrema.h"
+#include "solver/execution.h"
 
 namespace meshemd {
 
@@ -41,6 +42,7 @@ std::vector<char> mask_of(const std::vector<int>& idx, int n) {
 Decomposition emd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const EmdOptions& options,
                   const EmdProgress& progress) {
   if (const std::string why = options.validate(); !why.empty()) throw InvalidInput(why);
+  const detail::ExecutionScope execution(options.execution);
   const MeshTopology& t = ops.topology;
   const int n = t.num_vertices;
   if (g.size() != n) throw InvalidInput("emd: the function needs one value per vertex");

@@ -6,7 +6,9 @@
 #include <system_error>
 
 #include "meshemd/core/errors.h"
-#include "meshemd/solver/blas_threads.h"
+#include "solver/blas_threads.h"
+#include "solver/execution.h"
+#include "solver/process_hooks.h"
 #include "meshemd/solver/gram.h"
 #include "meshemd/solver/ordering.h"
 #include "meshemd/util/parallel.h"
@@ -46,7 +48,7 @@ ConstrainedQuadraticSolver::ConstrainedQuadraticSolver(const Eigen::SparseMatrix
 
 ConstrainedQuadraticSolver::ConstrainedQuadraticSolver(Eigen::SparseMatrix<double>&& A, const MeshTopology* topology)
     : topology_(topology && topology->num_vertices == A.rows() ? topology : nullptr),
-      solver_(CholeskySolver::ordering_or_env(Ordering::Metis)) {
+      solver_(CholeskySolver::ordering_for(Ordering::Metis)) {
   set_full(A);
   A_.swap(A);
   diag_ = A_.diagonal();
@@ -112,10 +114,11 @@ bool ConstrainedQuadraticSolver::start_background_analysis(const SeparatorGraph*
     if (p->valid()) permuted_ = std::move(p);
     else permuted_stale_ = true;  // built from A after the join
   };
-  if (default_threads() >= 2) {
+  if (detail::execution().background_analysis && default_threads() >= 2) {
     try {
-      pending_ = std::async(std::launch::async, [task] {
-        lower_this_thread_priority();
+      pending_ = std::async(std::launch::async, [task, policy = detail::execution()] {
+        const detail::ExecutionScope inherited(policy, true);
+        if (const auto started = detail::process_hooks().background_thread_started) started();
         task();
       });
       return true;
@@ -361,7 +364,7 @@ CholeskySolver& ConstrainedQuadraticSolver::second_solver() {
 std::pair<Eigen::VectorXd, Eigen::VectorXd> ConstrainedQuadraticSolver::solve_pair(
     const Eigen::VectorXd& b, const std::vector<char>& fixed_a, const Eigen::VectorXd& values_a,
     const std::vector<char>& fixed_b, const Eigen::VectorXd& values_b, bool parallel) {
-  if (!parallel || !reuse_analysis_) {
+  if (!parallel || !reuse_analysis_ || !detail::concurrent_factorizations()) {
     Eigen::VectorXd xa = solve(b, fixed_a, values_a);
     Eigen::VectorXd xb = solve(b, fixed_b, values_b);
     return {std::move(xa), std::move(xb)};
@@ -372,7 +375,8 @@ std::pair<Eigen::VectorXd, Eigen::VectorXd> ConstrainedQuadraticSolver::solve_pa
   CholeskySolver& other = reduce(fixed_b) ? solver_ : second_solver();
   const ScopedBlasThreads one_each(1);
   // Each thread eliminates its own constraints (one thread each) and factorises.
-  auto fut = std::async(std::launch::async, [&] {
+  auto fut = std::async(std::launch::async, [&, policy = detail::execution()] {
+    const detail::ExecutionScope inherited(policy, true);
     const ScopedBlasThreads one(1);  // this thread's OpenMP setting
     eliminate(b, fixed_b, values_b, work2_, 1);
     return factor_and_solve(other, work2_, fixed_b, values_b);

@@ -107,7 +107,7 @@ Eigen::VectorXd region_weights_sphere(const Mesh& mesh, const Eigen::Vector3d& c
   return w;
 }
 
-Eigen::VectorXd detail(const Decomposition& d, int k) {
+Eigen::VectorXd detail_signal(const Decomposition& d, int k) {
   Eigen::VectorXd s = Eigen::VectorXd::Zero(d.input.size());
   for (int i = 0; i < std::min<int>(k, static_cast<int>(d.imfs.size())); ++i) s += d.imfs[static_cast<size_t>(i)];
   return s;

@@ -11,6 +11,7 @@
 #include "meshemd/solver/gram.h"
 #include "meshemd/solver/ordering.h"
 #include "meshemd/util/parallel.h"
+#include "solver/execution.h"
 
 namespace meshemd {
 
@@ -37,8 +38,12 @@ std::string ReconstructionOptions::validate() const {
 SurfaceReconstructor::SurfaceReconstructor(const Mesh& mesh, const SurfaceOperators& ops,
                                            const ReconstructionOptions& options, const SharedAnalysis* shared)
     : options_(options), V_(mesh.V), N_(ops.normals), L_(ops.L),
-      solver_(CholeskySolver::ordering_or_env(Ordering::Amd)) {
+      solver_([&] {
+        const detail::ExecutionScope execution(options.execution);
+        return CholeskySolver::ordering_for(options.ordering);
+      }()) {
   if (const std::string why = options.validate(); !why.empty()) throw InvalidInput(why);
+  const detail::ExecutionScope execution(options.execution);
   if (mesh.V.rows() != ops.L.rows()) throw InvalidInput("operators do not belong to this mesh");
   const Eigen::Index n = mesh.V.rows();
   Lt_ = L_.transpose();
@@ -148,6 +153,7 @@ Eigen::MatrixXd SurfaceReconstructor::apply_system(const Eigen::MatrixXd& X) con
 }
 
 Eigen::MatrixXd SurfaceReconstructor::solve_targets(const Eigen::MatrixXd& targets) const {
+  const detail::ExecutionScope execution(options_.execution);
   if (targets.rows() != V_.rows() || targets.cols() != 3)
     throw InvalidInput("reconstruction targets must be #V by 3");
   if (!targets.allFinite()) throw InvalidInput("reconstruction targets are not finite");
@@ -216,6 +222,7 @@ Eigen::MatrixXd SurfaceReconstructor::solve_targets(const Eigen::MatrixXd& targe
 
 Eigen::MatrixXd SurfaceReconstructor::reconstruct(const Eigen::VectorXd& s_new,
                                                   ReconstructionTarget target) const {
+  const detail::ExecutionScope execution(options_.execution);
   if (s_new.size() != V_.rows())
     throw InvalidInput("signal has " + std::to_string(s_new.size()) + " values for " +
                        std::to_string(V_.rows()) + " vertices");

@@ -1,6 +1,7 @@
-#include "meshemd/solver/blas_threads.h"
+#include "blas_threads.h"
 
-#include "inline_openmp.h"
+#include "execution.h"
+#include "process_hooks.h"
 #include "symbols.h"
 
 namespace meshemd {
@@ -10,17 +11,38 @@ using GetFn = int (*)();
 using SetFn = void (*)(int);
 // Looked up once; null if the process has no such symbol (another BLAS, no OpenMP).
 using detail::process_symbol;
-GetFn get_fn() { static const GetFn f = process_symbol<GetFn>("openblas_get_num_threads"); return f; }
-SetFn set_fn() { static const SetFn f = process_symbol<SetFn>("openblas_set_num_threads"); return f; }
+GetFn get_fn() {
+  static const GetFn f = process_symbol<GetFn>("openblas_get_num_threads");
+  return f;
+}
+SetFn set_fn() {
+  static const SetFn f = process_symbol<SetFn>("openblas_set_num_threads");
+  return f;
+}
 // CHOLMOD's supernodal factorisation also opens OpenMP regions (Debian builds it with libgomp).
-// The OpenMP settings used here are per thread: they affect the calling thread only.
-GetFn omp_get_fn() { static const GetFn f = process_symbol<GetFn>("omp_get_max_threads"); return f; }
-SetFn omp_set_fn() { static const SetFn f = process_symbol<SetFn>("omp_set_num_threads"); return f; }
-GetFn omp_get_levels_fn() { static const GetFn f = process_symbol<GetFn>("omp_get_max_active_levels"); return f; }
-SetFn omp_set_levels_fn() { static const SetFn f = process_symbol<SetFn>("omp_set_max_active_levels"); return f; }
+// The OpenMP settings used here are those of the calling thread.
+GetFn omp_get_fn() {
+  static const GetFn f = process_symbol<GetFn>("omp_get_max_threads");
+  return f;
+}
+SetFn omp_set_fn() {
+  static const SetFn f = process_symbol<SetFn>("omp_set_num_threads");
+  return f;
+}
+GetFn omp_get_levels_fn() {
+  static const GetFn f = process_symbol<GetFn>("omp_get_max_active_levels");
+  return f;
+}
+SetFn omp_set_levels_fn() {
+  static const SetFn f = process_symbol<SetFn>("omp_set_max_active_levels");
+  return f;
+}
 }  // namespace
 
-ScopedNoOpenMP::ScopedNoOpenMP() : inline_previous_(detail::inline_openmp_regions()) {
+ScopedNoOpenMP::ScopedNoOpenMP() {
+  if (!detail::execution().serial_solver_openmp) return;
+  active_ = true;
+  inline_previous_ = detail::inline_openmp_regions();
   detail::set_inline_openmp_regions(true);
   const GetFn get = omp_get_levels_fn();
   const SetFn set = omp_set_levels_fn();
@@ -30,12 +52,11 @@ ScopedNoOpenMP::ScopedNoOpenMP() : inline_previous_(detail::inline_openmp_region
 }
 
 ScopedNoOpenMP::~ScopedNoOpenMP() {
+  if (!active_) return;
   detail::set_inline_openmp_regions(inline_previous_);
   if (previous_ > 0)
     if (const SetFn set = omp_set_levels_fn(); set) set(previous_);
 }
-
-long inline_openmp_regions_run() { return detail::inline_openmp_region_count(); }
 
 int blas_threads() {
   const GetFn get = get_fn();
@@ -43,7 +64,7 @@ int blas_threads() {
 }
 
 ScopedBlasThreads::ScopedBlasThreads(int threads) {
-  if (threads <= 0) return;
+  if (threads <= 0 || !detail::execution().configure_blas_threads) return;
   if (const GetFn oget = omp_get_fn(); oget)
     if (const SetFn oset = omp_set_fn(); oset) {
       omp_previous_ = oget();

@@ -1,7 +1,8 @@
 #include "meshemd/solver/cholesky.h"
 
 #include "meshemd/core/errors.h"
-#include "meshemd/solver/blas_threads.h"
+#include "blas_threads.h"
+#include "execution.h"
 #include "meshemd/solver/ordering.h"
 #include "meshemd/util/parallel.h"
 
@@ -333,26 +334,12 @@ CholeskySolver::CholeskySolver(Ordering ordering) : impl_(std::make_unique<Impl>
 #endif
 }
 
-Ordering CholeskySolver::ordering_or_env(Ordering preferred) {
-  const char* e = std::getenv("MESHEMD_ORDERING");
-  if (!e) return preferred;
-  const std::string s = e;
-  if (s == "amd") return Ordering::Amd;
-  if (s == "metis") return Ordering::Metis;
-  if (s == "metis-cholmod") return Ordering::MetisCholmod;
-  if (s == "default") return Ordering::Default;
-  return preferred;
+Ordering CholeskySolver::ordering_for(Ordering preferred) {
+  return detail::execution().ordering.value_or(preferred);
 }
 bool CholeskySolver::wide_amalgamation(Eigen::Index rows) const {
   Amalgamation a = amalgamation_;
-  if (a == Amalgamation::Auto) {
-    static const Amalgamation from_env = [] {
-      const char* e = std::getenv("MESHEMD_AMALGAMATION");
-      const std::string s = e ? e : "";
-      return s == "wide" ? Amalgamation::Wide : s == "cholmod" ? Amalgamation::Cholmod : Amalgamation::Auto;
-    }();
-    a = from_env;
-  }
+  if (a == Amalgamation::Auto) a = detail::execution().amalgamation;
   if (a == Amalgamation::Auto) return rows <= kWideAmalgamationMaxRows;
   return a == Amalgamation::Wide;
 }
@@ -404,7 +391,10 @@ void CholeskySolver::analyze(const Eigen::SparseMatrix<double>& A, const Separat
     given = static_cast<Eigen::Index>(perm.size()) == A.rows() && impl_->solver.analyze_given(A, perm);
   }
 #endif
-  if (!given) impl_->solver.analyzePattern(A);  // also the fallback if METIS failed
+  if (!given) {  // also the fallback if METIS failed
+    const MetisLock metis_lock;  // CHOLMOD may call METIS
+    impl_->solver.analyzePattern(A);
+  }
   record_analysis(A.rows());
 }
 
@@ -548,7 +538,7 @@ Eigen::MatrixXd CholeskySolver::solve_parallel(const Eigen::MatrixXd& B) const {
 #if defined(MESHEMD_WITH_CHOLMOD) && defined(MESHEMD_WITH_BLAS)
   if (!impl_->factorized) throw SolverError("Cholesky: solve() before a successful factorize()");
   if (B.rows() != impl_->n) throw SolverError("Cholesky: right-hand side has the wrong size");
-  if (impl_->lnz >= kParallelSolveMinNonzeros && default_threads() > 1) {
+  if (impl_->lnz >= kParallelSolveMinNonzeros && detail::concurrent_blas()) {
     Eigen::MatrixXd X;
     bool done = false;
     {
@@ -569,7 +559,7 @@ Eigen::MatrixXd CholeskySolver::solve_parallel(const Eigen::MatrixXd& B) const {
 
 Eigen::MatrixXd CholeskySolver::solve_two_threads(const Eigen::MatrixXd& B) const {
 #ifdef MESHEMD_WITH_CHOLMOD
-  if (B.cols() < 16) return solve(B);
+  if (B.cols() < 16 || !detail::concurrent_blas()) return solve(B);
   if (!impl_->factorized) throw SolverError("Cholesky: solve() before a successful factorize()");
   if (B.rows() != impl_->n) throw SolverError("Cholesky: right-hand side has the wrong size");
   const Eigen::Index rows = B.rows(), half = B.cols() / 2, rest = B.cols() - half;
@@ -577,7 +567,8 @@ Eigen::MatrixXd CholeskySolver::solve_two_threads(const Eigen::MatrixXd& B) cons
   bool ok1 = false, ok2 = false;
   {
     const ScopedBlasThreads one_each(1);
-    std::thread worker([&] {
+    std::thread worker([&, policy = detail::execution()] {
+      const detail::ExecutionScope inherited(policy, true);
       const ScopedBlasThreads one(1);
       const ScopedNoOpenMP serial_openmp;
       ok2 = impl_->solver.solve_private(B.data() + half * rows, X.data() + half * rows, rows, rest);

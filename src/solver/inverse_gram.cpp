@@ -10,7 +10,8 @@
 
 #include "blas.h"
 #include "supernodal_solve.h"
-#include "meshemd/solver/blas_threads.h"
+#include "blas_threads.h"
+#include "execution.h"
 #include "meshemd/util/parallel.h"
 
 namespace meshemd::detail {
@@ -138,7 +139,7 @@ bool supernodal_inverse_gram(const cholmod_factor* F, const Eigen::SparseMatrix<
         failed = true;
       }
     };
-    const int threads = std::max(1, std::min(default_threads(), nb));
+    const int threads = detail::concurrent_blas() ? std::max(1, std::min(default_threads(), nb)) : 1;
     const ScopedBlasThreads one_each(1);
     std::vector<std::thread> others;
     try {

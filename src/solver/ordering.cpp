@@ -2,26 +2,38 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cerrno>
 #include <functional>
 #include <future>
 #include <limits>
+#include <mutex>
 #include <numeric>
 #include <system_error>
 
+#include "execution.h"
 #include "meshemd/util/parallel.h"
+#include "process_hooks.h"
 
 #ifdef MESHEMD_WITH_METIS
 #include <metis.h>
-#include <sys/mman.h>
-#include <sys/wait.h>
-#include <unistd.h>
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
 #endif
 
 namespace meshemd {
+
+ScopedThreadRand::ScopedThreadRand() : previous_(detail::thread_rand_requested()) {
+  detail::set_thread_rand_requested(true);
+}
+ScopedThreadRand::~ScopedThreadRand() { detail::set_thread_rand_requested(previous_); }
+
+bool thread_rand_available() { return detail::process_hooks().thread_local_rand; }
+
+namespace {
+std::mutex metis_mutex;
+}  // namespace
+
+MetisLock::MetisLock() {
+  if (!thread_rand_available()) lock_ = std::unique_lock<std::mutex>(metis_mutex);
+}
+MetisLock::~MetisLock() = default;
 
 #ifdef MESHEMD_WITH_METIS
 namespace {
@@ -77,95 +89,17 @@ Graph induced(const Graph& g, const std::vector<idx_t>& part, idx_t which, std::
   return subgraph(g, ids, local);
 }
 
-// Orders g in a child process and returns true with its permutation in `out`, or false if
-// the child could not be started or did not finish (the caller then orders g itself). The
-// fallback of run_halves where this process's rand() is not the library's: METIS draws its
-// random numbers from rand(), reseeded at every METIS call, and with the C library's
-// process-wide state two orderings in two threads would interleave their draws and change
-// from run to run, while a child process has a state of its own and gives exactly the
-// permutation of an in-process call. The child only runs METIS (malloc, rand)
-// on the parent's copy-on-write memory, writes into a shared mapping and leaves with _exit.
-struct ChildOrdering {
-  pid_t pid = -1;
-  void* shared = MAP_FAILED;
-  size_t bytes = 0;
-};
-
-// Runs job() in a child process; its result (n entries) comes back through a shared mapping.
-ChildOrdering start_child(size_t n, const std::function<std::vector<idx_t>()>& job) {
-  ChildOrdering c;
-  c.bytes = sizeof(idx_t) * (n + 1);
-  c.shared = mmap(nullptr, c.bytes, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
-  if (c.shared == MAP_FAILED) return c;
-  auto* slot = static_cast<idx_t*>(c.shared);
-  slot[0] = 0;  // set to 1 by a child that finished
-  c.pid = fork();
-  if (c.pid == 0) {
-#if defined(__GLIBC__)
-    // The parent's heap is shared copy-on-write: METIS's work memory comes from fresh
-    // mappings instead of the retained heap (memory.h), so that no page of it is copied.
-    mallopt(M_MMAP_MAX, 1 << 20);
-    mallopt(M_MMAP_THRESHOLD, 256 * 1024);
-#endif
-    try {
-      const std::vector<idx_t> p = job();
-      if (p.size() == n) {
-        std::copy(p.begin(), p.end(), slot + 1);
-        slot[0] = 1;
-      }
-    } catch (...) {
-    }
-    _exit(0);
-  }
-  return c;
-}
-
-bool finish_child(ChildOrdering& c, std::vector<idx_t>& out, idx_t n) {
-  bool ok = false;
-  if (c.pid > 0) {
-    int status = 0;
-    pid_t r;
-    do r = waitpid(c.pid, &status, 0);
-    while (r < 0 && errno == EINTR);
-    const auto* slot = static_cast<const idx_t*>(c.shared);
-    ok = r == c.pid && WIFEXITED(status) && WEXITSTATUS(status) == 0 && slot[0] == 1;
-    if (ok) out.assign(slot + 1, slot + 1 + n);
-  }
-  if (c.shared != MAP_FAILED) munmap(c.shared, c.bytes);
-  return ok;
-}
-
-// job0 and job1 (results of n0 and n1 entries) at the same time, each in a child process, the
-// parent only waiting: a parent that worked itself would write to its heap while a child
-// shares it, and pay a page copy per page written. A job whose child cannot be started or
-// fails runs here instead (the same result: see ChildOrdering).
-void run_in_two_children(bool separate, size_t n0, const std::function<std::vector<idx_t>()>& job0,
-                         std::vector<idx_t>& r0, size_t n1, const std::function<std::vector<idx_t>()>& job1,
-                         std::vector<idx_t>& r1) {
-  ChildOrdering c0, c1;
-  if (separate) {
-    c0 = start_child(n0, job0);
-    c1 = start_child(n1, job1);
-  }
-  const bool second_running = c1.pid > 0;
-  if (!second_running) {  // no child for it: run it here (and release its mapping)
-    finish_child(c1, r1, 0);
-    r1 = job1();
-  }
-  if (!finish_child(c0, r0, static_cast<idx_t>(n0))) r0 = job0();
-  if (second_running && !finish_child(c1, r1, static_cast<idx_t>(n1))) r1 = job1();
-}
-
-// job0 and job1 at the same time: in two threads, each with a rand() state of its own
-// (ScopedThreadRand), when this process's rand() is the library's; else in two child
-// processes (run_in_two_children); or one after the other in this thread.
-void run_halves(const NestedDissectionOptions& o, size_t n0, const std::function<std::vector<idx_t>()>& job0,
-                std::vector<idx_t>& r0, size_t n1, const std::function<std::vector<idx_t>()>& job1,
-                std::vector<idx_t>& r1) {
-  if (o.separate_processes && o.in_threads && thread_rand_available()) {
+// job0 and job1: at the same time in two threads, each with a rand() state of its own
+// (ScopedThreadRand), when the options and the execution policy ask for it and the process's
+// rand() is the runtime's (thread_rand_available()); else one after the other in this thread.
+// The same permutation either way: each METIS call reseeds its thread's state first.
+void run_halves(const NestedDissectionOptions& o, const std::function<std::vector<idx_t>()>& job0,
+                std::vector<idx_t>& r0, const std::function<std::vector<idx_t>()>& job1, std::vector<idx_t>& r1) {
+  if (o.parallel && detail::execution().parallel_ordering && thread_rand_available()) {
     std::future<std::vector<idx_t>> second;
     try {
-      second = std::async(std::launch::async, [&job1] {
+      second = std::async(std::launch::async, [&job1, policy = detail::execution()] {
+        const detail::ExecutionScope inherited(policy, true);
         const ScopedThreadRand own;
         return job1();
       });
@@ -183,13 +117,14 @@ void run_halves(const NestedDissectionOptions& o, size_t n0, const std::function
     }
     return;
   }
-  run_in_two_children(o.separate_processes, n0, job0, r0, n1, job1, r1);
+  r0 = job0();
+  r1 = job1();
 }
 
 std::vector<idx_t> order(Graph g, int depth, const NestedDissectionOptions& o);
 
 // Nested dissection of g with `depth` levels of parallel splits: a balanced vertex separator,
-// the two halves ordered at the same time (each in a child process), the separator last.
+// the two halves ordered at the same time (run_halves), the separator last.
 std::vector<idx_t> order(Graph g, int depth, const NestedDissectionOptions& o) {
   if (depth <= 0 || g.size() < o.parallel_min_vertices || g.adj.empty()) return node_nd(g);
   idx_t n = g.size(), sepsize = 0;
@@ -204,8 +139,8 @@ std::vector<idx_t> order(Graph g, int depth, const NestedDissectionOptions& o) {
   g = Graph{};  // the halves hold what is still needed
   std::vector<idx_t> p0, p1;
   run_halves(
-      o, static_cast<size_t>(g0.size()), [&] { return order(std::move(g0), depth - 1, o); }, p0,
-      static_cast<size_t>(g1.size()), [&] { return order(std::move(g1), depth - 1, o); }, p1);
+      o, [&] { return order(std::move(g0), depth - 1, o); }, p0, [&] { return order(std::move(g1), depth - 1, o); },
+      p1);
   std::vector<idx_t> perm;
   perm.reserve(static_cast<size_t>(n));
   for (const idx_t v : p0) perm.push_back(ids0[static_cast<size_t>(v)]);
@@ -381,7 +316,7 @@ bool parallel_split(const NestedDissectionOptions& o, size_t vertices, int depth
   return depth > 0 && static_cast<std::int64_t>(vertices) >= o.parallel_min_vertices;
 }
 
-// The same with `depth` levels of splits whose halves are ordered in child processes.
+// The same with `depth` levels of splits whose halves are ordered at the same time (run_halves).
 // first: g1_separator's result for verts at this depth, if the caller has it already.
 std::vector<idx_t> guided_parallel(const Guided& c, const std::vector<idx_t>& verts, int depth,
                                    const Separation* first = nullptr) {
@@ -395,8 +330,8 @@ std::vector<idx_t> guided_parallel(const Guided& c, const std::vector<idx_t>& ve
   }
   std::vector<idx_t> o0, o1;
   run_halves(
-      c.o, p0.size(), [&] { return guided_parallel(c, p0, depth - 1); }, o0, p1.size(),
-      [&] { return guided_parallel(c, p1, depth - 1); }, o1);
+      c.o, [&] { return guided_parallel(c, p0, depth - 1); }, o0, [&] { return guided_parallel(c, p1, depth - 1); },
+      o1);
   out = std::move(o0);
   out.insert(out.end(), o1.begin(), o1.end());
   out.insert(out.end(), sep.begin(), sep.end());
@@ -460,9 +395,11 @@ std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>& A, const N
   const Eigen::Index n = A.cols();
   if (A.rows() != n || n > std::numeric_limits<idx_t>::max() / 2) return {};
   const int threads = o.threads > 0 ? o.threads : default_threads();
-  // Every METIS call below draws from this thread's own rand() state (where the library's
-  // rand() is the process's), so that other threads' use of rand() cannot change the order.
+  // Every METIS call below draws from this thread's own rand() state where the process
+  // runtime provides one, so that other threads' use of rand() cannot change the order; without
+  // it, from the C library's process-wide state, one METIS user of the library at a time.
   const ScopedThreadRand own_rand;
+  const MetisLock metis_lock;
   int depth = 0;
   while ((1 << depth) < threads) ++depth;
   try {
@@ -473,7 +410,7 @@ std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>& A, const N
       Guided c{g1, g, o};
       // The first (parallel) split's separator needs only g1: METIS computes it here while
       // A's graph is built in a second thread (at 416k vertices 0.2 s and 0.08 s, both
-      // serial, formerly one after the other). The fork for the halves comes after the join.
+      // serial, formerly one after the other). The halves are ordered after the join.
       Separation first;
       bool have_first = false, graph_ok = false, square = false;
       auto build = [&] {
@@ -483,7 +420,10 @@ std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>& A, const N
       if (parallel_split(o, all.size(), depth)) {
         std::future<void> builder;  // (joined by its destructor if the separator throws)
         try {
-          builder = std::async(std::launch::async, build);
+          builder = std::async(std::launch::async, [&build, policy = detail::execution()] {
+            const detail::ExecutionScope inherited(policy, true);
+            build();
+          });
         } catch (const std::system_error&) {  // no thread to be had: built afterwards
         }
         have_first = g1_separator(c, all, o.split_imbalance, all, first);  // (all: its own positions)

@@ -6,7 +6,8 @@
 #include <vector>
 
 #include "blas.h"
-#include "meshemd/solver/blas_threads.h"
+#include "blas_threads.h"
+#include "execution.h"
 
 namespace meshemd::detail {
 

@@ -1,24 +1,17 @@
 #include "meshemd/util/parallel.h"
 
+#include "solver/execution.h"
+
 #include <algorithm>
-#include <cstdlib>
 #include <exception>
 #include <thread>
 #include <vector>
 
-#if defined(__linux__)
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-#endif
 
 namespace meshemd {
 
 int default_threads() {
-  if (const char* e = std::getenv("MESHEMD_THREADS")) {
-    const int t = std::atoi(e);
-    if (t >= 1) return std::min(t, 64);
-  }
+  if (const int t = detail::execution().threads; t >= 1) return std::min(t, 64);
   const unsigned h = std::thread::hardware_concurrency();
   return h == 0 ? 1 : static_cast<int>(std::min(h, 8u));
 }
@@ -34,7 +27,9 @@ void parallel_chunks(std::int64_t n, const std::function<void(std::int64_t, std:
     return;
   }
   std::vector<std::exception_ptr> errors(static_cast<size_t>(k));
+  const ExecutionPolicy policy = detail::execution();
   auto run = [&](int c) {
+    const detail::ExecutionScope inherited(policy, true);  // (the calling thread's own, again)
     const std::int64_t b = n * c / k, e = n * (c + 1) / k;
     try {
       body(b, e);
@@ -49,14 +44,6 @@ void parallel_chunks(std::int64_t n, const std::function<void(std::int64_t, std:
   for (auto& w : workers) w.join();
   for (auto& err : errors)
     if (err) std::rethrow_exception(err);
-}
-
-void lower_this_thread_priority() {
-#if defined(__linux__)
-  // Linux keeps a nice value per thread; PRIO_PROCESS with a thread id sets that thread's.
-  const auto tid = static_cast<id_t>(syscall(SYS_gettid));
-  (void)setpriority(PRIO_PROCESS, tid, 19);  // best effort: the work is the same either way
-#endif
 }
 
 }  // namespace meshemd

@@ -23,15 +23,20 @@ enum class FeatureSource { Auto, None, Given };
 /// whole surface), and 20 vertex-update steps after the reconstruction (not in the paper:
 /// fandisk K = 0.1 4.46°/0.80e-3 without, 1.41°/0.33e-3 with, means of seeds 1-3).
 struct DenoiseOptions {
-  DenoiseOptions() {
-    fpmd.tau = 0.3;
-    fpmd.t = 0.6;
-    fpmd.lambda = 1.0;
-    fpmd.weight_floor = 0.03;
-    reconstruction.mu = 3.0;
-  }
-  FpmdOptions fpmd;                     ///< levels 3, t 0.6, τ 0.3, λ 1 (see above)
-  ReconstructionOptions reconstruction; ///< μ 3, ν 1
+  /// levels 3, t 0.6, τ 0.3, λ 1, weight floor 0.03 (see above)
+  FpmdOptions fpmd = [] {
+    FpmdOptions o;
+    o.t = 0.6;
+    o.tau = 0.3;
+    o.lambda = 1.0;
+    o.weight_floor = 0.03;
+    return o;
+  }();
+  ReconstructionOptions reconstruction = [] {  ///< μ 3, ν 1
+    ReconstructionOptions o;
+    o.mu = 3.0;
+    return o;
+  }();
   ReconstructionTarget target = ReconstructionTarget::Paper;
   FeatureSource features = FeatureSource::Auto;
   FeatureOptions feature_options;
@@ -52,6 +57,9 @@ struct DenoiseOptions {
   double vertex_update_normal_sigma = 0.35;
   double vertex_update_sigma_scale = 2.0;
   double vertex_update_sigma_floor = 0.1;
+  /// Threads and process-wide settings of the whole call (those of `fpmd` and `reconstruction`
+  /// are not used under it).
+  ExecutionPolicy execution;
   std::string validate() const;
 };
 

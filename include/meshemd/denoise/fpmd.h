@@ -42,6 +42,7 @@ struct FpmdOptions {
   bool parallel_envelopes = true;  ///< see EmdOptions::parallel_envelopes
   bool reuse_analysis = true;      ///< see EmdOptions::reuse_analysis
   bool reduced_systems = true;     ///< see EmdOptions::reduced_systems
+  ExecutionPolicy execution;       ///< see EmdOptions::execution
   std::string validate() const;
 };
 

@@ -36,6 +36,8 @@ struct EmdOptions {
   /// Values closer than tie_tolerance * max|g| count as equal when extrema are located
   /// (find_extrema), which makes the decomposition independent of round-off on flat regions.
   double tie_tolerance = 1e-9;
+  /// Threads and process-wide settings the call may use (not the method's parameters).
+  ExecutionPolicy execution;
   /// Empty if valid, else what is wrong.
   std::string validate() const;
 };

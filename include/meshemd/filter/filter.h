@@ -48,7 +48,7 @@ Eigen::VectorXd region_weights_sphere(const Mesh& mesh, const Eigen::Vector3d& c
                                       double radius, double width);
 
 /// Detail of Eq. 20: d = sum_{i<=k} f_i (k clipped to the IMFs present).
-Eigen::VectorXd detail(const Decomposition& d, int k);
+Eigen::VectorXd detail_signal(const Decomposition& d, int k);
 
 /// One decomposition and one reconstruction factorisation for any number of filters.
 class SurfaceFilter {

@@ -69,8 +69,11 @@ struct ReconstructionOptions {
   int cg_max_iterations = 2000;
   /// Fill-reducing ordering of M. AMD: cheapest analysis, for one or a few solves. METIS:
   /// dearer analysis, faster solves; for interactive sessions with many filters on one mesh
-  /// (BM_SecondFilter in bench_core). MESHEMD_ORDERING overrides it for comparisons.
+  /// (BM_SecondFilter in bench_core). ExecutionPolicy::ordering overrides it for comparisons.
   Ordering ordering = Ordering::Amd;
+  /// Threads and process-wide settings the reconstructor may use, for its precompute and for
+  /// every later solve.
+  ExecutionPolicy execution;
   /// Empty if valid, else what is wrong.
   std::string validate() const;
 };

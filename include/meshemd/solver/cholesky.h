@@ -12,30 +12,12 @@
 #include <Eigen/Core>
 #include <Eigen/Sparse>
 
+#include "meshemd/solver/execution_policy.h"
+
 namespace meshemd {
 
 struct SeparatorGraph;
 struct PermutedLower;
-
-/// Fill-reducing ordering of the symbolic analysis (CHOLMOD only; Eigen's fallback uses AMD).
-enum class Ordering {
-  Default,  ///< CHOLMOD's default strategy (AMD, METIS tried if AMD fills badly)
-  Amd,      ///< approximate minimum degree
-  Metis,    ///< METIS nested dissection, its halves ordered in parallel (ordering.h) when this
-            ///< build links METIS, else through CHOLMOD
-  MetisCholmod,  ///< METIS nested dissection called by CHOLMOD (one thread)
-};
-
-/// Supernodal amalgamation of the symbolic analysis (CHOLMOD's relaxed supernodes; CHOLMOD
-/// builds only). Two adjacent supernodes of ns columns in all are merged when ns <= nrelax[0],
-/// or the merge adds no zero entry, or z (the merged supernode's fraction of zero entries)
-/// < zrelax[0] with ns <= nrelax[1], or z < zrelax[1] with ns <= nrelax[2], or z < zrelax[2].
-enum class Amalgamation {
-  Auto,     ///< Wide for matrices of at most kWideAmalgamationMaxRows rows, else Cholmod
-  Cholmod,  ///< CHOLMOD's defaults: nrelax 4 / 16 / 48, zrelax 0.8 / 0.1 / 0.05
-  Wide,     ///< nrelax 16 / 64 / 128, zrelax 0.8 / 0.3 / 0.1: fewer, larger supernodes, more
-            ///< zeros stored and multiplied
-};
 
 class CholeskySolver {
  public:
@@ -49,11 +31,11 @@ class CholeskySolver {
   /// (BENCHMARKS.md, fourteenth session).
   static constexpr Eigen::Index kWideAmalgamationMaxRows = 200000;
   explicit CholeskySolver(Ordering ordering = Ordering::Default);
-  /// `preferred`, unless the environment variable MESHEMD_ORDERING (default|amd|metis|metis-cholmod)
-  /// overrides it (for benchmarks that compare orderings).
-  static Ordering ordering_or_env(Ordering preferred);
-  /// The amalgamation of the analyses that follow (Auto unless set; the environment variable
-  /// MESHEMD_AMALGAMATION=auto|cholmod|wide overrides Auto, for benchmarks that compare them).
+  /// `preferred`, unless the calling thread's execution policy sets an ordering for every
+  /// analysis (ExecutionPolicy::ordering, for benchmarks that compare orderings).
+  static Ordering ordering_for(Ordering preferred);
+  /// The amalgamation of the analyses that follow (Auto unless set: then the execution
+  /// policy's, whose default is Auto).
   void set_amalgamation(Amalgamation a) { amalgamation_ = a; }
   Amalgamation amalgamation() const { return amalgamation_; }
   /// Whether an analysis of a matrix of this many rows merges supernodes widely.
@@ -119,9 +101,10 @@ class CholeskySolver {
   /// subtrees are split between two threads, each reading its part of the factor
   /// (src/solver/supernodal_solve.h); a solve with a few right-hand sides is bound by what
   /// one core can read of the factor. For callers not already running parallel work. Falls
-  /// back to solve() for factors below kParallelSolveMinNonzeros (CHOLMOD's lnz), one thread
-  /// (MESHEMD_THREADS=1), a simplicial factor or a build without CHOLMOD and BLAS. Agrees with
-  /// solve() to round-off.
+  /// back to solve() for factors below kParallelSolveMinNonzeros (CHOLMOD's lnz), where the
+  /// execution policy allows no two BLAS users at once (one thread, or a multi-threaded BLAS
+  /// the library may not set), a simplicial factor or a build without CHOLMOD and BLAS.
+  /// Agrees with solve() to round-off.
   Eigen::MatrixXd solve_parallel(const Eigen::MatrixXd& B) const;
   static constexpr double kParallelSolveMinNonzeros = 1e6;
 

@@ -6,21 +6,18 @@
 /// 416k vertices). Nested dissection splits the graph by a vertex separator and orders the
 /// two halves independently, so the halves can be ordered at the same time: one
 /// METIS_ComputeVertexSeparator on the whole graph (balanced, ~7 % of the sequential time),
-/// then METIS_NodeND on each half at the same time, the separator numbered last. METIS draws
-/// random numbers from the C library's rand(), whose state is process-wide, so two threads
-/// would change each other's orderings from run to run: the library defines rand() and srand()
-/// with a state per thread inside a ScopedThreadRand (below), and the halves are ordered in two
-/// threads each in one. Where this process's rand() is not the library's (a build whose
-/// definition the dynamic linker did not choose), each half is ordered in a child process
-/// (fork), which has a state of its own. Either way the permutation is exactly that of
-/// ordering the halves one after the other in this process (the fallback if a thread or child
-/// cannot be started or fails). MESHEMD_THREADS=1 (parallel.h) orders with one METIS_NodeND
-/// call and starts neither.
+/// then the two halves at the same time, the separator numbered last. METIS draws random
+/// numbers from the C library's rand(), whose state is process-wide, so two threads would
+/// change each other's orderings from run to run: the halves are ordered in two threads only
+/// where the process runtime (meshemd/runtime/process_runtime.h) gives rand() a state per
+/// thread inside a ScopedThreadRand, and one after the other otherwise. The permutation is the
+/// same either way. ExecutionPolicy::threads = 1 orders on the calling thread alone.
 /// Given a SeparatorGraph (the mesh's 1-ring for a 2-ring pattern), the dissection is done by
 /// this file's own recursion instead: separators of the sparser graph, thickened, and
 /// METIS_NodeND only on the small parts at the bottom (fewer flops and a faster analysis on
-/// meshes, BENCHMARKS.md).
+/// meshes: docs/performance.md).
 #include <cstdint>
+#include <mutex>
 #include <vector>
 
 #include <Eigen/Sparse>
@@ -28,18 +25,16 @@
 namespace meshemd {
 
 struct NestedDissectionOptions {
-  int threads = 0;  ///< orderings at once: 0 default_threads(); 1 one METIS_NodeND call
+  int threads = 0;  ///< orderings at once: 0 the execution policy's threads; 1 one METIS_NodeND call
   std::int64_t parallel_min_vertices = 20000;  ///< smaller graphs: one METIS_NodeND call
   /// Balance of each parallel split (METIS's ufactor, in 1/1000): 30 keeps the larger half
   /// within 3 % of the smaller, so both orderings finish together (METIS's default, 200, left
   /// armadillo-416k at 244k / 171k).
   int split_imbalance = 30;
-  /// Order the halves of each split at the same time (false: one after the other in this
-  /// thread; the same permutation, for tests and for hosts that must not fork).
-  bool separate_processes = true;
-  /// With separate_processes: the halves in two threads when thread_rand_available(), else
-  /// (or with false) in two child processes. The same permutation either way.
-  bool in_threads = true;
+  /// Order the halves of each split at the same time in two threads, where the execution
+  /// policy allows it (parallel_ordering) and thread_rand_available(); false, or otherwise: one
+  /// after the other in this thread. The same permutation either way.
+  bool parallel = true;
   /// With a separator graph (below): parts of at most this many vertices are ordered by
   /// METIS_NodeND on their subgraph of A; larger ones are split by a separator of the
   /// separator graph's subgraph with imbalance `leaf_imbalance` (METIS's ufactor; the parallel
@@ -59,10 +54,11 @@ struct NestedDissectionOptions {
   bool square_shortcut = true;
 };
 
-/// Within its scope, the calling thread's rand() and srand() (those METIS calls) draw from and
-/// seed a state of the thread's own, with the C library's generator: a METIS call there draws
-/// exactly the numbers it would draw alone in the process (src/solver/thread_rand.cpp). Outside
-/// any such scope rand() and srand() are the C library's, with its process-wide state.
+/// Within its scope, where the process runtime is installed, the calling thread's rand() and
+/// srand() (those METIS calls) draw from and seed a state of the thread's own, with the C
+/// library's generator: a METIS call there draws exactly the numbers it would draw alone in the
+/// process (src/runtime/thread_rand.cpp). Outside any such scope, and without the runtime,
+/// rand() and srand() are the C library's, with its process-wide state.
 class ScopedThreadRand {
  public:
   ScopedThreadRand();
@@ -73,9 +69,24 @@ class ScopedThreadRand {
  private:
   bool previous_;
 };
-/// Whether the process's rand() and srand(), those libmetis calls, are the library's (then
-/// ScopedThreadRand applies to METIS).
+/// Whether the process's rand() and srand(), those libmetis calls, are the process runtime's
+/// (then ScopedThreadRand applies to METIS).
 bool thread_rand_available();
+
+/// Held around the library's METIS calls (its nested dissection, CHOLMOD's METIS orderings)
+/// where thread_rand_available() is false: one at a time, each reseeding the process-wide
+/// rand() state as METIS does, so that orderings stay the same from run to run. Nothing where
+/// each thread has its own state.
+class MetisLock {
+ public:
+  MetisLock();
+  ~MetisLock();
+  MetisLock(const MetisLock&) = delete;
+  MetisLock& operator=(const MetisLock&) = delete;
+
+ private:
+  std::unique_lock<std::mutex> lock_;
+};
 
 /// A sparser graph on A's vertices in which to look for separators (compressed adjacency, both
 /// directions, no self loops; the arrays stay the caller's): the mesh's 1-ring for the 2-ring

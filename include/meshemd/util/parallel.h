@@ -6,8 +6,8 @@
 
 namespace meshemd {
 
-/// Number of threads parallel_chunks uses by default: MESHEMD_THREADS if set (>= 1), else the
-/// hardware's, at most 8; 1 if unknown.
+/// Number of threads parallel_chunks uses by default: the calling thread's execution policy's
+/// (ExecutionPolicy::threads) if >= 1, else the hardware's, at most 8; 1 if unknown.
 int default_threads();
 
 /// Runs body(begin, end) on contiguous chunks of [0, n), one per thread (the calling thread
@@ -17,11 +17,5 @@ int default_threads();
 /// thrown by a chunk is rethrown after all chunks finished.
 void parallel_chunks(std::int64_t n, const std::function<void(std::int64_t, std::int64_t)>& body,
                      int threads = 0, std::int64_t min_chunk = 2048);
-
-/// Lowers the calling thread's scheduling priority to the lowest (Linux: nice 19 for this
-/// thread alone), so that work it does in the background takes what the other threads leave
-/// of the cores and slows them by little. Cannot be undone by the thread (raising a priority
-/// needs privileges): for threads that end with their task. No effect elsewhere.
-void lower_this_thread_priority();
 
 }  // namespace meshemd

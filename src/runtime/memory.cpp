@@ -1,8 +1,7 @@
-#include "meshemd/util/memory.h"
+#include "meshemd/runtime/memory.h"
 
 #include <cstdint>
 #include <cstdlib>  // defines __GLIBC__ on glibc systems
-#include <cstring>
 #include <fstream>
 #include <string>
 
@@ -14,7 +13,7 @@
 #include <unistd.h>
 #endif
 
-namespace meshemd {
+namespace meshemd::runtime {
 
 bool retain_freed_memory() {
 #if defined(__GLIBC__)
@@ -46,10 +45,11 @@ std::string first_line(const char* path) {
 std::size_t heap_on_huge_pages() {
 #if defined(__GLIBC__) && defined(__linux__) && defined(MADV_HUGEPAGE)
   if (!retain_freed_memory()) return 0;
-  if (const char* e = std::getenv("MESHEMD_HUGE_PAGES"); e && std::strcmp(e, "0") == 0) return 0;
   // Only where huge pages are given on request: with "[always]" the heap has them anyway,
   // with "[never]" not at all; under strict overcommit the reservation would be charged.
-  if (first_line("/sys/kernel/mm/transparent_hugepage/enabled").find("[madvise]") == std::string::npos) return 0;
+  if (first_line("/sys/kernel/mm/transparent_hugepage/enabled").find("[madvise]") ==
+      std::string::npos)
+    return 0;
   if (first_line("/proc/sys/vm/overcommit_memory") == "2") return 0;
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
   if (pages <= 0 || page <= 0) return 0;
@@ -61,7 +61,8 @@ std::size_t heap_on_huge_pages() {
   constexpr std::uintptr_t huge = std::uintptr_t{2} << 20;
   const auto begin = (reinterpret_cast<std::uintptr_t>(p) + huge - 1) & ~(huge - 1);
   const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(huge - 1);
-  const bool ok = end > begin && madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE) == 0;
+  const bool ok =
+      end > begin && madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE) == 0;
   std::free(p);
   return ok ? end - begin : 0;
 #else
@@ -70,4 +71,4 @@ std::size_t heap_on_huge_pages() {
 #endif
 }
 
-}  // namespace meshemd
+}  // namespace meshemd::runtime
