@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "meshemd/core/errors.h"
+#include "meshemd/errors.h"
 #include "meshemd/operators/surface_operators.h"
 
 namespace meshemd::cli {

@@ -32,7 +32,7 @@ StageTimer make_timer(const CommonOptions& common);
 
 }  // namespace meshemd::cli
 
-#include "meshemd/emd/emd.h"
+#include "meshemd/decompose/emd.h"
 #include "meshemd/reconstruct/reconstruct.h"
 
 namespace meshemd::cli {

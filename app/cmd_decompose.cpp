@@ -6,11 +6,11 @@
 
 #include "cli_common.h"
 #include "commands.h"
-#include "meshemd/core/errors.h"
-#include "meshemd/core/signal.h"
+#include "meshemd/errors.h"
+#include "meshemd/operators/signal.h"
 #include "meshemd/denoise/features.h"
-#include "meshemd/denoise/fpmd.h"
-#include "meshemd/emd/coordinates.h"
+#include "meshemd/decompose/fpmd.h"
+#include "meshemd/decompose/coordinate_emd.h"
 #include "meshemd/filter/filter.h"
 
 namespace meshemd::cli {
@@ -70,10 +70,11 @@ Runner register_decompose(CLI::App& app) {
       timer.start("signal");
       const Eigen::VectorXd s = mean_curvature_signal(ops, mesh.V, so);
       Decomposition d;
+      DecompositionContext context;  // the envelopes' analysis, for the reconstruction of --meshes
       std::vector<int> features;
       if (o->method == "emd") {
         timer.start("emd");
-        d = emd(ops, s, o->emd, emd_progress(timer));
+        d = emd(ops, s, o->emd, emd_progress(timer), &context);
       } else {
         timer.start("features");
         if (o->features == "auto") features = detect_features(mesh, ops.topology);
@@ -89,7 +90,8 @@ Runner register_decompose(CLI::App& app) {
                  timer.showing() ? FpmdProgress([tp](int k, int mx, int mn) {
                    tp->note("level " + std::to_string(k) + ": " + std::to_string(mx) + " maxima, " + std::to_string(mn) + " minima");
                  })
-                                 : FpmdProgress());
+                                 : FpmdProgress(),
+                 &context);
         r["feature_vertices"] = features.size();
       }
       timer.start("write");
@@ -105,7 +107,7 @@ Runner register_decompose(CLI::App& app) {
       write_mesh(o->output, mesh, wo);
       if (!o->meshes.empty()) {
         timer.start("reconstruct");
-        const SurfaceReconstructor rec(mesh, ops, ro, d.analysis.get());
+        const SurfaceReconstructor rec(mesh, ops, ro, &context);
         auto write_signal_mesh = [&](const Eigen::VectorXd& sig, const std::string& name) {
           WriteOptions mw = wo;
           mw.fields = {{"signal", sig}};

@@ -1,10 +1,10 @@
 // meshemd features / noise / compare / denoise: sharp features, synthetic noise, quality
-// metrics and feature-preserving denoising (paper §4.2.1.1, §6.3; SPEC §6-§10).
+// metrics and feature-preserving denoising (paper §4.2.1.1, §6.3; docs/method.md §6-§10).
 #include <memory>
 
 #include "cli_common.h"
 #include "commands.h"
-#include "meshemd/core/errors.h"
+#include "meshemd/errors.h"
 #include "meshemd/denoise/denoise.h"
 #include "meshemd/metrics/compare.h"
 #include "meshemd/metrics/noise.h"

@@ -7,10 +7,10 @@
 
 #include "cli_common.h"
 #include "commands.h"
-#include "meshemd/core/errors.h"
-#include "meshemd/core/signal.h"
+#include "meshemd/errors.h"
+#include "meshemd/operators/signal.h"
 #include "meshemd/denoise/features.h"
-#include "meshemd/emd/coordinates.h"
+#include "meshemd/decompose/coordinate_emd.h"
 #include "meshemd/filter/filter.h"
 
 namespace meshemd::cli {
@@ -102,10 +102,11 @@ Runner register_filter(CLI::App& app) {
       timer.start("signal");
       const Eigen::VectorXd s = mean_curvature_signal(ops, mesh.V, so);
       timer.start("emd");
-      Decomposition d = emd(ops, s, o->emd, emd_progress(timer));
+      DecompositionContext context;
+      Decomposition d = emd(ops, s, o->emd, emd_progress(timer), &context);
       r["decomposition"] = decomposition_json(d);
       timer.start("factorize");
-      const SurfaceFilter filter(mesh, ops, std::move(d), ro);
+      const SurfaceFilter filter(mesh, ops, std::move(d), ro, &context);
       for (size_t i = 0; i < filters.size(); ++i) {
         timer.start("filter_" + std::to_string(i + 1));
         const Eigen::VectorXd s2 = regions ? apply_local_gains(filter.decomposition(), blend_gains(weights, filters[i].second, outside))

@@ -3,7 +3,7 @@
 
 #include "cli_common.h"
 #include "commands.h"
-#include "meshemd/core/errors.h"
+#include "meshemd/errors.h"
 #include "meshemd/generators/generators.h"
 
 namespace meshemd::cli {

@@ -4,7 +4,8 @@
 
 #include "cli_common.h"
 #include "commands.h"
-#include "meshemd/core/errors.h"
+#include "meshemd/errors.h"
+#include "meshemd/linalg/cholesky_solver.h"
 #include "meshemd/reconstruct/reconstruct.h"
 
 namespace meshemd::cli {

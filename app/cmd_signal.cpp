@@ -4,7 +4,7 @@
 
 #include "cli_common.h"
 #include "commands.h"
-#include "meshemd/core/signal.h"
+#include "meshemd/operators/signal.h"
 
 namespace meshemd::cli {
 

@@ -4,8 +4,8 @@
 
 #include "cli_common.h"
 #include "commands.h"
-#include "meshemd/core/errors.h"
-#include "meshemd/core/signal.h"
+#include "meshemd/errors.h"
+#include "meshemd/operators/signal.h"
 #include "meshemd/filter/filter.h"
 
 namespace meshemd::cli {

@@ -3,7 +3,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "meshemd/core/errors.h"
+#include "meshemd/errors.h"
 
 namespace meshemd::cli {
 
@@ -42,13 +42,11 @@ ProcessSetup setup_from_environment() {
   if (const char* v = variable("MESHEMD_AMALGAMATION")) {
     const std::string a = v;
     if (a == "auto")
-      s.policy.amalgamation = Amalgamation::Auto;
+      s.policy.wide_supernodes = true;
     else if (a == "cholmod")
-      s.policy.amalgamation = Amalgamation::Cholmod;
-    else if (a == "wide")
-      s.policy.amalgamation = Amalgamation::Wide;
+      s.policy.wide_supernodes = false;
     else
-      bad("MESHEMD_AMALGAMATION", a, "auto, cholmod or wide");
+      bad("MESHEMD_AMALGAMATION", a, "auto or cholmod");
   }
   if (const char* v = variable("MESHEMD_HUGE_PAGES")) {
     const std::string h = v;

@@ -3,7 +3,7 @@
 // MESHEMD_AMALGAMATION and MESHEMD_HUGE_PAGES mapped onto the execution policy and the process
 // runtime's options (README.md, "Environment").
 #include "meshemd/runtime/process_runtime.h"
-#include "meshemd/solver/execution_policy.h"
+#include "meshemd/linalg/execution_policy.h"
 
 namespace meshemd::cli {
 

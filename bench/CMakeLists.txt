@@ -8,3 +8,7 @@ target_link_libraries(meshemd_table1 PRIVATE meshemd::meshemd meshemd_app_enviro
 # The same rows with the library alone: no process runtime, the default ExecutionPolicy.
 add_executable(meshemd_table1_library table1.cpp)
 target_link_libraries(meshemd_table1_library PRIVATE meshemd::meshemd meshemd_warnings ${CMAKE_DL_LIBS})
+# The benchmarks time internals too (src/ private headers).
+foreach(t meshemd_bench_core meshemd_table1 meshemd_table1_library)
+  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+endforeach()

@@ -12,6 +12,8 @@
 #include "environment.h"
 #include "meshemd/meshemd.h"
 #include "meshemd/runtime/process_runtime.h"
+#include "linalg/constrained_quadratic_solver.h"
+#include "linalg/sparse_cholesky.h"
 
 namespace {
 
@@ -71,7 +73,7 @@ void BM_FactorizeOrdering(benchmark::State& state) {
   const Ordering ord = state.range(1) == 1 ? Ordering::Amd : state.range(1) == 2 ? Ordering::Metis : Ordering::Default;
   double analyze = 0, refactor = 0;
   for (auto _ : state) {
-    CholeskySolver s(ord);
+    SparseCholesky s(ord);
     auto t0 = std::chrono::steady_clock::now();
     s.analyze(A);
     auto t1 = std::chrono::steady_clock::now();
@@ -101,11 +103,13 @@ void BM_Emd(benchmark::State& state) {
 // the reconstruction's factorisation are set up once, outside the timing; the first filter is
 // run before timing too). arg 0: armadillo Loop x1 (104,002 vertices, closed), 1:
 // mannequin-devil Loop x1 (51,841, open: Woodbury path), 2: bunny00 Loop x1 (150,818,
-// closed); arg 1: ordering of the
-// reconstruction's factorisation, 1 = AMD (the default), 2 = METIS; arg 2: k of the solve
-// tolerance 10^-k (11, the default; 13, before the third session: one refinement solve more).
+// closed); arg 1: the reconstruction's analysis, 0 = the decomposition's copied from its
+// DecompositionContext (as `meshemd filter` does), 1 = its own with AMD (the reconstructor's
+// default), 2 = its own with METIS; arg 2: k of the solve tolerance 10^-k (11, the default;
+// 13: one refinement solve more).
 void BM_SecondFilter(benchmark::State& state) {
   static std::map<int64_t, Decomposition> decompositions;
+  static std::map<int64_t, DecompositionContext> contexts;
   static std::map<int64_t, std::unique_ptr<SurfaceFilter>> cache;
   auto& filter = cache[state.range(0) * 1000 + state.range(1) * 100 + state.range(2)];
   if (!filter) {
@@ -114,11 +118,14 @@ void BM_SecondFilter(benchmark::State& state) {
     const SurfaceOperators ops = build_surface_operators(m);
     const Eigen::VectorXd s = mean_curvature_signal(ops, m.V);
     auto& d = decompositions[state.range(0)];
-    if (d.imfs.empty()) d = emd(ops, s);
+    DecompositionContext& context = contexts[state.range(0)];
+    if (d.imfs.empty()) d = emd(ops, s, {}, {}, &context);
+    // Ordering of M: 0 the decomposition's analysis copied (what `meshemd filter` does), 1 AMD,
+    // 2 METIS (ReconstructionOptions::ordering).
     ReconstructionOptions ro;
     ro.ordering = state.range(1) == 2 ? Ordering::Metis : Ordering::Amd;
     ro.cg_tolerance = std::pow(10.0, -static_cast<double>(state.range(2)));
-    filter = std::make_unique<SurfaceFilter>(m, ops, d, ro);
+    filter = std::make_unique<SurfaceFilter>(m, ops, d, ro, state.range(1) == 0 ? &context : nullptr);
     benchmark::DoNotOptimize(filter->apply({0, 1, 1}, ReconstructionTarget::Delta).data());
   }
   double gain = 0;
@@ -197,7 +204,7 @@ void BM_DetectFeatures(benchmark::State& state) {
 BENCHMARK(BM_FpmdLevelSystem)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FpmdEnvelopePair)->ArgsProduct({{1, 0}, {1, 0}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DetectFeatures)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SecondFilter)->ArgsProduct({{0, 1, 2}, {1, 2}, {11, 13}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SecondFilter)->ArgsProduct({{0, 1, 2}, {0, 1, 2}, {11, 13}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FactorizeOrdering)->ArgsProduct({{2}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Emd)->Arg(3)->Arg(4)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Operators)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);

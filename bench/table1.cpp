@@ -24,13 +24,14 @@
 #include <vector>
 
 #include "meshemd/denoise/denoise.h"
-#include "meshemd/emd/envelope.h"
-#include "meshemd/emd/extrema.h"
+#include "decompose/envelope.h"
+#include "meshemd/decompose/extrema.h"
 #include "meshemd/meshemd.h"
 #ifdef MESHEMD_TABLE1_RUNTIME
 #include "environment.h"
 #include "meshemd/runtime/memory.h"
 #include "meshemd/runtime/process_runtime.h"
+#include "linalg/constrained_quadratic_solver.h"
 #endif
 #include <dlfcn.h>
 
@@ -146,7 +147,7 @@ int main(int argc, char** argv) {
     // on one heap, and made this pipeline, whose factors are faulted in afresh each time, 25-50 %
     // slower at 30k vertices. The allocator of the C library's default.
     setup.policy.threads = 1;
-    setup.policy.amalgamation = Amalgamation::Cholmod;
+    setup.policy.wide_supernodes = false;
     setup.runtime.huge_pages = setup.runtime.retain_freed_memory = false;
     if (const auto set = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) set(1);
   }
@@ -173,14 +174,15 @@ int main(int argc, char** argv) {
       const Eigen::VectorXd s = mean_curvature_signal(ops, mesh.V);
       const double t2 = now();
       Decomposition d;
+      DecompositionContext context;
       if (method == "emd") {
-        d = emd(ops, s, eo);
+        d = emd(ops, s, eo, {}, &context);
       } else {
         const std::vector<int> feat = detect_features(mesh, ops.topology);
-        d = fpmd(ops, s, feat, fo);
+        d = fpmd(ops, s, feat, fo, {}, &context);
       }
       const double t3 = now();
-      const SurfaceReconstructor rec(mesh, ops, ro, share_analysis ? d.analysis.get() : nullptr);
+      const SurfaceReconstructor rec(mesh, ops, ro, share_analysis ? &context : nullptr);
       const Eigen::MatrixXd V = rec.reconstruct(d.residue, ReconstructionTarget::Delta);
       const double t4 = now();
       levels = static_cast<int>(d.imfs.size());

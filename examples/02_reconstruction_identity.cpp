@@ -1,6 +1,6 @@
 // Example 2: how far each reconstruction target moves a mesh when the signal is left
 // unchanged (s' = s), with and without the projected boundary rows, and how much the boundary
-// moves with ν = 1 against ν = μ (SPEC §5). Prints a Markdown table; docs/reconstruction.md
+// moves with ν = 1 against ν = μ (docs/method.md §5). Prints a Markdown table; docs/reconstruction.md
 // quotes it. Usage: meshemd_example_reconstruction MESH...
 #include <cstdio>
 

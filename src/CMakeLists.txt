@@ -1,46 +1,50 @@
 add_library(meshemd
-  core/errors.cpp
-  core/mesh.cpp
+  errors.cpp
+  mesh.cpp
   io/mesh_io.cpp
   io/format_off.cpp
   io/format_obj.cpp
   io/format_ply.cpp
   io/format_stl.cpp
   io/atomic_file.cpp
+  generators/generators.cpp
+  generators/subdivision.cpp
   operators/topology.cpp
   operators/cotan_laplacian.cpp
   operators/voronoi_areas.cpp
   operators/vertex_normals.cpp
   operators/kring.cpp
-  operators/surface_operators.cpp
   operators/edge_distance.cpp
-  emd/extrema.cpp
-  emd/envelope.cpp
-  emd/emd.cpp
-  emd/coordinates.cpp
+  operators/surface_operators.cpp
+  operators/signal.cpp
+  linalg/execution.cpp
+  linalg/process_hooks.cpp
+  linalg/blas_threads.cpp
+  linalg/ordering.cpp
+  linalg/sparse_cholesky.cpp
+  linalg/supernodal_solve.cpp
+  linalg/inverse_gram.cpp
+  linalg/gram.cpp
+  linalg/constrained_quadratic_solver.cpp
+  linalg/cholesky_solver.cpp
+  linalg/constrained_quadratic.cpp
+  decompose/context.cpp
+  decompose/extrema.cpp
+  decompose/envelope.cpp
+  decompose/emd.cpp
+  decompose/fpmd.cpp
+  decompose/coordinate_emd.cpp
+  reconstruct/reconstruct.cpp
   filter/filter.cpp
   denoise/features.cpp
-  denoise/fpmd.cpp
-  denoise/denoise.cpp
   denoise/vertex_update.cpp
+  denoise/denoise.cpp
   metrics/noise.cpp
   metrics/compare.cpp
-  core/signal.cpp
-  reconstruct/reconstruct.cpp
-  solver/cholesky.cpp
-  solver/supernodal_solve.cpp
-  solver/inverse_gram.cpp
-  solver/ordering.cpp
-  solver/gram.cpp
-  solver/blas_threads.cpp
-  solver/execution.cpp
-  solver/process_hooks.cpp
-  generators/generators.cpp
-  generators/subdivision.cpp
   util/colormap.cpp
   util/progress.cpp
-  util/spatial_order.cpp
   util/parallel.cpp
+  util/spatial_order.cpp
   util/vector_exp.cpp
 )
 add_library(meshemd::meshemd ALIAS meshemd)

@@ -17,6 +17,8 @@ add_executable(meshemd_tests
 )
 target_link_libraries(meshemd_tests PRIVATE meshemd::meshemd meshemd::runtime GTest::gtest meshemd_warnings
   ${CMAKE_DL_LIBS})
+# The unit tests test internals too (src/ private headers).
+target_include_directories(meshemd_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(meshemd_tests PRIVATE
   MESHEMD_DATA_DIR="${PROJECT_SOURCE_DIR}/data/cgal/meshes"
   MESHEMD_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")

@@ -1,4 +1,4 @@
-// FPMD (Algorithm 2), sharp features and denoising (SPEC §4, §6, §7).
+// FPMD (Algorithm 2), sharp features and denoising (docs/method.md §4, §6, §7).
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -13,10 +13,10 @@
 #include <utility>
 
 #include "meshemd/denoise/denoise.h"
-#include "meshemd/denoise/fpmd.h"
+#include "meshemd/decompose/fpmd.h"
 #include "meshemd/metrics/compare.h"
 #include "meshemd/metrics/noise.h"
-#include "meshemd/util/vector_exp.h"
+#include "util/vector_exp.h"
 #include "test_helpers.h"
 
 using namespace meshemd;
@@ -349,7 +349,7 @@ TEST(Denoise, LowersEaAndEvBelowTheNoisyInputAndBilateral) {
                 q0.ev * 1e3, q1.ea_degrees, q1.ev * 1e3, qb.ea_degrees, qb.ev * 1e3);
     EXPECT_LT(q1.ea_degrees, q0.ea_degrees) << name;
     EXPECT_LT(q1.ev, q0.ev) << name;
-    // The goal on CAD: better than bilateral mesh denoising on both measures.
+    // The goal on CAD: better than bilateral mesh denoising on both measures.
     EXPECT_LT(q1.ea_degrees, qb.ea_degrees) << name;
     EXPECT_LT(q1.ev, qb.ev) << name;
   }

@@ -1,4 +1,8 @@
-// EMD on surfaces (Algorithm 1, SPEC §3): exact sums, envelopes against an independent dense
+// EMD on surfaces (Algorithm 1, docs/method.md §3): exact sums, envelopes against an independent dense
+#include "decompose/envelope.h"
+#include "linalg/constrained_quadratic_solver.h"
+#include "linalg/ordering.h"
+#include "linalg/sparse_cholesky.h"
 // solve, scale separation on a strip, coarsening of the IMFs on real meshes.
 #include <gtest/gtest.h>
 
@@ -106,7 +110,7 @@ TEST(Envelope, ReducedSystemSolvesLikeTheFullFixedPattern) {
   full.set_reduced_systems(false);
   const auto [xa, xb] = reduced.solve_pair(b, many, values, few, values, true);
   const auto [ya, yb] = full.solve_pair(b, many, values, few, values, true);
-  if (CholeskySolver::backend() == "cholmod") {
+  if (SparseCholesky::backend() == "cholmod") {
     EXPECT_EQ(reduced.reduced_solves(), 1);  // only the envelope with 30 % fixed
     // The symbolic analysis ran in the background (METIS builds), and once for both solves.
     EXPECT_EQ(reduced.analysis_in_background(), nested_dissection_available());
@@ -164,7 +168,7 @@ TEST(Envelope, ReducedSystemOfASmallMeshSolvesLikeTheFullFixedPattern) {
     ConstrainedQuadraticSolver reduced(A, &ops.topology), full(A, &ops.topology);
     full.set_reduced_systems(false);
     const Eigen::VectorXd x = reduced.solve(b, fixed, values), y = full.solve(b, fixed, values);
-    if (CholeskySolver::backend() == "cholmod") {
+    if (SparseCholesky::backend() == "cholmod") {
       EXPECT_EQ(reduced.reduced_solves(), 1) << "icosphere " << level;
     }
     EXPECT_LT((x - y).norm() / y.norm(), 1e-10) << "icosphere " << level;

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "meshemd/runtime/process_runtime.h"
-#include "meshemd/solver/execution_policy.h"
+#include "meshemd/linalg/execution_policy.h"
 
 int main(int argc, char** argv) {
   meshemd::runtime::ProcessRuntimeOptions options;

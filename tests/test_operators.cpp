@@ -1,4 +1,5 @@
 // Geometry operators against independent computations and exact facts.
+#include "util/spatial_order.h"
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,7 +12,6 @@
 #include <utility>
 #include <vector>
 
-#include "meshemd/util/spatial_order.h"
 #include "test_helpers.h"
 
 using namespace meshemd;

@@ -11,9 +11,9 @@
 
 #include "meshemd/generators/generators.h"
 #include "meshemd/operators/surface_operators.h"
-#include "meshemd/solver/cholesky.h"
-#include "meshemd/solver/gram.h"
-#include "meshemd/solver/ordering.h"
+#include "linalg/ordering.h"
+#include "linalg/gram.h"
+#include "linalg/sparse_cholesky.h"
 
 using namespace meshemd;
 
@@ -135,7 +135,7 @@ TEST(Ordering, ParallelNestedDissectionIsAPermutationWithMetisFill) {
   EXPECT_EQ(nested_dissection(A, in_sequence), p);
   // Fill within a few per cent of METIS's own ordering (armadillo-416k: +0.4 %), and well
   // below AMD's; the solutions agree.
-  CholeskySolver par(Ordering::Metis), ser(Ordering::MetisCholmod), amd(Ordering::Amd);
+  SparseCholesky par(Ordering::Metis), ser(Ordering::MetisCholmod), amd(Ordering::Amd);
   par.compute(A);
   ser.compute(A);
   amd.compute(A);
@@ -201,7 +201,7 @@ TEST(Ordering, OneRingGuidedDissectionOrdersTheTwoRingPattern) {
   EXPECT_EQ(nested_dissection(A, every_vertex, &ring), p);
   // In a separator, no vertex ordered before it is joined (by A) to both halves: checked
   // through the fill, which stays within 10 % of METIS's on A's own graph.
-  CholeskySolver guided(Ordering::Metis), plain(Ordering::Metis);
+  SparseCholesky guided(Ordering::Metis), plain(Ordering::Metis);
   guided.analyze(A, &ring);
   guided.factorize(A);
   plain.compute(A);
@@ -236,7 +236,7 @@ TEST(Ordering, OneRingGuidedDissectionOrdersTheTwoRingPattern) {
   NestedDissectionOptions split = o;
   split.parallel_min_vertices = 1000;
   EXPECT_TRUE(std::is_permutation(order.begin(), order.end(), nested_dissection(As, split, &unrelated).begin()));
-  CholeskySolver poor(Ordering::Metis);
+  SparseCholesky poor(Ordering::Metis);
   poor.analyze(As, &unrelated);
   poor.factorize(As);
   const Eigen::VectorXd bs = Eigen::VectorXd::Random(ns);

@@ -1,4 +1,4 @@
-// Surface reconstruction (paper §5, SPEC §5): identity cases, an independent dense solve,
+// Surface reconstruction (paper §5, docs/method.md §5): identity cases, an independent dense solve,
 // minimality of the energy, boundary weights and reuse of the factorisation.
 #include <gtest/gtest.h>
 
@@ -71,9 +71,9 @@ TEST(Reconstruct, DeltaTargetGivesTheMeshBack) {
 
 TEST(Reconstruct, PaperTargetDisplacementAndBoundaryRows) {
   // With s' = s the paper's target s n drops the tangential part of Delta(v): the mesh moves.
-  // Reported (SPEC §5 prototype: 0.07 / 0.5 / 1.5 mean edge lengths on fandisk / lion /
+  // Reported (docs/method.md §5 prototype: 0.07 / 0.5 / 1.5 mean edge lengths on fandisk / lion /
   // nefertiti). Normal-line boundary rows remove the boundary's tangential part and with it
-  // most of the error on open meshes; the normal-plane rows of SPEC §2 do not (they keep the
+  // most of the error on open meshes; the normal-plane rows of docs/method.md §2 do not (they keep the
   // inward component), which this test reports rather than asserts.
   std::printf("  mesh                 rows           mean      max  (mean edge lengths)\n");
   const Case fandisk = make(test::load("fandisk.off"));
@@ -234,17 +234,22 @@ TEST(Reconstruct, RejectsBadInput) {
   EXPECT_THROW(rec.reconstruct(nan, ReconstructionTarget::Paper), InvalidInput);
 }
 
-TEST(Reconstruct, TheDecompositionsAnalysisServesTheReconstruction) {
-  // EMD and FPMD keep their envelopes' symbolic analysis (2-ring pattern of L^T L); a
-  // reconstructor given it copies it instead of analysing M, with the same result.
+TEST(Reconstruct, TheDecompositionsContextServesTheReconstruction) {
+  // EMD and FPMD leave their envelopes' symbolic analysis (2-ring pattern of L^T L) in a
+  // DecompositionContext; a reconstructor given it copies it instead of analysing M, with the
+  // same result.
   for (const std::string name : {"fandisk.off", "lion.off"}) {
     const Case c = make(test::load(name));
     const Eigen::VectorXd s = mean_curvature_signal(c.ops, c.mesh.V);
-    const Decomposition emd_d = emd(c.ops, s);
-    const Decomposition fpmd_d = fpmd(c.ops, s, {});
-    for (const Decomposition* d : {&emd_d, &fpmd_d}) {
-      ASSERT_TRUE(d->analysis) << name;
-      const SurfaceReconstructor own(c.mesh, c.ops), shared(c.mesh, c.ops, {}, d->analysis.get());
+    DecompositionContext emd_context, fpmd_context;
+    EXPECT_FALSE(emd_context.has_analysis());
+    const Decomposition emd_d = emd(c.ops, s, {}, {}, &emd_context);
+    const Decomposition fpmd_d = fpmd(c.ops, s, {}, {}, {}, &fpmd_context);
+    const std::pair<const Decomposition*, const DecompositionContext*> runs[] = {{&emd_d, &emd_context},
+                                                                                 {&fpmd_d, &fpmd_context}};
+    for (const auto& [d, context] : runs) {
+      ASSERT_TRUE(context->has_analysis()) << name;
+      const SurfaceReconstructor own(c.mesh, c.ops), shared(c.mesh, c.ops, {}, context);
       EXPECT_EQ(own.analyses(), 1);
       EXPECT_EQ(shared.analyses(), 0) << name << " " << d->method;  // the pattern matched
       const Eigen::MatrixXd a = own.reconstruct(d->residue, ReconstructionTarget::Delta);
@@ -254,7 +259,8 @@ TEST(Reconstruct, TheDecompositionsAnalysisServesTheReconstruction) {
   }
   // A pattern that is not M's is ignored (analysed afresh).
   const Case small = make(icosphere(2)), other = make(icosphere(3));
-  const Decomposition d = emd(other.ops, mean_curvature_signal(other.ops, other.mesh.V));
-  const SurfaceReconstructor r(small.mesh, small.ops, {}, d.analysis.get());
+  DecompositionContext context;
+  emd(other.ops, mean_curvature_signal(other.ops, other.mesh.V), {}, {}, &context);
+  const SurfaceReconstructor r(small.mesh, small.ops, {}, &context);
   EXPECT_EQ(r.analyses(), 1);
 }

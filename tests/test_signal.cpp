@@ -1,4 +1,4 @@
-// The mean-curvature signal s = Delta(v) . n (paper Eq. 4, SPEC §2).
+// The mean-curvature signal s = Delta(v) . n (paper Eq. 4, docs/method.md §2).
 #include <gtest/gtest.h>
 
 #include <cmath>

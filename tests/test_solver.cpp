@@ -1,4 +1,4 @@
-// CholeskySolver against an independent dense factorisation; parallel_chunks.
+// SparseCholesky against an independent dense factorisation; parallel_chunks.
 #include <gtest/gtest.h>
 
 #include <dlfcn.h>
@@ -12,13 +12,16 @@
 #include <string>
 #include <vector>
 
-#include "meshemd/core/errors.h"
+#include "meshemd/errors.h"
+#include "meshemd/linalg/cholesky_solver.h"
+#include "meshemd/linalg/constrained_quadratic.h"
 #include "meshemd/generators/generators.h"
 #include "meshemd/operators/surface_operators.h"
 #include "meshemd/runtime/process_runtime.h"
-#include "meshemd/solver/cholesky.h"
-#include "meshemd/solver/ordering.h"
-#include "meshemd/util/parallel.h"
+#include "linalg/ordering.h"
+#include "util/parallel.h"
+#include "linalg/gram.h"
+#include "linalg/sparse_cholesky.h"
 
 #ifdef MESHEMD_TEST_OPENMP
 #include <omp.h>
@@ -42,7 +45,7 @@ TEST(Cholesky, SolvesMatchADenseFactorisationInOneOrTwoThreads) {
   const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 40);
   const Eigen::MatrixXd Xd = Eigen::MatrixXd(A).llt().solve(B);
   for (Ordering o : {Ordering::Amd, Ordering::Metis}) {
-    CholeskySolver s(o);
+    SparseCholesky s(o);
     s.compute(A);
     const Eigen::MatrixXd X1 = s.solve(B), X2 = s.solve_two_threads(B);
     EXPECT_LT((X1 - Xd).norm() / Xd.norm(), 1e-10);
@@ -67,9 +70,9 @@ TEST(Cholesky, ParallelSolveMatchesTheSerialSolve) {
     two.setFromTriplets(t.begin(), t.end());
   }
   for (const Eigen::SparseMatrix<double>* A : {&one, static_cast<const Eigen::SparseMatrix<double>*>(&two)}) {
-    CholeskySolver s(Ordering::Metis);
+    SparseCholesky s(Ordering::Metis);
     s.compute(*A);
-    ASSERT_GE(s.factor_nonzeros(), CholeskySolver::kParallelSolveMinNonzeros);
+    ASSERT_GE(s.factor_nonzeros(), SparseCholesky::kParallelSolveMinNonzeros);
     for (int cols : {1, 3, 7}) {
       const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A->rows(), cols);
       const auto before = s.parallel_solves();
@@ -81,9 +84,9 @@ TEST(Cholesky, ParallelSolveMatchesTheSerialSolve) {
       EXPECT_LT((*A * X - B).norm() / B.norm(), 1e-11) << cols;
     }
   }
-  CholeskySolver small(Ordering::Metis);
+  SparseCholesky small(Ordering::Metis);
   small.compute(two_ring_system(0.01, 3));
-  ASSERT_LT(small.factor_nonzeros(), CholeskySolver::kParallelSolveMinNonzeros);
+  ASSERT_LT(small.factor_nonzeros(), SparseCholesky::kParallelSolveMinNonzeros);
   const Eigen::MatrixXd B = Eigen::MatrixXd::Random(small.rows(), 3);
   EXPECT_EQ(small.solve_parallel(B), small.solve(B));
   EXPECT_EQ(small.parallel_solves(), 0);
@@ -119,16 +122,16 @@ TEST(Cholesky, InverseGramMatchesDenseSolves) {
     B.setFromTriplets(trip.begin(), trip.end());
     const Eigen::MatrixXd Bd = Eigen::MatrixXd(B);
     for (Ordering o : {Ordering::Amd, Ordering::Metis}) {
-      CholeskySolver s(o);
+      SparseCholesky s(o);
       s.compute(A);
-      if (CholeskySolver::backend() == "cholmod") {
+      if (SparseCholesky::backend() == "cholmod") {
         EXPECT_EQ(s.supernodes() > 0, supernodal) << n;
       }
       const Eigen::MatrixXd ref = Bd.transpose() * (n < 1000 ? Eigen::MatrixXd(Eigen::MatrixXd(A).llt().solve(Bd)) : s.solve(Bd));
       const std::int64_t before = s.solves();
       const Eigen::MatrixXd G = s.inverse_gram(B);
       // With CHOLMOD the sparse path itself ran (one call), not the dense fallback (2 per block).
-      if (CholeskySolver::backend() == "cholmod") {
+      if (SparseCholesky::backend() == "cholmod") {
         EXPECT_EQ(s.solves() - before, 1) << n;
       }
       EXPECT_LT((G - ref).norm() / ref.norm(), 1e-10) << n;
@@ -143,7 +146,7 @@ TEST(Cholesky, InverseGramMatchesDenseSolves) {
 
 TEST(Cholesky, CopiedAnalysisFactorisesAnotherMatrixOfThePattern) {
   const Eigen::SparseMatrix<double> A = two_ring_system(0.01), C = two_ring_system(1.0);
-  CholeskySolver a(Ordering::Metis), c(Ordering::Metis);
+  SparseCholesky a(Ordering::Metis), c(Ordering::Metis);
   a.analyze(A);
   c.copy_analysis(a);
   a.factorize(A);
@@ -156,12 +159,12 @@ TEST(Cholesky, CopiedAnalysisFactorisesAnotherMatrixOfThePattern) {
 
 // S = tril(P A P^T) gathered through PermutedLower against Eigen's own symmetric permutation.
 TEST(Cholesky, PermutedLowerIsTheLowerTriangleOfThePermutedMatrix) {
-  if (CholeskySolver::backend() != "cholmod") GTEST_SKIP() << "needs CHOLMOD";
+  if (SparseCholesky::backend() != "cholmod") GTEST_SKIP() << "needs CHOLMOD";
   Eigen::SparseMatrix<double> A = two_ring_system(0.01);
   for (Eigen::Index k = 0; k < A.nonZeros(); ++k) A.valuePtr()[k] += 1e-3 * static_cast<double>(k % 7);  // distinct values
   A = Eigen::SparseMatrix<double>(A.selfadjointView<Eigen::Lower>());  // symmetric again
   A.makeCompressed();
-  CholeskySolver s(Ordering::Metis);
+  SparseCholesky s(Ordering::Metis);
   s.analyze(A);
   const std::vector<int> perm = s.permutation();
   ASSERT_EQ(static_cast<Eigen::Index>(perm.size()), A.rows());
@@ -193,9 +196,9 @@ TEST(Cholesky, PermutedLowerIsTheLowerTriangleOfThePermutedMatrix) {
 // The supernodal factorisation fed with S directly against cholmod_factorize on A, on a 10k
 // system (CHOLMOD chooses supernodal there): the same solution; not positive definite throws.
 TEST(Cholesky, FactorisingThePermutedLowerTriangleSolvesLikeTheMatrix) {
-  if (CholeskySolver::backend() != "cholmod") GTEST_SKIP() << "needs CHOLMOD";
+  if (SparseCholesky::backend() != "cholmod") GTEST_SKIP() << "needs CHOLMOD";
   const Eigen::SparseMatrix<double> A = two_ring_system(0.01, 5);
-  CholeskySolver a(Ordering::Metis), b(Ordering::Metis);
+  SparseCholesky a(Ordering::Metis), b(Ordering::Metis);
   a.compute(A);
   b.copy_analysis(a);
   ASSERT_TRUE(b.accepts_permuted());
@@ -215,7 +218,7 @@ TEST(Cholesky, FactorisingThePermutedLowerTriangleSolvesLikeTheMatrix) {
   b.factorize_permuted_lower(S);  // and the solver recovers
   EXPECT_LT((A * b.solve(B) - B).norm() / B.norm(), 1e-10);
   // Without an analysis it refuses.
-  CholeskySolver c(Ordering::Metis);
+  SparseCholesky c(Ordering::Metis);
   EXPECT_FALSE(c.accepts_permuted());
   EXPECT_THROW(c.factorize_permuted_lower(S), SolverError);
 }
@@ -227,11 +230,11 @@ TEST(Cholesky, FactorisingThePermutedLowerTriangleSolvesLikeTheMatrix) {
 // each loop, they go through libgomp as nested teams of one: the same arithmetic, so the same
 // solution bit for bit.
 TEST(Cholesky, OpenMPRegionsRunInlineOutsideATeamAndThroughLibgompInOne) {
-  if (CholeskySolver::backend() != "cholmod") GTEST_SKIP() << "needs CHOLMOD";
+  if (SparseCholesky::backend() != "cholmod") GTEST_SKIP() << "needs CHOLMOD";
   if (!dlsym(RTLD_DEFAULT, "omp_get_num_threads")) GTEST_SKIP() << "no OpenMP runtime in the process";
   const Eigen::SparseMatrix<double> A = two_ring_system(0.01, 5);
   const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 3);
-  CholeskySolver s(Ordering::Metis);
+  SparseCholesky s(Ordering::Metis);
   s.analyze(A);
   ASSERT_GT(s.factor_flops(), 0.0);
   const long before = meshemd::runtime::inline_openmp_regions_run();
@@ -289,10 +292,10 @@ TEST(Parallel, ChunksCoverEveryIndexOnceAndRethrow) {
 // by the fill-path lemma its factor's pattern is a subset of the whole's (never more fill),
 // and it solves like an independent factorisation of that submatrix.
 TEST(Cholesky, PrincipalSubmatrixInTheInheritedOrderFillsNoMore) {
-  if (CholeskySolver::backend() != "cholmod") GTEST_SKIP() << "needs CHOLMOD";
+  if (SparseCholesky::backend() != "cholmod") GTEST_SKIP() << "needs CHOLMOD";
   const Eigen::SparseMatrix<double> A = two_ring_system(0.01, 5);
   const Eigen::Index n = A.rows();
-  CholeskySolver whole(Ordering::Metis);
+  SparseCholesky whole(Ordering::Metis);
   whole.analyze(A);
   const std::vector<int> perm = whole.permutation();
   ASSERT_EQ(static_cast<Eigen::Index>(perm.size()), n);
@@ -311,7 +314,7 @@ TEST(Cholesky, PrincipalSubmatrixInTheInheritedOrderFillsNoMore) {
     }
   Eigen::SparseMatrix<double> sub(m, m);
   sub.setFromTriplets(trip.begin(), trip.end());
-  CholeskySolver inherited(Ordering::Metis);
+  SparseCholesky inherited(Ordering::Metis);
   inherited.analyze_in_order(sub);
   EXPECT_EQ(inherited.analyses(), 1);
   EXPECT_LE(inherited.factor_nonzeros(), whole.factor_nonzeros());
@@ -331,14 +334,14 @@ TEST(Cholesky, PrincipalSubmatrixInTheInheritedOrderFillsNoMore) {
 // solution. And the permuted pattern of that final order, renumbered from P's, against one
 // built from A: the same entries, taken from the same positions of A.
 TEST(Cholesky, AnalysisOfThePermutedLowerTriangleIsTheAnalysisWithThatOrdering) {
-  if (CholeskySolver::backend() != "cholmod" || !nested_dissection_available()) GTEST_SKIP() << "needs CHOLMOD, METIS";
+  if (SparseCholesky::backend() != "cholmod" || !nested_dissection_available()) GTEST_SKIP() << "needs CHOLMOD, METIS";
   const Eigen::SparseMatrix<double> A = two_ring_system(0.01, 5);
   const std::vector<int> p0 = nested_dissection(A);
   ASSERT_EQ(static_cast<Eigen::Index>(p0.size()), A.rows());
-  CholeskySolver direct(Ordering::Metis);
+  SparseCholesky direct(Ordering::Metis);
   direct.analyze(A);  // the same nested dissection inside, then CHOLMOD's own permuting
   const PermutedLower order = PermutedLower::build(A, p0);
-  CholeskySolver fromS(Ordering::Metis);
+  SparseCholesky fromS(Ordering::Metis);
   fromS.analyze_permuted(order);  // its pattern only
   EXPECT_EQ(fromS.analyses(), 1);
   const std::vector<int> pf = fromS.permutation();
@@ -372,12 +375,12 @@ TEST(Cholesky, AnalysisOfThePermutedLowerTriangleIsTheAnalysisWithThatOrdering) 
 TEST(Cholesky, WideAmalgamationMergesSupernodesAndSolvesTheSame) {
   const Eigen::SparseMatrix<double> A = two_ring_system(0.01, 5);  // 10,242 vertices
   const Eigen::VectorXd b = Eigen::VectorXd::Random(A.rows());
-  CholeskySolver cholmod(Ordering::Metis), wide(Ordering::Metis);
+  SparseCholesky cholmod(Ordering::Metis), wide(Ordering::Metis);
   cholmod.set_amalgamation(Amalgamation::Cholmod);
   wide.set_amalgamation(Amalgamation::Wide);
   cholmod.compute(A);
   wide.compute(A);
-  if (CholeskySolver::backend() == "cholmod") {
+  if (SparseCholesky::backend() == "cholmod") {
     ASSERT_GT(cholmod.supernodes(), 0);
     ASSERT_GT(wide.supernodes(), 0);
     EXPECT_LT(wide.supernodes(), cholmod.supernodes() * 3 / 4);
@@ -387,18 +390,78 @@ TEST(Cholesky, WideAmalgamationMergesSupernodesAndSolvesTheSame) {
   EXPECT_LT((A * x2 - b).norm() / b.norm(), 1e-10);
   EXPECT_LT((x2 - x1).norm() / x1.norm(), 1e-11);
 
-  CholeskySolver automatic;
+  SparseCholesky automatic;
   automatic.set_amalgamation(Amalgamation::Cholmod);
   EXPECT_FALSE(automatic.wide_amalgamation(1000));
   automatic.set_amalgamation(Amalgamation::Wide);
-  EXPECT_TRUE(automatic.wide_amalgamation(CholeskySolver::kWideAmalgamationMaxRows + 1));
+  EXPECT_TRUE(automatic.wide_amalgamation(SparseCholesky::kWideAmalgamationMaxRows + 1));
   automatic.set_amalgamation(Amalgamation::Auto);
-  EXPECT_TRUE(automatic.wide_amalgamation(CholeskySolver::kWideAmalgamationMaxRows));
-  EXPECT_FALSE(automatic.wide_amalgamation(CholeskySolver::kWideAmalgamationMaxRows + 1));
+  EXPECT_TRUE(automatic.wide_amalgamation(SparseCholesky::kWideAmalgamationMaxRows));
+  EXPECT_FALSE(automatic.wide_amalgamation(SparseCholesky::kWideAmalgamationMaxRows + 1));
   {  // the execution policy's amalgamation applies where the solver's is Auto
     ExecutionPolicy p;
-    p.amalgamation = Amalgamation::Cholmod;
+    p.wide_supernodes = false;
     const ScopedExecutionPolicy scope(p);
     EXPECT_FALSE(automatic.wide_amalgamation(1000));
   }
+}
+
+// The public solver API (meshemd/linalg/): a factorisation reused for many right-hand sides,
+// and the constrained quadratic against an independent dense elimination.
+TEST(PublicLinalg, CholeskySolverSolvesManyColumnsAndRefactorises) {
+  const Eigen::SparseMatrix<double> A = two_ring_system(0.01, 3);
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 5);
+  CholeskySolver solver(Ordering::Amd);
+  EXPECT_THROW(solver.solve(B), SolverError);  // before a factorisation
+  solver.analyze(A);
+  solver.factorize(A);
+  const Eigen::MatrixXd X = solver.solve(B);
+  const Eigen::MatrixXd dense = Eigen::MatrixXd(A).llt().solve(B);
+  EXPECT_LT((X - dense).norm() / dense.norm(), 1e-10);
+  const Eigen::SparseMatrix<double> A2 = 2.0 * A;  // new values, same pattern: no new analysis
+  solver.factorize(A2);
+  EXPECT_LT((solver.solve(B) - 0.5 * dense).norm() / dense.norm(), 1e-10);
+  EXPECT_EQ(solver.analyses(), 1);
+  EXPECT_EQ(solver.factorizations(), 2);
+  EXPECT_THROW(solver.solve(Eigen::MatrixXd::Ones(3, 1)), SolverError);
+  Eigen::SparseMatrix<double> indefinite = A;
+  indefinite.coeffRef(0, 0) = -1.0;
+  EXPECT_THROW(solver.factorize(indefinite), SolverError);
+}
+
+TEST(PublicLinalg, ConstrainedQuadraticEqualsADenseElimination) {
+  const Eigen::SparseMatrix<double> A = two_ring_system(0.0, 2);  // singular: a bi-Laplacian
+  const Eigen::Index n = A.rows();
+  std::vector<char> fixed(static_cast<size_t>(n), 0);
+  for (Eigen::Index i = 0; i < n; i += 7) fixed[static_cast<size_t>(i)] = 1;
+  const Eigen::VectorXd values = Eigen::VectorXd::Random(n), b = Eigen::VectorXd::Random(n);
+  ConstrainedQuadratic q(A);
+  const Eigen::VectorXd x = q.solve(b, fixed, values);
+  // Independent: x_F = A_FF^{-1} (b_F - A_FC values_C) with dense blocks.
+  std::vector<Eigen::Index> F, C;
+  for (Eigen::Index i = 0; i < n; ++i) (fixed[static_cast<size_t>(i)] ? C : F).push_back(i);
+  const Eigen::MatrixXd D(A);
+  Eigen::MatrixXd AFF(F.size(), F.size()), AFC(F.size(), C.size());
+  Eigen::VectorXd bF(F.size()), gC(C.size());
+  for (size_t r = 0; r < F.size(); ++r) {
+    bF[static_cast<Eigen::Index>(r)] = b[F[r]];
+    for (size_t c = 0; c < F.size(); ++c) AFF(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = D(F[r], F[c]);
+    for (size_t c = 0; c < C.size(); ++c) AFC(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = D(F[r], C[c]);
+  }
+  for (size_t c = 0; c < C.size(); ++c) gC[static_cast<Eigen::Index>(c)] = values[C[c]];
+  const Eigen::VectorXd xF = AFF.llt().solve(bF - AFC * gC);
+  for (size_t c = 0; c < C.size(); ++c) EXPECT_EQ(x[C[c]], values[C[c]]);
+  double err = 0;
+  for (size_t r = 0; r < F.size(); ++r) err = std::max(err, std::abs(x[F[r]] - xF[static_cast<Eigen::Index>(r)]));
+  EXPECT_LT(err / xF.cwiseAbs().maxCoeff(), 1e-8);
+  // Another constraint set and new values of A: one factorisation each, one analysis.
+  std::vector<char> other(static_cast<size_t>(n), 0);
+  for (Eigen::Index i = 3; i < n; i += 5) other[static_cast<size_t>(i)] = 1;
+  q.solve(b, other, values);
+  q.set_matrix(3.0 * A);
+  const Eigen::VectorXd x3 = q.solve(3.0 * b, fixed, values);
+  EXPECT_LT((x3 - x).cwiseAbs().maxCoeff() / x.cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_EQ(q.analyses(), 1);
+  EXPECT_EQ(q.factorizations(), 3);
+  EXPECT_THROW(q.solve(b, std::vector<char>(3, 0), values), InvalidInput);
 }

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "meshemd/core/errors.h"
-#include "meshemd/core/signal.h"
+#include "meshemd/errors.h"
+#include "meshemd/operators/signal.h"
 #include "meshemd/operators/surface_operators.h"
 #include "meshemd/operators/vertex_normals.h"
-#include "meshemd/solver/cholesky.h"
-#include "solver/execution.h"
+#include "linalg/sparse_cholesky.h"
+#include "linalg/execution.h"
 
 namespace meshemd {
 
@@ -117,8 +117,9 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std
     SignalOptions so;
     so.boundary_rows = o.reconstruction.boundary_rows;
     const Eigen::VectorXd s = mean_curvature_signal(ops, res.mesh.V, so);
-    res.decomposition = fpmd(ops, s, res.features, o.fpmd);
-    const SurfaceReconstructor rec(res.mesh, ops, o.reconstruction, res.decomposition.analysis.get());
+    DecompositionContext context;
+    res.decomposition = fpmd(ops, s, res.features, o.fpmd, {}, &context);
+    const SurfaceReconstructor rec(res.mesh, ops, o.reconstruction, &context);
     const Eigen::VectorXd& r = res.decomposition.residue;
     // n': the feature-aware update of the filtered normals (or the mesh's normals).
     const Eigen::MatrixXd N = o.update_normals ? updated_normals(res.mesh, ops.topology, Nf, is_feature) : ops.normals;
@@ -205,7 +206,7 @@ Mesh denoise_laplacian_features(const Mesh& noisy, const std::vector<int>& featu
   D.setIdentity();
   D.diagonal() = w2;
   const Eigen::SparseMatrix<double> A = Eigen::SparseMatrix<double>(L.transpose()) * L + D;
-  CholeskySolver solver;
+  SparseCholesky solver;
   solver.compute(A);
   Mesh m = noisy;
   m.V = solver.solve(w2.asDiagonal() * noisy.V);

@@ -7,12 +7,12 @@
 #include <numbers>
 #include <sstream>
 
-#include "meshemd/core/errors.h"
+#include "meshemd/errors.h"
 #include "meshemd/io/atomic_file.h"
 #include "meshemd/operators/vertex_normals.h"
-#include "meshemd/util/parallel.h"
-#include "meshemd/util/spatial_order.h"
-#include "meshemd/util/vector_exp.h"
+#include "util/parallel.h"
+#include "util/spatial_order.h"
+#include "util/vector_exp.h"
 
 namespace meshemd {
 
@@ -299,7 +299,7 @@ std::vector<int> voting_features(const Mesh& mesh, const MeshTopology& t, const 
           // their edge directions): near a corner a vertex can sit between two different
           // feature lines. (Testing one end only, the first in index order, made the result
           // depend on the vertex numbering; both ends: precision +0.02, recall -0.004 on the
-          // quality table's noisy CAD meshes, BENCHMARKS.md tenth session.)
+          // quality table's noisy CAD meshes, docs/performance.md.)
           const Eigen::RowVector3d da = mesh.V.row(nb[a]) - mesh.V.row(i),
                                    db = mesh.V.row(nb[b]) - mesh.V.row(i);
           const Eigen::RowVector3d ab = db - da;

@@ -1,6 +1,6 @@
 #include "meshemd/denoise/vertex_update.h"
 
-#include "meshemd/core/errors.h"
+#include "meshemd/errors.h"
 
 namespace meshemd {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "meshemd/core/errors.h"
+#include "meshemd/errors.h"
 #include "meshemd/operators/edge_distance.h"
 
 namespace meshemd {
@@ -107,6 +107,18 @@ Eigen::VectorXd region_weights_sphere(const Mesh& mesh, const Eigen::Vector3d& c
   return w;
 }
 
+Eigen::MatrixXd apply_gains(const CoordinateDecomposition& d, const std::vector<double>& gains) {
+  Eigen::MatrixXd V(d.axis[0].input.size(), 3);
+  for (int c = 0; c < 3; ++c) V.col(c) = apply_gains(d.axis[static_cast<size_t>(c)], gains);
+  return V;
+}
+
+Eigen::MatrixXd apply_local_gains(const CoordinateDecomposition& d, const Eigen::MatrixXd& G) {
+  Eigen::MatrixXd V(d.axis[0].input.size(), 3);
+  for (int c = 0; c < 3; ++c) V.col(c) = apply_local_gains(d.axis[static_cast<size_t>(c)], G);
+  return V;
+}
+
 Eigen::VectorXd detail_signal(const Decomposition& d, int k) {
   Eigen::VectorXd s = Eigen::VectorXd::Zero(d.input.size());
   for (int i = 0; i < std::min<int>(k, static_cast<int>(d.imfs.size())); ++i) s += d.imfs[static_cast<size_t>(i)];
@@ -114,9 +126,8 @@ Eigen::VectorXd detail_signal(const Decomposition& d, int k) {
 }
 
 SurfaceFilter::SurfaceFilter(const Mesh& mesh, const SurfaceOperators& ops, Decomposition decomposition,
-                             const ReconstructionOptions& options)
-    : decomposition_(std::move(decomposition)),
-      reconstructor_(mesh, ops, options, decomposition_.analysis.get()) {}
+                             const ReconstructionOptions& options, const DecompositionContext* context)
+    : decomposition_(std::move(decomposition)), reconstructor_(mesh, ops, options, context) {}
 
 Eigen::MatrixXd SurfaceFilter::apply(const std::vector<double>& gains, ReconstructionTarget target) const {
   return reconstructor_.reconstruct(apply_gains(decomposition_, gains), target);

@@ -4,7 +4,7 @@
 #include <numbers>
 #include <vector>
 
-#include "meshemd/core/errors.h"
+#include "meshemd/errors.h"
 
 namespace meshemd {
 namespace {

@@ -2,7 +2,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "meshemd/core/errors.h"
+#include "meshemd/errors.h"
 #include "meshemd/generators/generators.h"
 #include "meshemd/operators/topology.h"
 

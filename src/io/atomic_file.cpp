@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "meshemd/core/errors.h"
+#include "meshemd/errors.h"
 
 namespace meshemd {
 

@@ -1,7 +1,7 @@
 // Wavefront OBJ: "v x y z [w]" and "f a b c ..." with a, a/t, a//n, a/t/n and negative
 // (relative) indices. Everything else (vt, vn, g, o, s, usemtl, mtllib, l) is ignored.
 #include "formats.h"
-#include "meshemd/core/errors.h"
+#include "meshemd/errors.h"
 
 namespace meshemd::io_detail {
 

@@ -1,7 +1,7 @@
 // OFF (Object File Format): "OFF" (or COFF/NOFF/CNOFF/STOFF...), counts, vertex lines, face
 // lines "k i1 ... ik [colour]". Comments start with '#'. Extra per-vertex columns are ignored.
 #include "formats.h"
-#include "meshemd/core/errors.h"
+#include "meshemd/errors.h"
 
 namespace meshemd::io_detail {
 

@@ -1,5 +1,5 @@
 // PLY (Stanford polygon format), ASCII and binary (little and big endian), read and written
-// here because OpenMesh 9 reads custom vertex properties only from ASCII PLY (SPEC §11).
+// here because OpenMesh 9 reads custom vertex properties only from ASCII PLY (docs/method.md §11).
 // Reading: vertex x,y,z plus every other scalar vertex property as a named double field
 // (except red/green/blue/alpha, which are colours); the face list property 'vertex_indices'
 // (or 'vertex_index'); all other elements and properties are parsed and skipped.
@@ -10,7 +10,7 @@
 #include <cstring>
 
 #include "formats.h"
-#include "meshemd/core/errors.h"
+#include "meshemd/errors.h"
 #include "meshemd/util/colormap.h"
 
 namespace meshemd::io_detail {

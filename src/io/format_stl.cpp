@@ -11,7 +11,7 @@
 #include <fstream>
 
 #include "formats.h"
-#include "meshemd/core/errors.h"
+#include "meshemd/errors.h"
 
 namespace meshemd::io_detail {
 namespace {

@@ -11,7 +11,7 @@
 #include <unordered_set>
 
 #include "formats.h"
-#include "meshemd/core/errors.h"
+#include "meshemd/errors.h"
 #include "meshemd/io/atomic_file.h"
 
 namespace meshemd {

@@ -11,7 +11,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "meshemd/core/errors.h"
+#include "meshemd/errors.h"
 #include "meshemd/operators/vertex_normals.h"
 
 namespace meshemd {

@@ -2,7 +2,7 @@
 
 #include <random>
 
-#include "meshemd/core/errors.h"
+#include "meshemd/errors.h"
 #include "meshemd/operators/vertex_normals.h"
 
 namespace meshemd {

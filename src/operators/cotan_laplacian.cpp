@@ -5,7 +5,7 @@
 #include <limits>
 #include <vector>
 
-#include "meshemd/util/parallel.h"
+#include "util/parallel.h"
 
 namespace meshemd {
 namespace {

@@ -1,6 +1,6 @@
 #include "meshemd/operators/surface_operators.h"
 
-#include "meshemd/core/errors.h"
+#include "meshemd/errors.h"
 #include "meshemd/operators/vertex_normals.h"
 #include "meshemd/operators/voronoi_areas.h"
 

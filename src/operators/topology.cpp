@@ -6,7 +6,7 @@
 #include <numeric>
 #include <utility>
 
-#include "meshemd/util/parallel.h"
+#include "util/parallel.h"
 
 namespace meshemd {
 namespace {

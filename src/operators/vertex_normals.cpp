@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "meshemd/util/parallel.h"
+#include "util/parallel.h"
 
 namespace meshemd {
 

@@ -5,13 +5,15 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "meshemd/core/errors.h"
-#include "meshemd/core/signal.h"
-#include "meshemd/emd/envelope.h"
-#include "meshemd/solver/gram.h"
-#include "meshemd/solver/ordering.h"
-#include "meshemd/util/parallel.h"
-#include "solver/execution.h"
+#include "meshemd/errors.h"
+#include "meshemd/operators/signal.h"
+#include "linalg/constrained_quadratic_solver.h"
+#include "linalg/gram.h"
+#include "linalg/ordering.h"
+#include "util/parallel.h"
+#include "decompose/context.h"
+#include "linalg/execution.h"
+#include "linalg/sparse_cholesky.h"
 
 namespace meshemd {
 
@@ -36,11 +38,11 @@ std::string ReconstructionOptions::validate() const {
 }
 
 SurfaceReconstructor::SurfaceReconstructor(const Mesh& mesh, const SurfaceOperators& ops,
-                                           const ReconstructionOptions& options, const SharedAnalysis* shared)
+                                           const ReconstructionOptions& options, const DecompositionContext* context)
     : options_(options), V_(mesh.V), N_(ops.normals), L_(ops.L),
       solver_([&] {
         const detail::ExecutionScope execution(options.execution);
-        return CholeskySolver::ordering_for(options.ordering);
+        return std::make_unique<SparseCholesky>(SparseCholesky::ordering_for(options.ordering));
       }()) {
   if (const std::string why = options.validate(); !why.empty()) throw InvalidInput(why);
   const detail::ExecutionScope execution(options.execution);
@@ -78,21 +80,22 @@ SurfaceReconstructor::SurfaceReconstructor(const Mesh& mesh, const SurfaceOperat
     Eigen::SparseMatrix<double> sum = M + Dm;
     M.swap(sum);
   }
-  if (shared && shared->matches(M) && CholeskySolver::can_copy_analysis()) {
-    solver_.copy_analysis(shared->solver);
-    if (shared->permuted && solver_.accepts_permuted()) {
+  const SharedAnalysis* shared = context ? context->impl().analysis.get() : nullptr;
+  if (shared && shared->matches(M) && SparseCholesky::can_copy_analysis()) {
+    solver_->copy_analysis(shared->solver);
+    if (shared->permuted && solver_->accepts_permuted()) {
       // The envelopes' permuted pattern: M straight into the matrix the factorisation reads.
       Eigen::SparseMatrix<double> S;
       shared->permuted->gather(M.valuePtr(), S);
-      solver_.factorize_permuted_lower(S);
+      solver_->factorize_permuted_lower(S);
     } else {
-      solver_.factorize(M);
+      solver_->factorize(M);
     }
   } else {
     // M has the 2-ring pattern of the mesh: its 1-ring guides a Metis ordering (ordering.h).
     const SeparatorGraph ring{ops.topology.vv_offsets.data(), ops.topology.vv.data(), ops.topology.num_vertices};
-    solver_.analyze(M, ops.topology.num_vertices == M.rows() ? &ring : nullptr);
-    solver_.factorize(M);
+    solver_->analyze(M, ops.topology.num_vertices == M.rows() ? &ring : nullptr);
+    solver_->factorize(M);
   }
 
   // Woodbury: the directions removed by the boundary projectors, and C = I - U^T M^{-1} U with
@@ -120,15 +123,22 @@ void SurfaceReconstructor::build_capacitance() const {
         trip.emplace_back(static_cast<int>(it.row()), static_cast<int>(k), it.value());
     Eigen::SparseMatrix<double> Lam(n, m);  // column k = l_{i_k}, the i_k-th row of L
     Lam.setFromTriplets(trip.begin(), trip.end());
-    const Eigen::MatrixXd G = solver_.inverse_gram(Lam);
+    const Eigen::MatrixXd G = solver_->inverse_gram(Lam);
     const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(m, m) - (G.array() * (dir_ * dir_.transpose()).array()).matrix();
     capacitance_.compute(0.5 * (C + C.transpose()));
     woodbury_ = capacitance_.info() == Eigen::Success;
   }
 }
 
+SurfaceReconstructor::~SurfaceReconstructor() = default;
+SurfaceReconstructor::SurfaceReconstructor(SurfaceReconstructor&&) noexcept = default;
+SurfaceReconstructor& SurfaceReconstructor::operator=(SurfaceReconstructor&&) noexcept = default;
+std::int64_t SurfaceReconstructor::factorizations() const { return solver_->factorizations(); }
+std::int64_t SurfaceReconstructor::analyses() const { return solver_->analyses(); }
+std::int64_t SurfaceReconstructor::solves() const { return solver_->solves(); }
+
 Eigen::MatrixXd SurfaceReconstructor::precondition(const Eigen::MatrixXd& R) const {
-  Eigen::MatrixXd X0 = solver_.solve_parallel(R);
+  Eigen::MatrixXd X0 = solver_->solve_parallel(R);
   if (!woodbury_) return X0;
   const Eigen::MatrixXd LX = L_ * X0;
   const Eigen::Index m = static_cast<Eigen::Index>(dir_vertex_.size());
@@ -137,7 +147,7 @@ Eigen::MatrixXd SurfaceReconstructor::precondition(const Eigen::MatrixXd& R) con
   const Eigen::VectorXd y = capacitance_.solve(w);
   Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(R.rows(), 3);
   for (Eigen::Index k = 0; k < m; ++k) Y.row(dir_vertex_[static_cast<size_t>(k)]) += y[k] * dir_.row(k);
-  return X0 + solver_.solve_parallel(Lt_ * Y);
+  return X0 + solver_->solve_parallel(Lt_ * Y);
 }
 
 void SurfaceReconstructor::project(Eigen::MatrixXd& rows) const {

@@ -5,7 +5,7 @@
 // of thousands per factorisation at 416k vertices) to teams of one. libgomp still starts and
 // ends a team for each, and ending one is a futex_wake system call even when the team is the
 // calling thread alone. Where a system call costs 1.2 us (the project's virtual machines), a
-// factorisation of a 160k-vertex grid bilaplacian made 108k of them: 0.44-0.54 s with the
+// factorisation of a 160k-vertex grid bilaplacian made 108k of them: 0.42-0.54 s with the
 // regions as teams of one, 0.26-0.31 s with their bodies called directly
 // (docs/performance.md).
 //
@@ -19,8 +19,8 @@
 // omp_get_thread_num() 0, so each static loop runs whole and in order (the same factor, bit for
 // bit). A thread that is in a team (a caller's own parallel region) goes through libgomp, which
 // gives the nested region its team of one.
-#include "solver/process_hooks.h"
-#include "solver/symbols.h"
+#include "linalg/process_hooks.h"
+#include "linalg/symbols.h"
 
 namespace {
 using RegionFn = void (*)(void*);

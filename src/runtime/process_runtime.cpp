@@ -1,8 +1,8 @@
 #include "meshemd/runtime/process_runtime.h"
 
 #include "meshemd/runtime/memory.h"
-#include "solver/process_hooks.h"
-#include "solver/symbols.h"
+#include "linalg/process_hooks.h"
+#include "linalg/symbols.h"
 
 #if defined(__linux__)
 #include <sys/resource.h>

@@ -15,8 +15,8 @@
 #include <cstdint>
 #include <cstdlib>
 
-#include "solver/process_hooks.h"
-#include "solver/symbols.h"
+#include "linalg/process_hooks.h"
+#include "linalg/symbols.h"
 
 namespace {
 struct ThreadState {

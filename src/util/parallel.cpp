@@ -1,6 +1,6 @@
-#include "meshemd/util/parallel.h"
+#include "util/parallel.h"
 
-#include "solver/execution.h"
+#include "linalg/execution.h"
 
 #include <algorithm>
 #include <exception>

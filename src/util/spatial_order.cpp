@@ -1,4 +1,4 @@
-#include "meshemd/util/spatial_order.h"
+#include "util/spatial_order.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "meshemd/util/vector_exp.h"
+#include "util/vector_exp.h"
 
 #include <cmath>
 

@@ -1,13 +1,13 @@
 #pragma once
 /// \file denoise.h
-/// Feature-preserving smoothing and denoising (paper §6.3; SPEC §7) and the two baselines the
-/// paper compares against (SPEC §8).
+/// Feature-preserving smoothing and denoising (paper §6.3; docs/method.md §7) and the two baselines the
+/// paper compares against (docs/method.md §8).
 #include <string>
 #include <vector>
 
-#include "meshemd/core/mesh.h"
+#include "meshemd/mesh.h"
 #include "meshemd/denoise/features.h"
-#include "meshemd/denoise/fpmd.h"
+#include "meshemd/decompose/fpmd.h"
 #include "meshemd/denoise/vertex_update.h"
 #include "meshemd/reconstruct/reconstruct.h"
 

@@ -1,6 +1,6 @@
 #pragma once
 /// \file features.h
-/// Sharp-feature vertices (paper §4.2.1.1, ref. [37]; SPEC §6).
+/// Sharp-feature vertices (paper §4.2.1.1, ref. [37]; docs/method.md §6).
 ///
 /// `Voting` is our reading of "feature detection of triangular meshes via neighbour
 /// supporting" (Wang et al. 2012):
@@ -29,7 +29,7 @@
 #include <string>
 #include <vector>
 
-#include "meshemd/core/mesh.h"
+#include "meshemd/mesh.h"
 #include "meshemd/operators/topology.h"
 
 namespace meshemd {

@@ -4,7 +4,7 @@
 /// denoising; Sun, Rosin, Martin, Langbein 2007): an addition to the paper's pipeline.
 #include <Eigen/Core>
 
-#include "meshemd/core/mesh.h"
+#include "meshemd/mesh.h"
 #include "meshemd/operators/topology.h"
 
 namespace meshemd {

@@ -1,14 +1,15 @@
 #pragma once
 /// \file filter.h
-/// Filter design on a decomposition (paper §6.1, Eq. 19; SPEC §7): s' = sum_i mu(i) f_i + r_k,
+/// Filter design on a decomposition (paper §6.1, Eq. 19; docs/method.md §7): s' = sum_i mu(i) f_i + r_k,
 /// with one gain per IMF, or per vertex and IMF for local filtering (Fig. 10).
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
-#include "meshemd/core/mesh.h"
-#include "meshemd/emd/emd.h"
+#include "meshemd/mesh.h"
+#include "meshemd/decompose/coordinate_emd.h"
+#include "meshemd/decompose/decomposition.h"
 #include "meshemd/operators/surface_operators.h"
 #include "meshemd/reconstruct/reconstruct.h"
 
@@ -35,6 +36,12 @@ Eigen::VectorXd apply_gains(const Decomposition& d, const std::vector<double>& g
 /// Local filtering: per-vertex gains, #V by (number of gains); column i multiplies f_{i+1}.
 Eigen::VectorXd apply_local_gains(const Decomposition& d, const Eigen::MatrixXd& per_vertex_gains);
 
+/// The coordinate-EMD baseline (decompose/coordinate_emd.h): positions sum_i gains[i] f_i + r
+/// per coordinate (Eq. 19 on x, y, z), no reconstruction.
+Eigen::MatrixXd apply_gains(const CoordinateDecomposition& d, const std::vector<double>& gains);
+/// Per-vertex gains (#V by K), for local filtering.
+Eigen::MatrixXd apply_local_gains(const CoordinateDecomposition& d, const Eigen::MatrixXd& per_vertex_gains);
+
 /// Per-vertex gains blending two gain tuples: w_i inside + (1 - w_i) outside.
 Eigen::MatrixXd blend_gains(const Eigen::VectorXd& weights, const std::vector<double>& inside,
                             const std::vector<double>& outside);
@@ -53,8 +60,9 @@ Eigen::VectorXd detail_signal(const Decomposition& d, int k);
 /// One decomposition and one reconstruction factorisation for any number of filters.
 class SurfaceFilter {
  public:
+  /// `context`: the decomposition's (emd()/fpmd()), whose analysis the reconstruction copies.
   SurfaceFilter(const Mesh& mesh, const SurfaceOperators& ops, Decomposition decomposition,
-                const ReconstructionOptions& options = {});
+                const ReconstructionOptions& options = {}, const DecompositionContext* context = nullptr);
   Eigen::MatrixXd apply(const std::vector<double>& gains, ReconstructionTarget target) const;
   Eigen::MatrixXd apply_local(const Eigen::MatrixXd& per_vertex_gains, ReconstructionTarget target) const;
   const Decomposition& decomposition() const { return decomposition_; }

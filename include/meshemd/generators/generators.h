@@ -2,7 +2,7 @@
 /// \file generators.h
 /// Meshes made in code, for tests, benchmarks and examples. All are counter-clockwise seen
 /// from outside (outward normals).
-#include "meshemd/core/mesh.h"
+#include "meshemd/mesh.h"
 
 namespace meshemd {
 

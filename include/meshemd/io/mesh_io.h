@@ -16,7 +16,7 @@
 
 #include <Eigen/Core>
 
-#include "meshemd/core/mesh.h"
+#include "meshemd/mesh.h"
 
 namespace meshemd {
 

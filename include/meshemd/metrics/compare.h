@@ -1,11 +1,11 @@
 #pragma once
 /// \file compare.h
-/// Quality of a result against a ground truth (SPEC §9).
+/// Quality of a result against a ground truth (docs/method.md §9).
 #include <vector>
 
 #include <Eigen/Core>
 
-#include "meshemd/core/mesh.h"
+#include "meshemd/mesh.h"
 
 namespace meshemd {
 

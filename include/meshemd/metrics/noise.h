@@ -1,9 +1,9 @@
 #pragma once
 /// \file noise.h
-/// Synthetic noise for evaluation (SPEC §9).
+/// Synthetic noise for evaluation (docs/method.md §9).
 #include <cstdint>
 
-#include "meshemd/core/mesh.h"
+#include "meshemd/mesh.h"
 
 namespace meshemd {
 

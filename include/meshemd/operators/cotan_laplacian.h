@@ -1,14 +1,14 @@
 #pragma once
 /// \file cotan_laplacian.h
-/// The cotangent Laplacian of SPEC §2 / paper Eq. 1-2 (with the '+' of the corrected Eq. 2).
+/// The cotangent Laplacian of docs/method.md §2 / paper Eq. 1-2 (with the '+' of the corrected Eq. 2).
 #include <Eigen/Sparse>
 
-#include "meshemd/core/mesh.h"
+#include "meshemd/mesh.h"
 #include "meshemd/operators/topology.h"
 
 namespace meshemd {
 
-/// Guards for degenerate triangles (SPEC §2: never NaN/Inf).
+/// Guards for degenerate triangles (docs/method.md §2: never NaN/Inf).
 struct CotanOptions {
   /// A triangle whose doubled area is below `degenerate_area * (longest edge)^2` contributes
   /// nothing (its angles are undefined).

@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "meshemd/core/mesh.h"
+#include "meshemd/mesh.h"
 #include "meshemd/operators/topology.h"
 
 namespace meshemd {

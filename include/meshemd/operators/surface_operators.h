@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 #include <Eigen/Sparse>
 
-#include "meshemd/core/mesh.h"
+#include "meshemd/mesh.h"
 #include "meshemd/operators/cotan_laplacian.h"
 #include "meshemd/operators/topology.h"
 
@@ -23,7 +23,7 @@ struct SurfaceOperators {
   int degenerate_triangles = 0;   ///< faces skipped by the cotan guard
 
   /// Boundary vertices (in loop order) and, per boundary vertex, the unit tangent
-  /// t_i = normalize(v_next - v_prev) of its boundary loop (SPEC §2).
+  /// t_i = normalize(v_next - v_prev) of its boundary loop (docs/method.md §2).
   std::vector<int> boundary_vertices;
   Eigen::MatrixXd boundary_tangents;   ///< #B by 3
   std::vector<int> boundary_slot;      ///< per vertex: row in boundary_tangents, or -1
@@ -36,7 +36,7 @@ SurfaceOperators build_surface_operators(const Mesh& mesh, const CotanOptions& o
 enum class BoundaryRows {
   /// Plain cotan rows (the missing outer faces leave a large tangential component).
   Plain,
-  /// SPEC §2 (default): the boundary vertex and its 1-ring are projected onto the normal plane
+  /// docs/method.md §2 (default): the boundary vertex and its 1-ring are projected onto the normal plane
   /// of the boundary curve, the plane through v_i orthogonal to t_i. On the Laplacian vector
   /// this is P_i = I - t_i t_i^T: sum_j w_ij (P v_j - P v_i) = P sum_j w_ij (v_j - v_i), the
   /// plane passing through v_i so that the affine offset cancels. Removes the component along

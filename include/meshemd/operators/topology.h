@@ -5,7 +5,7 @@
 #include <span>
 #include <vector>
 
-#include "meshemd/core/mesh.h"
+#include "meshemd/mesh.h"
 
 namespace meshemd {
 

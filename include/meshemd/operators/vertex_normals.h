@@ -2,7 +2,7 @@
 /// \file vertex_normals.h
 #include <Eigen/Core>
 
-#include "meshemd/core/mesh.h"
+#include "meshemd/mesh.h"
 
 namespace meshemd {
 

@@ -3,7 +3,7 @@
 /// Mixed Voronoi areas (Meyer, Desbrun, Schröder, Barr 2003, Fig. 4).
 #include <Eigen/Core>
 
-#include "meshemd/core/mesh.h"
+#include "meshemd/mesh.h"
 #include "meshemd/operators/cotan_laplacian.h"
 
 namespace meshemd {

@@ -1,6 +1,6 @@
 #pragma once
 /// \file reconstruct.h
-/// Surface reconstruction from an edited signal (paper §5, Eq. 16-18; SPEC §5).
+/// Surface reconstruction from an edited signal (paper §5, Eq. 16-18; docs/method.md §5).
 ///
 /// Energy (one coordinate column at a time, boundary rows coupled through P_i):
 ///   E(V') = sum_i || P_i (L V')_i - P_i d'_i ||^2 + mu^2 sum_{i not in B} ||v'_i - v_i||^2
@@ -17,14 +17,14 @@
 /// is conjugate gradients on the space of #V by 3 matrices preconditioned with M^{-1}; when the
 /// first direct solve and `woodbury_after_cg_iterations` steps after it (default none) have not
 /// converged (and there are at most `max_woodbury_directions` directions), the reconstructor
-/// forms the capacitance matrix C = I - U^T M^{-1} U once (CholeskySolver::inverse_gram:
+/// forms the capacitance matrix C = I - U^T M^{-1} U once (SparseCholesky::inverse_gram:
 /// U^T M^{-1} U = Y^T Y from triangular solves on each column's elimination-tree reach) and from then on
 /// preconditions with the Woodbury identity A^{-1} = M^{-1} + M^{-1} U C^{-1} U^T M^{-1}, which
 /// is exact (two 3-column solves). Where the projection barely changes the system (a flat
 /// disk: the first direct solve has converged) the capacitance is never paid for. Still one
 /// factorisation per mesh.
 ///
-/// Targets d' (SPEC §5):
+/// Targets d' (docs/method.md §5):
 ///   paper: d'_i = s'_i n_i                       (Eq. 16 as printed)
 ///   delta: d'_i = Delta(v_i) + (s'_i - s_i) n_i  (changes only what the edited signal changes;
 ///                                                 s' = s gives back the mesh to round-off)
@@ -36,11 +36,16 @@
 #include <Eigen/Core>
 #include <Eigen/Sparse>
 
-#include "meshemd/core/mesh.h"
+#include <memory>
+
+#include "meshemd/decompose/decomposition.h"
+#include "meshemd/linalg/execution_policy.h"
+#include "meshemd/mesh.h"
 #include "meshemd/operators/surface_operators.h"
-#include "meshemd/solver/cholesky.h"
 
 namespace meshemd {
+
+class SparseCholesky;  // src/linalg/sparse_cholesky.h
 
 enum class ReconstructionTarget { Paper, Delta };
 
@@ -63,7 +68,7 @@ struct ReconstructionOptions {
   /// projection barely changes the system) never builds it. Measured (first reconstruction, one
   /// reconstructor per mesh): CG to convergence took 1.25 s on lion-30k (410 directions) and
   /// 2.35 s on mannequin-52k (128) against 0.12-0.24 s with the capacitance. Until the blocked
-  /// capacitance (CholeskySolver::inverse_gram) this was 1 (lion-476k, 1,640 directions: the
+  /// capacitance (SparseCholesky::inverse_gram) this was 1 (lion-476k, 1,640 directions: the
   /// first reconstruction 1.73-1.83 s with 1, 1.30-1.36 s with 0, AMD ordering).
   int woodbury_after_cg_iterations = 0;
   int cg_max_iterations = 2000;
@@ -88,14 +93,19 @@ struct ReconstructionStats {
 class SurfaceReconstructor {
  public:
   /// AMD ordering: most reconstructors serve one or a few solves, and AMD's analysis is cheap.
-  /// bench_core, same session: precompute 3.5 s (AMD) vs 4.1 s (METIS) at 164k vertices and
-  /// 41-77 ms vs 70-140 ms at 6-10k; the 3-column solve is slower with AMD (0.31 vs 0.22 s at
-  /// 164k), which matters for many filters on one large mesh (MESHEMD_ORDERING=metis).
+  /// Measured with bench_core (BM_ReconstructPrecompute, BM_ReconstructSolve): precompute
+  /// 3.5 s (AMD) vs 4.1 s (METIS) at 164k vertices and 41-77 ms vs 70-140 ms at 6-10k; the
+  /// 3-column solve is slower with AMD (0.31 vs 0.22 s at 164k), which matters for many
+  /// filters on one large mesh (ReconstructionOptions::ordering = Metis). Given a
+  /// DecompositionContext the reconstructor copies the decomposition's analysis instead.
   /// \throw InvalidInput for bad options, SolverError if the factorisation fails.
-  /// `shared`: a symbolic analysis of M's pattern to copy instead of analysing (the
-  /// decomposition's, Decomposition::analysis); ignored unless its pattern is M's.
-  SurfaceReconstructor(const Mesh& mesh, const SurfaceOperators& ops,
-                       const ReconstructionOptions& options = {}, const SharedAnalysis* shared = nullptr);
+  /// `context`: a decomposition's of the same mesh (emd(), fpmd()), whose symbolic analysis
+  /// of M's pattern is copied instead of analysing again; ignored unless its pattern is M's.
+  SurfaceReconstructor(const Mesh& mesh, const SurfaceOperators& ops, const ReconstructionOptions& options = {},
+                       const DecompositionContext* context = nullptr);
+  ~SurfaceReconstructor();
+  SurfaceReconstructor(SurfaceReconstructor&&) noexcept;
+  SurfaceReconstructor& operator=(SurfaceReconstructor&&) noexcept;
 
   /// The signal s of the mesh, as the reconstruction sees it (same boundary rows).
   const Eigen::VectorXd& signal() const { return signal_; }
@@ -107,9 +117,11 @@ class SurfaceReconstructor {
   Eigen::MatrixXd solve_targets(const Eigen::MatrixXd& targets) const;
 
   const ReconstructionOptions& options() const { return options_; }
-  std::int64_t factorizations() const { return solver_.factorizations(); }
-  std::int64_t analyses() const { return solver_.analyses(); }
-  std::int64_t solves() const { return solver_.solves(); }
+  /// Numeric factorisations, symbolic analyses and solves of M done so far (one
+  /// factorisation and at most one analysis per reconstructor).
+  std::int64_t factorizations() const;
+  std::int64_t analyses() const;
+  std::int64_t solves() const;
   const ReconstructionStats& last_stats() const { return stats_; }
 
  private:
@@ -132,7 +144,7 @@ class SurfaceReconstructor {
   mutable Eigen::LLT<Eigen::MatrixXd> capacitance_;  // C = I - U^T M^{-1} U, built lazily
   mutable bool woodbury_ = false;
   mutable bool capacitance_tried_ = false;
-  CholeskySolver solver_;
+  std::unique_ptr<SparseCholesky> solver_;
   mutable ReconstructionStats stats_;
 };
 

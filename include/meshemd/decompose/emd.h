@@ -1,0 +1,58 @@
+#pragma once
+/// \file emd.h
+/// Empirical Mode Decomposition of a per-vertex function (paper §4.1, Algorithm 1; docs/method.md §3),
+/// after Wang et al. 2012 (the paper's ref. [34]): g = sum_k f_k + r_N.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "meshemd/operators/surface_operators.h"
+#include "meshemd/decompose/decomposition.h"
+#include "meshemd/linalg/execution_policy.h"
+
+namespace meshemd {
+
+struct EmdOptions {
+  int levels = 3;             ///< N: number of IMFs to extract (default 3, paper §6.4)
+  double sd_threshold = 0.1;  ///< SD: sifting stops when SD < threshold (§4.1.3)
+  int max_sift = 10;          ///< cap on sifting iterations per IMF
+  /// Upper and lower envelopes factorised at once in two threads, one BLAS thread each, the
+  /// second solver on a copy of the first one's symbolic analysis
+  /// (ConstrainedQuadraticSolver::solve_pair), where the execution policy allows two
+  /// factorisations at once. Measured (docs/performance.md, "What bounds each stage"): EMD of
+  /// lion-30k 2.00 s in parallel against 3.22 s one after the other, bunny-150k 11.1 s against
+  /// 16.9 s; two threads whose BLAS each used both cores were 2x slower than serial. The
+  /// result does not depend on this beyond round-off.
+  bool parallel_envelopes = true;
+  /// One symbolic analysis of the envelope pattern for the whole decomposition. false analyses
+  /// every envelope system afresh: the naive baseline of the benchmarks (same result).
+  bool reuse_analysis = true;
+  /// Envelopes whose fixed vertices are many (ConstrainedQuadraticSolver::kReducedMinFixed)
+  /// factorise the free vertices' system alone, in the order of the one analysis
+  /// (ConstrainedQuadraticSolver::set_reduced_min_fixed). false: every envelope on the full
+  /// fixed pattern. The result does not depend on this beyond round-off.
+  bool reduced_systems = true;
+  /// Values closer than tie_tolerance * max|g| count as equal when extrema are located
+  /// (find_extrema), which makes the decomposition independent of round-off on flat regions.
+  double tie_tolerance = 1e-9;
+  /// Threads and process-wide settings the call may use (not the method's parameters).
+  ExecutionPolicy execution;
+  /// Empty if valid, else what is wrong.
+  std::string validate() const;
+};
+
+/// Called after each sifting iteration: (imf index from 1, iteration from 1, SD).
+using EmdProgress = std::function<void(int, int, double)>;
+
+/// Algorithm 1. Stops at options.levels IMFs, or earlier when the residue is monotonic on the
+/// surface (only its global maximum and minimum per component remain). The residue is
+/// computed as g minus the sum of the IMFs, so the sum is exact up to one rounding per term.
+/// \throw InvalidInput for bad options or a g of the wrong size / non-finite.
+/// `context`: if given, receives what a later SurfaceReconstructor of the same mesh reuses
+/// (DecompositionContext).
+Decomposition emd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const EmdOptions& options = {},
+                  const EmdProgress& progress = {}, DecompositionContext* context = nullptr);
+
+}  // namespace meshemd

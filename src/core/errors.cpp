@@ -1,2 +1,0 @@
-#include "meshemd/core/errors.h"
-// The exception classes are header-only; this unit keeps one home for them in the library.

@@ -1,0 +1,38 @@
+#pragma once
+// The execution policy in force on the calling thread (solver/execution_policy.h), and the
+// decisions the solvers take from it. A public entry point (emd, fpmd, denoise, the
+// reconstructor) installs its options' policy for the duration of the call unless an
+// enclosing call already installed one (the outermost call's policy governs); the library's
+// own worker threads take their parent's.
+#include "meshemd/linalg/execution_policy.h"
+
+namespace meshemd::detail {
+
+// The calling thread's policy: the installed one, else the default ExecutionPolicy.
+const ExecutionPolicy& execution();
+
+// Installs `policy` on the calling thread for its lifetime, unless one is installed already
+// (then nothing changes), or always with `inherit` (a worker thread taking its parent's).
+class ExecutionScope {
+ public:
+  explicit ExecutionScope(const ExecutionPolicy& policy, bool inherit = false);
+  ~ExecutionScope();
+  ExecutionScope(const ExecutionScope&) = delete;
+  ExecutionScope& operator=(const ExecutionScope&) = delete;
+
+ private:
+  const ExecutionPolicy* previous_;
+  bool installed_ = false;
+  ExecutionPolicy policy_;
+};
+
+// Whether two threads may each make BLAS calls at once: two or more threads allowed, and the
+// BLAS set to one thread each (the policy lets the library do it, or the BLAS runs on one
+// thread already); else they would oversubscribe the cores.
+bool concurrent_blas();
+// Whether two CHOLMOD factorisations may run at once: concurrent_blas(), and CHOLMOD's OpenMP
+// regions kept to teams of one (the policy lets the library do it, or there is no OpenMP
+// runtime in the process).
+bool concurrent_factorizations();
+
+}  // namespace meshemd::detail
