@@ -11,8 +11,7 @@ namespace meshemd::cli {
 void add_common_options(CLI::App* cmd, CommonOptions& common, bool writes_mesh) {
   cmd->add_flag("--json", common.json, "Print a machine-readable JSON report on stdout");
   cmd->add_flag("-q,--quiet", common.quiet, "No progress messages on stderr");
-  if (writes_mesh)
-    cmd->add_flag("--ascii", common.ascii, "Write ASCII instead of binary PLY/STL");
+  if (writes_mesh) cmd->add_flag("--ascii", common.ascii, "Write ASCII instead of binary PLY/STL");
 }
 
 nlohmann::json read_report_json(const ReadReport& r) {
@@ -25,8 +24,7 @@ nlohmann::json read_report_json(const ReadReport& r) {
           {"welded_vertices", r.welded_vertices}};
 }
 
-nlohmann::json start_report(const std::string& command, const std::string& input,
-                            const MeshFile& file) {
+nlohmann::json start_report(const std::string& command, const std::string& input, const MeshFile& file) {
   return {{"command", command},
           {"input", input},
           {"vertices", file.mesh.num_vertices()},
@@ -43,8 +41,7 @@ void add_timings(nlohmann::json& report, const StageTimer& timer) {
 
 void emit(const nlohmann::json& report) { std::cout << report.dump(2) << std::endl; }
 
-void check_output(const std::string& output, const std::vector<std::string>& inputs,
-                  bool require_ply) {
+void check_output(const std::string& output, const std::vector<std::string>& inputs, bool require_ply) {
   const MeshFormat f = format_from_path(output);
   if (require_ply && f != MeshFormat::PLY)
     throw IOError(output + ": this command writes per-vertex fields, so the output must be .ply");
@@ -58,9 +55,7 @@ void check_output(const std::string& output, const std::vector<std::string>& inp
     throw IOError(output + ": folder '" + parent.string() + "' does not exist");
 }
 
-StageTimer make_timer(const CommonOptions& common) {
-  return StageTimer(!common.quiet && stderr_is_terminal());
-}
+StageTimer make_timer(const CommonOptions& common) { return StageTimer(!common.quiet && stderr_is_terminal()); }
 
 }  // namespace meshemd::cli
 
@@ -72,9 +67,7 @@ void add_emd_options(CLI::App* cmd, EmdOptions& emd) {
   cmd->add_option("--max-sift", emd.max_sift, "Cap on sifting iterations per IMF")->capture_default_str();
 }
 
-ReconstructionTarget ReconstructionFlags::parsed_target() const {
-  return parse_reconstruction_target(target);
-}
+ReconstructionTarget ReconstructionFlags::parsed_target() const { return parse_reconstruction_target(target); }
 
 ReconstructionOptions ReconstructionFlags::parsed_options() const {
   ReconstructionOptions o = options;
@@ -88,14 +81,14 @@ nlohmann::json ReconstructionFlags::json() const {
 }
 
 void add_reconstruction_options(CLI::App* cmd, ReconstructionFlags& f) {
-  cmd->add_option("--target", f.target,
-                  "Laplacian target: delta = Δv + (s'-s)n (exact for s'=s), paper = s'n (Eq. 16)")
-      ->check(CLI::IsMember({"paper", "delta"}))->capture_default_str();
+  cmd->add_option("--target", f.target, "Laplacian target: delta = Δv + (s'-s)n (exact for s'=s), paper = s'n (Eq. 16)")
+      ->check(CLI::IsMember({"paper", "delta"}))
+      ->capture_default_str();
   cmd->add_option("--mu", f.options.mu, "μ: weight of interior vertex positions")->capture_default_str();
   cmd->add_option("--nu", f.options.nu, "ν: weight of boundary vertex positions")->capture_default_str();
-  cmd->add_option("--boundary-rows", f.boundary_rows,
-                  "Boundary Laplacian rows: normal-plane (§3), normal-line, plain")
-      ->check(CLI::IsMember({"plain", "normal-plane", "normal-line"}))->capture_default_str();
+  cmd->add_option("--boundary-rows", f.boundary_rows, "Boundary Laplacian rows: normal-plane (§3), normal-line, plain")
+      ->check(CLI::IsMember({"plain", "normal-plane", "normal-line"}))
+      ->capture_default_str();
 }
 
 nlohmann::json decomposition_json(const Decomposition& d) {
@@ -119,8 +112,6 @@ EmdProgress emd_progress(const StageTimer& timer, const std::string& label) {
   };
 }
 
-std::string stem_of(const std::string& path) {
-  return std::filesystem::path(path).stem().string();
-}
+std::string stem_of(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
 }  // namespace meshemd::cli

@@ -18,15 +18,13 @@ struct CommonOptions {
 void add_common_options(CLI::App* cmd, CommonOptions& common, bool writes_mesh);
 
 // A report that every command fills in: command, input, sizes, parameters, timings.
-nlohmann::json start_report(const std::string& command, const std::string& input,
-                            const MeshFile& file);
+nlohmann::json start_report(const std::string& command, const std::string& input, const MeshFile& file);
 nlohmann::json read_report_json(const ReadReport& r);
 void add_timings(nlohmann::json& report, const StageTimer& timer);
 void emit(const nlohmann::json& report);  // pretty JSON on stdout
 
 // Refuses to write over an input file, and checks the output extension.
-void check_output(const std::string& output, const std::vector<std::string>& inputs,
-                  bool require_ply = false);
+void check_output(const std::string& output, const std::vector<std::string>& inputs, bool require_ply = false);
 
 StageTimer make_timer(const CommonOptions& common);
 

@@ -6,12 +6,12 @@
 
 #include "cli_common.h"
 #include "commands.h"
-#include "meshemd/errors.h"
-#include "meshemd/operators/signal.h"
-#include "meshemd/denoise/features.h"
-#include "meshemd/decompose/fpmd.h"
 #include "meshemd/decompose/coordinate_emd.h"
+#include "meshemd/decompose/fpmd.h"
+#include "meshemd/denoise/features.h"
+#include "meshemd/errors.h"
 #include "meshemd/filter/filter.h"
+#include "meshemd/operators/signal.h"
 
 namespace meshemd::cli {
 
@@ -30,9 +30,11 @@ Runner register_decompose(CLI::App& app) {
   cmd->add_option("--method", o->method,
                   "emd: EMD of the signal s; fpmd: feature-preserving decomposition of s (Algorithm 2); "
                   "coords: EMD of x, y, z (ref. [34])")
-      ->check(CLI::IsMember({"emd", "fpmd", "coords"}))->capture_default_str();
+      ->check(CLI::IsMember({"emd", "fpmd", "coords"}))
+      ->capture_default_str();
   cmd->add_option("--t", o->fpmd.t, "fpmd: t, extremum fraction of the k-ring")->capture_default_str();
-  cmd->add_option("--tau", o->fpmd.tau, "fpmd: τ, feature enforcement of the edge-aware weights")->capture_default_str();
+  cmd->add_option("--tau", o->fpmd.tau, "fpmd: τ, feature enforcement of the edge-aware weights")
+      ->capture_default_str();
   cmd->add_option("--lambda", o->fpmd.lambda, "fpmd: λ, weight of the feature soft constraints")->capture_default_str();
   cmd->add_option("--features", o->features, "fpmd: auto (detect), none, or a vertex-list FILE")->capture_default_str();
   cmd->add_option("--meshes", o->meshes,
@@ -61,10 +63,14 @@ Runner register_decompose(CLI::App& app) {
     wo.binary = !o->common.ascii;
     nlohmann::json r = start_report("decompose", o->input, file);
     r["output"] = o->output;
-    r["parameters"] = {{"method", o->method}, {"levels", o->emd.levels}, {"sd", o->emd.sd_threshold},
-                       {"max_sift", o->emd.max_sift}, {"reconstruction", o->rec.json()}};
+    r["parameters"] = {{"method", o->method},
+                       {"levels", o->emd.levels},
+                       {"sd", o->emd.sd_threshold},
+                       {"max_sift", o->emd.max_sift},
+                       {"reconstruction", o->rec.json()}};
     if (o->method == "fpmd")
-      r["parameters"].update({{"t", o->fpmd.t}, {"tau", o->fpmd.tau}, {"lambda", o->fpmd.lambda}, {"features", o->features}});
+      r["parameters"].update(
+          {{"t", o->fpmd.t}, {"tau", o->fpmd.tau}, {"lambda", o->fpmd.lambda}, {"features", o->features}});
     const std::string stem = stem_of(o->input);
     if (o->method == "emd" || o->method == "fpmd") {
       timer.start("signal");
@@ -77,7 +83,8 @@ Runner register_decompose(CLI::App& app) {
         d = emd(ops, s, o->emd, emd_progress(timer), &context);
       } else {
         timer.start("features");
-        if (o->features == "auto") features = detect_features(mesh, ops.topology);
+        if (o->features == "auto")
+          features = detect_features(mesh, ops.topology);
         else if (o->features != "none") {
           features = read_vertex_list(o->features);
           for (int v : features)
@@ -88,7 +95,8 @@ Runner register_decompose(CLI::App& app) {
         const StageTimer* tp = &timer;
         d = fpmd(ops, s, features, o->fpmd,
                  timer.showing() ? FpmdProgress([tp](int k, int mx, int mn) {
-                   tp->note("level " + std::to_string(k) + ": " + std::to_string(mx) + " maxima, " + std::to_string(mn) + " minima");
+                   tp->note("level " + std::to_string(k) + ": " + std::to_string(mx) + " maxima, " +
+                            std::to_string(mn) + " minima");
                  })
                                  : FpmdProgress(),
                  &context);

@@ -4,8 +4,8 @@
 
 #include "cli_common.h"
 #include "commands.h"
-#include "meshemd/errors.h"
 #include "meshemd/denoise/denoise.h"
+#include "meshemd/errors.h"
 #include "meshemd/metrics/compare.h"
 #include "meshemd/metrics/noise.h"
 
@@ -18,13 +18,19 @@ Runner register_features(CLI::App& app) {
     CommonOptions common;
   };
   auto o = std::make_shared<Opts>();
-  CLI::App* cmd = app.add_subcommand("features", "Detect sharp-feature vertices (normal voting + neighbour supporting)");
+  CLI::App* cmd =
+      app.add_subcommand("features", "Detect sharp-feature vertices (normal voting + neighbour supporting)");
   cmd->add_option("input", o->input, "Input mesh")->required();
   cmd->add_option("-o,--output", o->output, "FEATURES.txt (vertex indices) or X.ply (0/1 field 'feature')")->required();
-  cmd->add_option("--method", o->method, "voting or dihedral")->check(CLI::IsMember({"voting", "dihedral"}))->capture_default_str();
-  cmd->add_option("--angle", o->f.dihedral_degrees, "Edge angle (degrees between face normals) that counts as sharp")->capture_default_str();
-  cmd->add_option("--normal-iterations", o->f.normal_iterations, "Bilateral normal filtering passes (voting)")->capture_default_str();
-  cmd->add_option("--min-support", o->f.min_support, "Candidate neighbours needed to keep a candidate")->capture_default_str();
+  cmd->add_option("--method", o->method, "voting or dihedral")
+      ->check(CLI::IsMember({"voting", "dihedral"}))
+      ->capture_default_str();
+  cmd->add_option("--angle", o->f.dihedral_degrees, "Edge angle (degrees between face normals) that counts as sharp")
+      ->capture_default_str();
+  cmd->add_option("--normal-iterations", o->f.normal_iterations, "Bilateral normal filtering passes (voting)")
+      ->capture_default_str();
+  cmd->add_option("--min-support", o->f.min_support, "Candidate neighbours needed to keep a candidate")
+      ->capture_default_str();
   add_common_options(cmd, o->common, true);
   return [o]() {
     const bool ply = o->output.size() > 4 && o->output.substr(o->output.size() - 4) == ".ply";
@@ -52,8 +58,10 @@ Runner register_features(CLI::App& app) {
     timer.stop();
     nlohmann::json r = start_report("features", o->input, file);
     r["output"] = o->output;
-    r["parameters"] = {{"method", o->method}, {"angle", o->f.dihedral_degrees},
-                       {"normal_iterations", o->f.normal_iterations}, {"min_support", o->f.min_support}};
+    r["parameters"] = {{"method", o->method},
+                       {"angle", o->f.dihedral_degrees},
+                       {"normal_iterations", o->f.normal_iterations},
+                       {"min_support", o->f.min_support}};
     r["feature_vertices"] = feat.size();
     add_timings(r, timer);
     if (o->common.json) emit(r);
@@ -89,7 +97,9 @@ Runner register_noise(CLI::App& app) {
     timer.stop();
     nlohmann::json r = start_report("noise", o->input, file);
     r["output"] = o->output;
-    r["parameters"] = {{"sigma", o->n.sigma}, {"seed", o->n.seed}, {"along_normal", o->n.along_normal},
+    r["parameters"] = {{"sigma", o->n.sigma},
+                       {"seed", o->n.seed},
+                       {"along_normal", o->n.along_normal},
                        {"mean_edge_length", mean_edge_length(file.mesh)}};
     add_timings(r, timer);
     if (o->common.json) emit(r);
@@ -128,16 +138,21 @@ Runner register_compare(CLI::App& app) {
     if (!o->features_result.empty() || !o->features_reference.empty()) {
       if (o->features_result.empty() || o->features_reference.empty())
         throw InvalidInput("give both --features and --reference-features");
-      const FeatureScores fs = compare_features(read_vertex_list(o->features_result), read_vertex_list(o->features_reference));
-      r["features"] = {{"precision", fs.precision}, {"recall", fs.recall}, {"detected", fs.detected},
-                       {"reference", fs.reference}, {"true_positives", fs.true_positives}};
+      const FeatureScores fs =
+          compare_features(read_vertex_list(o->features_result), read_vertex_list(o->features_reference));
+      r["features"] = {{"precision", fs.precision},
+                       {"recall", fs.recall},
+                       {"detected", fs.detected},
+                       {"reference", fs.reference},
+                       {"true_positives", fs.true_positives}};
     }
     timer.stop();
     add_timings(r, timer);
     if (o->common.json) {
       emit(r);
     } else {
-      std::printf("Ea %.4f deg  Ev %.4e  max %.4e  flipped %.4f\n", q.ea_degrees, q.ev, q.max_distance, q.flipped_faces);
+      std::printf("Ea %.4f deg  Ev %.4e  max %.4e  flipped %.4f\n", q.ea_degrees, q.ev, q.max_distance,
+                  q.flipped_faces);
       if (r.contains("features"))
         std::printf("features: precision %.3f recall %.3f\n", r["features"]["precision"].get<double>(),
                     r["features"]["recall"].get<double>());
@@ -160,10 +175,13 @@ Runner register_denoise(CLI::App& app) {
   cmd->add_option("input", o->input, "Noisy mesh")->required();
   cmd->add_option("-o,--output", o->output, "Output mesh")->required();
   cmd->add_option("--method", o->method, "fpmd, bilateral or laplacian-features")
-      ->check(CLI::IsMember({"fpmd", "bilateral", "laplacian-features"}))->capture_default_str();
+      ->check(CLI::IsMember({"fpmd", "bilateral", "laplacian-features"}))
+      ->capture_default_str();
   // The preset replaces the FPMD defaults as soon as it is parsed; options given explicitly
   // are assigned after the parse, so they override the preset wherever they stand.
-  cmd->add_option("--preset", o->preset, "cad (sharp features, the defaults), flat (piecewise-planar CAD: smoother normals for the vertex update) or scan (organic: no features, gentler vertex update)")
+  cmd->add_option("--preset", o->preset,
+                  "cad (sharp features, the defaults), flat (piecewise-planar CAD: smoother normals for the vertex "
+                  "update) or scan (organic: no features, gentler vertex update)")
       ->check(CLI::IsMember({"cad", "flat", "scan"}))
       ->trigger_on_parse()
       ->each([o](const std::string& name) {
@@ -176,23 +194,41 @@ Runner register_denoise(CLI::App& app) {
   cmd->add_option("--t", o->d.fpmd.t, "t: extremum fraction of the k-ring")->capture_default_str();
   cmd->add_option("--tau", o->d.fpmd.tau, "τ: feature enforcement of the weights (0.3 for CAD)")->capture_default_str();
   cmd->add_option("--lambda", o->d.fpmd.lambda, "λ: weight of the feature soft constraints")->capture_default_str();
-  cmd->add_option("--mu", o->d.reconstruction.mu, "μ: weight of vertex positions in the reconstruction")->capture_default_str();
+  cmd->add_option("--mu", o->d.reconstruction.mu, "μ: weight of vertex positions in the reconstruction")
+      ->capture_default_str();
   cmd->add_option("--nu", o->d.reconstruction.nu, "ν: weight of boundary positions")->capture_default_str();
   cmd->add_option("--passes", o->d.passes, "FPMD + reconstruction passes")->capture_default_str();
   cmd->add_option("--target", o->target, "Reconstruction target: paper (s'n', default) or delta")
-      ->check(CLI::IsMember({"paper", "delta"}))->capture_default_str();
-  cmd->add_option("--vertex-update", o->d.vertex_update_iterations, "Steps fitting the faces to filtered normals after the reconstruction")->capture_default_str();
-  cmd->add_option("--vertex-update-normals", o->d.vertex_update_normal_iterations, "Bilateral normal passes for the vertex update")->capture_default_str();
-  cmd->add_option("--vertex-update-sigma", o->d.vertex_update_normal_sigma, "Range width of the vertex update's normal filter (its upper bound with --vertex-update-sigma-scale > 0)")->capture_default_str();
-  cmd->add_option("--vertex-update-sigma-scale", o->d.vertex_update_sigma_scale, "Vertex-update range width = this x the median normal difference of the reconstruction (0: fixed --vertex-update-sigma)")->capture_default_str();
-  cmd->add_option("--vertex-update-sigma-floor", o->d.vertex_update_sigma_floor, "Smallest range width with --vertex-update-sigma-scale")->capture_default_str();
-  cmd->add_option("--normal-sigma", o->d.feature_options.normal_sigma, "Range width of the bilateral normal filter")->capture_default_str();
-  cmd->add_option("--normal-iterations", o->d.feature_options.normal_iterations, "Bilateral normal passes (features, normal update)")->capture_default_str();
+      ->check(CLI::IsMember({"paper", "delta"}))
+      ->capture_default_str();
+  cmd->add_option("--vertex-update", o->d.vertex_update_iterations,
+                  "Steps fitting the faces to filtered normals after the reconstruction")
+      ->capture_default_str();
+  cmd->add_option("--vertex-update-normals", o->d.vertex_update_normal_iterations,
+                  "Bilateral normal passes for the vertex update")
+      ->capture_default_str();
+  cmd->add_option(
+         "--vertex-update-sigma", o->d.vertex_update_normal_sigma,
+         "Range width of the vertex update's normal filter (its upper bound with --vertex-update-sigma-scale > 0)")
+      ->capture_default_str();
+  cmd->add_option("--vertex-update-sigma-scale", o->d.vertex_update_sigma_scale,
+                  "Vertex-update range width = this x the median normal difference of the reconstruction (0: fixed "
+                  "--vertex-update-sigma)")
+      ->capture_default_str();
+  cmd->add_option("--vertex-update-sigma-floor", o->d.vertex_update_sigma_floor,
+                  "Smallest range width with --vertex-update-sigma-scale")
+      ->capture_default_str();
+  cmd->add_option("--normal-sigma", o->d.feature_options.normal_sigma, "Range width of the bilateral normal filter")
+      ->capture_default_str();
+  cmd->add_option("--normal-iterations", o->d.feature_options.normal_iterations,
+                  "Bilateral normal passes (features, normal update)")
+      ->capture_default_str();
   cmd->add_flag("--no-normal-update", o->no_normal_update, "Reconstruct with the noisy normals");
   cmd->add_option("--sigma-c", o->b.sigma_c, "bilateral: spatial sigma / mean edge length")->capture_default_str();
   cmd->add_option("--sigma-s", o->b.sigma_s, "bilateral: range sigma / mean edge length")->capture_default_str();
   cmd->add_option("--iterations", o->b.iterations, "bilateral: iterations")->capture_default_str();
-  cmd->add_option("--feature-weight", o->lf.feature_weight, "laplacian-features: weight of feature positions")->capture_default_str();
+  cmd->add_option("--feature-weight", o->lf.feature_weight, "laplacian-features: weight of feature positions")
+      ->capture_default_str();
   add_common_options(cmd, o->common, true);
   return [o]() {
     check_output(o->output, {o->input});
@@ -203,8 +239,10 @@ Runner register_denoise(CLI::App& app) {
     timer.start("read");
     const MeshFile file = read_mesh(o->input);
     std::vector<int> given;
-    if (o->features == "auto") o->d.features = FeatureSource::Auto;
-    else if (o->features == "none") o->d.features = FeatureSource::None;
+    if (o->features == "auto")
+      o->d.features = FeatureSource::Auto;
+    else if (o->features == "none")
+      o->d.features = FeatureSource::None;
     else {
       o->d.features = FeatureSource::Given;
       given = read_vertex_list(o->features);
@@ -218,10 +256,18 @@ Runner register_denoise(CLI::App& app) {
       r["feature_vertices"] = res.features.size();
       r["vertex_update_sigma_used"] = res.vertex_update_sigma;
       r["decomposition"] = decomposition_json(res.decomposition);
-      r["parameters"] = {{"method", "fpmd"}, {"levels", o->d.fpmd.levels}, {"t", o->d.fpmd.t}, {"tau", o->d.fpmd.tau},
-                         {"lambda", o->d.fpmd.lambda}, {"mu", o->d.reconstruction.mu}, {"nu", o->d.reconstruction.nu},
-                         {"passes", o->d.passes}, {"target", o->target}, {"normal_update", o->d.update_normals},
-                         {"features", o->features}, {"preset", o->preset},
+      r["parameters"] = {{"method", "fpmd"},
+                         {"levels", o->d.fpmd.levels},
+                         {"t", o->d.fpmd.t},
+                         {"tau", o->d.fpmd.tau},
+                         {"lambda", o->d.fpmd.lambda},
+                         {"mu", o->d.reconstruction.mu},
+                         {"nu", o->d.reconstruction.nu},
+                         {"passes", o->d.passes},
+                         {"target", o->target},
+                         {"normal_update", o->d.update_normals},
+                         {"features", o->features},
+                         {"preset", o->preset},
                          {"vertex_update", o->d.vertex_update_iterations},
                          {"vertex_update_normal_iterations", o->d.vertex_update_normal_iterations},
                          {"vertex_update_sigma", o->d.vertex_update_normal_sigma},
@@ -231,15 +277,19 @@ Runner register_denoise(CLI::App& app) {
                          {"normal_sigma", o->d.feature_options.normal_sigma}};
     } else if (o->method == "bilateral") {
       out = denoise_bilateral(file.mesh, o->b);
-      r["parameters"] = {{"method", "bilateral"}, {"sigma_c", o->b.sigma_c}, {"sigma_s", o->b.sigma_s},
+      r["parameters"] = {{"method", "bilateral"},
+                         {"sigma_c", o->b.sigma_c},
+                         {"sigma_s", o->b.sigma_s},
                          {"iterations", o->b.iterations}};
     } else {
       const MeshTopology t = build_topology(file.mesh);
       if (o->d.features == FeatureSource::Auto) given = detect_features(file.mesh, t, o->d.feature_options);
       out = denoise_laplacian_features(file.mesh, given, o->lf);
       r["feature_vertices"] = given.size();
-      r["parameters"] = {{"method", "laplacian-features"}, {"feature_weight", o->lf.feature_weight},
-                         {"position_weight", o->lf.position_weight}, {"features", o->features}};
+      r["parameters"] = {{"method", "laplacian-features"},
+                         {"feature_weight", o->lf.feature_weight},
+                         {"position_weight", o->lf.position_weight},
+                         {"features", o->features}};
     }
     timer.start("write");
     WriteOptions wo;

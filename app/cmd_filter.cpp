@@ -7,11 +7,11 @@
 
 #include "cli_common.h"
 #include "commands.h"
-#include "meshemd/errors.h"
-#include "meshemd/operators/signal.h"
-#include "meshemd/denoise/features.h"
 #include "meshemd/decompose/coordinate_emd.h"
+#include "meshemd/denoise/features.h"
+#include "meshemd/errors.h"
 #include "meshemd/filter/filter.h"
+#include "meshemd/operators/signal.h"
 
 namespace meshemd::cli {
 Runner register_filter(CLI::App& app) {
@@ -30,17 +30,21 @@ Runner register_filter(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("filter", "Scale IMFs by gains and rebuild the surface (Eq. 19)");
   cmd->add_option("input", o->input, "Input mesh")->required();
   cmd->add_option("-o,--output", o->output,
-                  "Output mesh; with several filters, OUT's stem gets _1, _2, ... in the order given")->required();
+                  "Output mesh; with several filters, OUT's stem gets _1, _2, ... in the order given")
+      ->required();
   cmd->add_option("--method", o->method, "emd: filter the signal; coords: filter x, y, z (ref. [34])")
-      ->check(CLI::IsMember({"emd", "coords"}))->capture_default_str();
+      ->check(CLI::IsMember({"emd", "coords"}))
+      ->capture_default_str();
   cmd->add_option("--gains", o->gains, "Gains of IMF 1..K, e.g. 1,2.5,1 (repeatable)");
   cmd->add_option("--preset", o->presets, "low-pass, high-enhancement, band-stop, band-enhancement (repeatable)");
-  cmd->add_option("--region-vertices", o->region_vertices, "File of vertex indices: the region filtered by --gains/--preset");
+  cmd->add_option("--region-vertices", o->region_vertices,
+                  "File of vertex indices: the region filtered by --gains/--preset");
   cmd->add_option("--region-sphere", o->region_sphere, "Region: ball cx,cy,cz,r")->delimiter(',')->expected(4);
   cmd->add_option("--region-field", o->region_field, "Region weights in [0,1] from a PLY field: FILE.ply:NAME");
   cmd->add_option("--outside-gains", o->outside_gains, "Gains outside the region (default all 1)");
   cmd->add_option("--outside-preset", o->outside_preset, "Preset outside the region");
-  cmd->add_option("--blend-width", o->blend_width, "Width of the smooth blend at the region's edge, in mean edge lengths")
+  cmd->add_option("--blend-width", o->blend_width,
+                  "Width of the smooth blend at the region's edge, in mean edge lengths")
       ->capture_default_str();
   add_emd_options(cmd, o->emd);
   add_reconstruction_options(cmd, o->rec);
@@ -65,7 +69,8 @@ Runner register_filter(CLI::App& app) {
     } else {
       const std::filesystem::path p(o->output);
       for (size_t i = 0; i < filters.size(); ++i)
-        outputs.push_back((p.parent_path() / (p.stem().string() + "_" + std::to_string(i + 1) + p.extension().string())).string());
+        outputs.push_back(
+            (p.parent_path() / (p.stem().string() + "_" + std::to_string(i + 1) + p.extension().string())).string());
     }
     for (const auto& out : outputs) check_output(out, {o->input});
 
@@ -81,8 +86,9 @@ Runner register_filter(CLI::App& app) {
       if (!o->region_vertices.empty()) {
         weights = region_weights_vertices(mesh, ops.topology, read_vertex_list(o->region_vertices), width);
       } else if (!o->region_sphere.empty()) {
-        weights = region_weights_sphere(mesh, Eigen::Vector3d(o->region_sphere[0], o->region_sphere[1], o->region_sphere[2]),
-                                        o->region_sphere[3], width);
+        weights =
+            region_weights_sphere(mesh, Eigen::Vector3d(o->region_sphere[0], o->region_sphere[1], o->region_sphere[2]),
+                                  o->region_sphere[3], width);
       } else {
         const size_t colon = o->region_field.rfind(':');
         if (colon == std::string::npos) throw InvalidInput("--region-field expects FILE.ply:NAME");
@@ -109,8 +115,9 @@ Runner register_filter(CLI::App& app) {
       const SurfaceFilter filter(mesh, ops, std::move(d), ro, &context);
       for (size_t i = 0; i < filters.size(); ++i) {
         timer.start("filter_" + std::to_string(i + 1));
-        const Eigen::VectorXd s2 = regions ? apply_local_gains(filter.decomposition(), blend_gains(weights, filters[i].second, outside))
-                                           : apply_gains(filter.decomposition(), filters[i].second);
+        const Eigen::VectorXd s2 =
+            regions ? apply_local_gains(filter.decomposition(), blend_gains(weights, filters[i].second, outside))
+                    : apply_gains(filter.decomposition(), filters[i].second);
         const Mesh out{filter.reconstructor().reconstruct(s2, target), mesh.F};
         if (format_from_path(outputs[i]) == MeshFormat::PLY) {
           wo.fields = {{"signal", s2}};
@@ -118,7 +125,9 @@ Runner register_filter(CLI::App& app) {
         }
         write_mesh(outputs[i], out, wo);
         const DisplacementStats ds = displacement_stats(mesh.V, out.V, ops.boundary_vertices);
-        results.push_back({{"filter", filters[i].first}, {"gains", filters[i].second}, {"output", outputs[i]},
+        results.push_back({{"filter", filters[i].first},
+                           {"gains", filters[i].second},
+                           {"output", outputs[i]},
                            {"mean_displacement_edges", ds.mean / ops.mean_edge_length},
                            {"cg_iterations", filter.reconstructor().last_stats().cg_iterations}});
       }
@@ -128,18 +137,27 @@ Runner register_filter(CLI::App& app) {
       for (size_t i = 0; i < filters.size(); ++i) {
         timer.start("filter_" + std::to_string(i + 1));
         const Mesh out{regions ? apply_local_gains(d, blend_gains(weights, filters[i].second, outside))
-                               : apply_gains(d, filters[i].second), mesh.F};
+                               : apply_gains(d, filters[i].second),
+                       mesh.F};
         write_mesh(outputs[i], out, wo);
         const DisplacementStats ds = displacement_stats(mesh.V, out.V, ops.boundary_vertices);
-        results.push_back({{"filter", filters[i].first}, {"gains", filters[i].second}, {"output", outputs[i]},
+        results.push_back({{"filter", filters[i].first},
+                           {"gains", filters[i].second},
+                           {"output", outputs[i]},
                            {"mean_displacement_edges", ds.mean / ops.mean_edge_length}});
       }
     }
     timer.stop();
-    r["parameters"] = {{"method", o->method}, {"levels", o->emd.levels}, {"sd", o->emd.sd_threshold},
-                       {"max_sift", o->emd.max_sift}, {"reconstruction", o->rec.json()},
-                       {"region", regions ? (o->region_vertices.empty() ? (o->region_sphere.empty() ? "field" : "sphere") : "vertices") : "none"},
-                       {"outside_gains", outside}, {"blend_width_edges", o->blend_width}};
+    r["parameters"] = {
+        {"method", o->method},
+        {"levels", o->emd.levels},
+        {"sd", o->emd.sd_threshold},
+        {"max_sift", o->emd.max_sift},
+        {"reconstruction", o->rec.json()},
+        {"region", regions ? (o->region_vertices.empty() ? (o->region_sphere.empty() ? "field" : "sphere") : "vertices")
+                           : "none"},
+        {"outside_gains", outside},
+        {"blend_width_edges", o->blend_width}};
     r["filters"] = results;
     add_timings(r, timer);
     if (o->common.json) emit(r);

@@ -16,11 +16,14 @@ Runner register_generate(CLI::App& app) {
     CommonOptions common;
   };
   auto o = std::make_shared<Opts>();
-  CLI::App* cmd = app.add_subcommand("generate", "Write a generated mesh (octahedron, cube, icosphere, uv-sphere, torus, disk, hemisphere)");
+  CLI::App* cmd = app.add_subcommand(
+      "generate", "Write a generated mesh (octahedron, cube, icosphere, uv-sphere, torus, disk, hemisphere)");
   cmd->add_option("shape", o->shape, "Shape")
-      ->required()->check(CLI::IsMember({"octahedron", "cube", "icosphere", "uv-sphere", "torus", "disk", "hemisphere"}));
+      ->required()
+      ->check(CLI::IsMember({"octahedron", "cube", "icosphere", "uv-sphere", "torus", "disk", "hemisphere"}));
   cmd->add_option("-o,--output", o->output, "Output mesh")->required();
-  cmd->add_option("--subdivide", o->subdivisions, "1:4 midpoint subdivisions (icosphere: refinements)")->capture_default_str();
+  cmd->add_option("--subdivide", o->subdivisions, "1:4 midpoint subdivisions (icosphere: refinements)")
+      ->capture_default_str();
   cmd->add_option("--rings", o->rings, "Rings (uv-sphere, torus, disk, hemisphere)")->capture_default_str();
   cmd->add_option("--segments", o->segments, "Segments (uv-sphere, torus, disk, hemisphere)")->capture_default_str();
   cmd->add_option("--radius", o->radius, "Radius")->capture_default_str();
@@ -29,18 +32,29 @@ Runner register_generate(CLI::App& app) {
     check_output(o->output, {});
     Mesh m;
     const std::string& s = o->shape;
-    if (s == "octahedron") m = midpoint_subdivide(octahedron(o->radius), o->subdivisions);
-    else if (s == "cube") m = midpoint_subdivide(cube(), o->subdivisions);
-    else if (s == "icosphere") m = icosphere(o->subdivisions, o->radius);
-    else if (s == "uv-sphere") m = midpoint_subdivide(uv_sphere(o->rings, o->segments, o->radius), o->subdivisions);
-    else if (s == "torus") m = midpoint_subdivide(torus(o->rings, o->segments, o->radius, 0.3 * o->radius), o->subdivisions);
-    else if (s == "disk") m = midpoint_subdivide(disk(o->rings, o->segments, o->radius), o->subdivisions);
-    else m = midpoint_subdivide(hemisphere(o->rings, o->segments, o->radius), o->subdivisions);
+    if (s == "octahedron")
+      m = midpoint_subdivide(octahedron(o->radius), o->subdivisions);
+    else if (s == "cube")
+      m = midpoint_subdivide(cube(), o->subdivisions);
+    else if (s == "icosphere")
+      m = icosphere(o->subdivisions, o->radius);
+    else if (s == "uv-sphere")
+      m = midpoint_subdivide(uv_sphere(o->rings, o->segments, o->radius), o->subdivisions);
+    else if (s == "torus")
+      m = midpoint_subdivide(torus(o->rings, o->segments, o->radius, 0.3 * o->radius), o->subdivisions);
+    else if (s == "disk")
+      m = midpoint_subdivide(disk(o->rings, o->segments, o->radius), o->subdivisions);
+    else
+      m = midpoint_subdivide(hemisphere(o->rings, o->segments, o->radius), o->subdivisions);
     WriteOptions wo;
     wo.binary = !o->common.ascii;
     write_mesh(o->output, m, wo);
     if (o->common.json)
-      emit({{"command", "generate"}, {"shape", s}, {"output", o->output}, {"vertices", m.num_vertices()}, {"faces", m.num_faces()}});
+      emit({{"command", "generate"},
+            {"shape", s},
+            {"output", o->output},
+            {"vertices", m.num_vertices()},
+            {"faces", m.num_faces()}});
     return 0;
   };
 }
@@ -55,7 +69,9 @@ Runner register_subdivide(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("subdivide", "Loop or 1:4 midpoint subdivision");
   cmd->add_option("input", o->input, "Input mesh")->required();
   cmd->add_option("-o,--output", o->output, "Output mesh")->required();
-  cmd->add_option("--scheme", o->scheme, "loop or midpoint")->check(CLI::IsMember({"loop", "midpoint"}))->capture_default_str();
+  cmd->add_option("--scheme", o->scheme, "loop or midpoint")
+      ->check(CLI::IsMember({"loop", "midpoint"}))
+      ->capture_default_str();
   cmd->add_option("--times", o->times, "Number of subdivision steps")->capture_default_str();
   add_common_options(cmd, o->common, true);
   return [o]() {

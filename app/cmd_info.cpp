@@ -37,19 +37,17 @@ Runner register_info(CLI::App& app) {
     r["boundary_vertices"] = ops.boundary_vertices.size();
     r["genus"] = genus(t);
     r["mean_edge_length"] = ops.mean_edge_length;
-    r["bounding_box"] = {{"min", {lo[0], lo[1], lo[2]}},
-                         {"max", {hi[0], hi[1], hi[2]}},
-                         {"diagonal", (hi - lo).norm()}};
+    r["bounding_box"] = {
+        {"min", {lo[0], lo[1], lo[2]}}, {"max", {hi[0], hi[1], hi[2]}}, {"diagonal", (hi - lo).norm()}};
     r["fields"] = nlohmann::json::array();
     for (const auto& f : file.fields) r["fields"].push_back(f.name);
-    nlohmann::json problems = {
-        {"unreferenced_vertices", file.report.unreferenced_vertices},
-        {"duplicate_faces_removed", file.report.duplicate_faces_removed},
-        {"degenerate_faces_removed", file.report.degenerate_faces_removed},
-        {"polygons_triangulated", file.report.polygons_triangulated},
-        {"zero_area_triangles", ops.degenerate_triangles},
-        {"nonmanifold_edges", t.num_nonmanifold_edges},
-        {"inconsistently_oriented_edges", t.num_inconsistent_edges}};
+    nlohmann::json problems = {{"unreferenced_vertices", file.report.unreferenced_vertices},
+                               {"duplicate_faces_removed", file.report.duplicate_faces_removed},
+                               {"degenerate_faces_removed", file.report.degenerate_faces_removed},
+                               {"polygons_triangulated", file.report.polygons_triangulated},
+                               {"zero_area_triangles", ops.degenerate_triangles},
+                               {"nonmanifold_edges", t.num_nonmanifold_edges},
+                               {"inconsistently_oriented_edges", t.num_inconsistent_edges}};
     r["problems"] = problems;
     add_timings(r, timer);
     if (o->common.json) {
@@ -58,15 +56,15 @@ Runner register_info(CLI::App& app) {
     }
     std::printf("%s\n", o->input.c_str());
     std::printf("  format            %s%s\n", file.report.format.c_str(), file.report.binary ? " (binary)" : "");
-    std::printf("  vertices          %d\n  faces             %d\n  edges             %d\n",
-                file.mesh.num_vertices(), file.mesh.num_faces(), t.num_edges);
+    std::printf("  vertices          %d\n  faces             %d\n  edges             %d\n", file.mesh.num_vertices(),
+                file.mesh.num_faces(), t.num_edges);
     std::printf("  components        %d\n", t.num_components - t.num_isolated_vertices);
     std::printf("  boundary loops    %zu (%zu boundary vertices)\n", t.boundary_loops.size(),
                 ops.boundary_vertices.size());
     std::printf("  genus             %d\n", genus(t));
     std::printf("  mean edge length  %.6g\n", ops.mean_edge_length);
-    std::printf("  bounding box      [%.6g %.6g %.6g] - [%.6g %.6g %.6g], diagonal %.6g\n", lo[0],
-                lo[1], lo[2], hi[0], hi[1], hi[2], (hi - lo).norm());
+    std::printf("  bounding box      [%.6g %.6g %.6g] - [%.6g %.6g %.6g], diagonal %.6g\n", lo[0], lo[1], lo[2], hi[0],
+                hi[1], hi[2], (hi - lo).norm());
     if (!file.fields.empty()) {
       std::printf("  fields           ");
       for (const auto& f : file.fields) std::printf(" %s", f.name.c_str());

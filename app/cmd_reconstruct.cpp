@@ -18,21 +18,20 @@ Runner register_reconstruct(CLI::App& app) {
     CommonOptions common;
   };
   auto o = std::make_shared<Opts>();
-  CLI::App* cmd = app.add_subcommand(
-      "reconstruct", "Rebuild a surface from a per-vertex signal (Eq. 16-18)");
+  CLI::App* cmd = app.add_subcommand("reconstruct", "Rebuild a surface from a per-vertex signal (Eq. 16-18)");
   cmd->add_option("input", o->input, "The mesh whose surface is rebuilt")->required();
-  cmd->add_option("fields", o->fields, "PLY with the per-vertex signal (same vertex count)")
-      ->required();
+  cmd->add_option("fields", o->fields, "PLY with the per-vertex signal (same vertex count)")->required();
   cmd->add_option("--field", o->field, "Name of the vertex property holding the signal")->capture_default_str();
   cmd->add_option("-o,--output", o->output, "Output mesh (.off .obj .ply .stl)")->required();
   cmd->add_option("--target", o->target,
                   "Laplacian target: delta = Δv + (s'-s)n (exact for s'=s), paper = s'n (Eq. 16)")
-      ->check(CLI::IsMember({"paper", "delta"}))->capture_default_str();
+      ->check(CLI::IsMember({"paper", "delta"}))
+      ->capture_default_str();
   cmd->add_option("--mu", o->rec.mu, "μ: weight of interior vertex positions")->capture_default_str();
   cmd->add_option("--nu", o->rec.nu, "ν: weight of boundary vertex positions")->capture_default_str();
-  cmd->add_option("--boundary-rows", o->boundary_rows,
-                  "Boundary Laplacian rows: normal-plane (§3), normal-line, plain")
-      ->check(CLI::IsMember({"plain", "normal-plane", "normal-line"}))->capture_default_str();
+  cmd->add_option("--boundary-rows", o->boundary_rows, "Boundary Laplacian rows: normal-plane (§3), normal-line, plain")
+      ->check(CLI::IsMember({"plain", "normal-plane", "normal-line"}))
+      ->capture_default_str();
   add_common_options(cmd, o->common, true);
   return [o]() {
     check_output(o->output, {o->input, o->fields});
@@ -44,9 +43,8 @@ Runner register_reconstruct(CLI::App& app) {
     const MeshFile file = read_mesh(o->input);
     const MeshFile fields = read_mesh(o->fields);
     if (fields.mesh.num_vertices() != file.mesh.num_vertices())
-      throw InvalidInput(o->fields + ": has " + std::to_string(fields.mesh.num_vertices()) +
-                         " vertices but " + o->input + " has " +
-                         std::to_string(file.mesh.num_vertices()));
+      throw InvalidInput(o->fields + ": has " + std::to_string(fields.mesh.num_vertices()) + " vertices but " +
+                         o->input + " has " + std::to_string(file.mesh.num_vertices()));
     const Eigen::VectorXd s_new = fields.field(o->field).values;
     timer.start("operators");
     const SurfaceOperators ops = build_surface_operators(file.mesh);

@@ -21,7 +21,8 @@ Runner register_signal(CLI::App& app) {
   cmd->add_option("--boundary-rows", o->boundary_rows,
                   "Boundary Laplacian rows: normal-plane (1-ring projected on the boundary's "
                   "normal plane, §3), normal-line, plain")
-      ->check(CLI::IsMember({"plain", "normal-plane", "normal-line"}))->capture_default_str();
+      ->check(CLI::IsMember({"plain", "normal-plane", "normal-line"}))
+      ->capture_default_str();
   add_common_options(cmd, o->common, true);
   return [o]() {
     check_output(o->output, {o->input}, true);

@@ -5,8 +5,8 @@
 #include "cli_common.h"
 #include "commands.h"
 #include "meshemd/errors.h"
-#include "meshemd/operators/signal.h"
 #include "meshemd/filter/filter.h"
+#include "meshemd/operators/signal.h"
 
 namespace meshemd::cli {
 
@@ -35,8 +35,8 @@ Runner register_transfer(CLI::App& app) {
     const MeshFile src = read_mesh(o->source);
     const MeshFile dst = read_mesh(o->target);
     if (src.mesh.num_vertices() != dst.mesh.num_vertices())
-      throw InvalidInput(o->target + ": has " + std::to_string(dst.mesh.num_vertices()) + " vertices, " +
-                         o->source + " has " + std::to_string(src.mesh.num_vertices()) +
+      throw InvalidInput(o->target + ": has " + std::to_string(dst.mesh.num_vertices()) + " vertices, " + o->source +
+                         " has " + std::to_string(src.mesh.num_vertices()) +
                          " (detail transfer needs the same connectivity)");
     if (src.mesh.num_faces() != dst.mesh.num_faces() || src.mesh.F != dst.mesh.F)
       throw InvalidInput(o->target + ": its face list differs from " + o->source +
@@ -67,7 +67,9 @@ Runner register_transfer(CLI::App& app) {
     nlohmann::json r = start_report("transfer", o->source, src);
     r["target"] = o->target;
     r["output"] = o->output;
-    r["parameters"] = {{"levels", o->emd.levels}, {"sd", o->emd.sd_threshold}, {"max_sift", o->emd.max_sift},
+    r["parameters"] = {{"levels", o->emd.levels},
+                       {"sd", o->emd.sd_threshold},
+                       {"max_sift", o->emd.max_sift},
                        {"reconstruction", o->rec.json()}};
     r["decomposition"] = decomposition_json(d);
     add_timings(r, timer);

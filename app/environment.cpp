@@ -13,8 +13,7 @@ const char* variable(const char* name) {
   return v && *v ? v : nullptr;
 }
 [[noreturn]] void bad(const char* name, const std::string& value, const char* takes) {
-  throw InvalidInput("environment variable " + std::string(name) + "='" + value + "': takes " +
-                     takes);
+  throw InvalidInput("environment variable " + std::string(name) + "='" + value + "': takes " + takes);
 }
 }  // namespace
 

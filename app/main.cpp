@@ -7,8 +7,8 @@
 
 #include "commands.h"
 #include "environment.h"
-#include "meshemd/runtime/process_runtime.h"
 #include "meshemd/linalg/execution_policy.h"
+#include "meshemd/runtime/process_runtime.h"
 
 int main(int argc, char** argv) {
   // The tool owns its process: the runtime's process-wide speed-ups (process_runtime.h) and a

@@ -10,10 +10,10 @@
 #include <memory>
 
 #include "environment.h"
-#include "meshemd/meshemd.h"
-#include "meshemd/runtime/process_runtime.h"
 #include "linalg/constrained_quadratic_solver.h"
 #include "linalg/sparse_cholesky.h"
+#include "meshemd/meshemd.h"
+#include "meshemd/runtime/process_runtime.h"
 
 namespace {
 
@@ -22,11 +22,16 @@ using namespace meshemd;
 Mesh bench_mesh(int which) {
   // 0: icosphere 10k, 1: icosphere 41k, 2: icosphere 164k, 3: fandisk, 4: lion
   switch (which) {
-    case 0: return icosphere(5);
-    case 1: return icosphere(6);
-    case 2: return icosphere(7);
-    case 3: return read_mesh(std::string(MESHEMD_DATA_DIR) + "/fandisk.off").mesh;
-    default: return read_mesh(std::string(MESHEMD_DATA_DIR) + "/lion.off").mesh;
+    case 0:
+      return icosphere(5);
+    case 1:
+      return icosphere(6);
+    case 2:
+      return icosphere(7);
+    case 3:
+      return read_mesh(std::string(MESHEMD_DATA_DIR) + "/fandisk.off").mesh;
+    default:
+      return read_mesh(std::string(MESHEMD_DATA_DIR) + "/lion.off").mesh;
   }
 }
 
@@ -113,7 +118,9 @@ void BM_SecondFilter(benchmark::State& state) {
   static std::map<int64_t, std::unique_ptr<SurfaceFilter>> cache;
   auto& filter = cache[state.range(0) * 1000 + state.range(1) * 100 + state.range(2)];
   if (!filter) {
-    const std::string name = state.range(0) == 0 ? "/armadillo.off" : state.range(0) == 1 ? "/mannequin-devil.off" : "/bunny00.off";
+    const std::string name = state.range(0) == 0   ? "/armadillo.off"
+                             : state.range(0) == 1 ? "/mannequin-devil.off"
+                                                   : "/bunny00.off";
     const Mesh m = loop_subdivide(read_mesh(std::string(MESHEMD_DATA_DIR) + name).mesh, 1);
     const SurfaceOperators ops = build_surface_operators(m);
     const Eigen::VectorXd s = mean_curvature_signal(ops, m.V);

@@ -23,23 +23,21 @@
 #include <string>
 #include <vector>
 
-#include "meshemd/denoise/denoise.h"
 #include "decompose/envelope.h"
 #include "meshemd/decompose/extrema.h"
+#include "meshemd/denoise/denoise.h"
 #include "meshemd/meshemd.h"
 #ifdef MESHEMD_TABLE1_RUNTIME
 #include "environment.h"
+#include "linalg/constrained_quadratic_solver.h"
 #include "meshemd/runtime/memory.h"
 #include "meshemd/runtime/process_runtime.h"
-#include "linalg/constrained_quadratic_solver.h"
 #endif
 #include <dlfcn.h>
 
 namespace {
 
-double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -119,12 +117,18 @@ int main(int argc, char** argv) {
       continue;
     }
     const double v = std::atof(argv[a + 1]);
-    if (s == "--t") fo.t = v;
-    else if (s == "--tau") fo.tau = v;
-    else if (s == "--lambda") fo.lambda = v;
-    else if (s == "--mu") ro.mu = v;
-    else if (s == "--nu") ro.nu = v;
-    else if (s == "--repeat") repeat = static_cast<int>(v);
+    if (s == "--t")
+      fo.t = v;
+    else if (s == "--tau")
+      fo.tau = v;
+    else if (s == "--lambda")
+      fo.lambda = v;
+    else if (s == "--mu")
+      ro.mu = v;
+    else if (s == "--nu")
+      ro.nu = v;
+    else if (s == "--repeat")
+      repeat = static_cast<int>(v);
     ++a;
   }
 #ifdef MESHEMD_TABLE1_RUNTIME
@@ -196,14 +200,14 @@ int main(int argc, char** argv) {
     }
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);
-    std::printf("{\"mesh\": \"%s\", \"vertices\": %d, \"method\": \"%s\", \"mode\": \"%s\", \"levels\": %d, "
-                "\"repeat\": %d, \"operators_s\": %.4f, \"signal_s\": %.4f, \"decomposition_s\": %.4f, "
-                "\"reconstruction_s\": %.4f, \"total_s\": %.4f, \"floor_s\": %.4f, \"peak_rss_mb\": %.1f, "
-                "\"retained_memory\": %s, \"huge_page_heap_mb\": %.0f}\n",
-                path.c_str(), mesh.num_vertices(), method.c_str(), mode.c_str(), levels, repeat, median(t_ops),
-                median(t_sig), median(t_dec), median(t_rec), median(t_total), median(t_floor),
-                static_cast<double>(ru.ru_maxrss) / 1024.0, retained ? "true" : "false",
-                static_cast<double>(huge_heap) / (1 << 20));
+    std::printf(
+        "{\"mesh\": \"%s\", \"vertices\": %d, \"method\": \"%s\", \"mode\": \"%s\", \"levels\": %d, "
+        "\"repeat\": %d, \"operators_s\": %.4f, \"signal_s\": %.4f, \"decomposition_s\": %.4f, "
+        "\"reconstruction_s\": %.4f, \"total_s\": %.4f, \"floor_s\": %.4f, \"peak_rss_mb\": %.1f, "
+        "\"retained_memory\": %s, \"huge_page_heap_mb\": %.0f}\n",
+        path.c_str(), mesh.num_vertices(), method.c_str(), mode.c_str(), levels, repeat, median(t_ops), median(t_sig),
+        median(t_dec), median(t_rec), median(t_total), median(t_floor), static_cast<double>(ru.ru_maxrss) / 1024.0,
+        retained ? "true" : "false", static_cast<double>(huge_heap) / (1 << 20));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "meshemd_table1: error: %s\n", e.what());
     return 1;

@@ -11,8 +11,8 @@ int main() {
   const SurfaceOperators ops = build_surface_operators(sphere);
   const Eigen::VectorXd s = mean_curvature_signal(ops, sphere.V);
   const Eigen::VectorXd expected = -4.0 * ops.areas / r;
-  std::printf("icosphere: %d vertices, mean s = %.6g, mean -4A/r = %.6g\n", sphere.num_vertices(),
-              s.mean(), expected.mean());
+  std::printf("icosphere: %d vertices, mean s = %.6g, mean -4A/r = %.6g\n", sphere.num_vertices(), s.mean(),
+              expected.mean());
   const SurfaceReconstructor rec(sphere, ops);
   const Eigen::MatrixXd V = rec.reconstruct(s, ReconstructionTarget::Delta);
   std::printf("reconstruction from s: max displacement %.3g\n", (V - sphere.V).rowwise().norm().maxCoeff());

@@ -26,10 +26,10 @@ int main(int argc, char** argv) {
           const SurfaceReconstructor rec(file.mesh, ops, o);
           const Eigen::MatrixXd V = rec.reconstruct(rec.signal(), target);
           const DisplacementStats d = displacement_stats(file.mesh.V, V, ops.boundary_vertices);
-          std::printf("| %s | %d | %zu | %s | %s | %.2g | %.3g | %.3g | %.3g | %.3g | %d |\n",
-                      name.c_str(), file.mesh.num_vertices(), ops.boundary_vertices.size(),
-                      target_name(target), boundary_rows_name(proj), nu, d.mean / h, d.max / h,
-                      d.boundary_mean / h, d.boundary_max / h, rec.last_stats().cg_iterations);
+          std::printf("| %s | %d | %zu | %s | %s | %.2g | %.3g | %.3g | %.3g | %.3g | %d |\n", name.c_str(),
+                      file.mesh.num_vertices(), ops.boundary_vertices.size(), target_name(target),
+                      boundary_rows_name(proj), nu, d.mean / h, d.max / h, d.boundary_mean / h, d.boundary_max / h,
+                      rec.last_stats().cg_iterations);
         }
   }
   return 0;

@@ -65,11 +65,14 @@ int main(int argc, char** argv) {
   std::vector<std::string> open, closed;
   bool second = false;
   for (int a = 1; a < argc; ++a) {
-    if (std::string(argv[a]) == "--") second = true;
-    else (second ? closed : open).push_back(argv[a]);
+    if (std::string(argv[a]) == "--")
+      second = true;
+    else
+      (second ? closed : open).push_back(argv[a]);
   }
   std::printf("### (a) Boundary error of the residue meshes (Fig. 7), per boundary vertex / bbox diagonal\n\n");
-  std::printf("| mesh | #V | #B | residue | coordinate EMD mean | max | ours ν = μ mean | max | ours ν = 1 mean | max |\n");
+  std::printf(
+      "| mesh | #V | #B | residue | coordinate EMD mean | max | ours ν = μ mean | max | ours ν = 1 mean | max |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& p : open) {
     const Mesh m = read_mesh(p).mesh;
@@ -84,10 +87,12 @@ int main(int argc, char** argv) {
       Eigen::VectorXd r = d.input;
       for (int i = 0; i < std::min<int>(k, static_cast<int>(d.imfs.size())); ++i) r -= d.imfs[static_cast<size_t>(i)];
       const DisplacementStats sc = displacement_stats(m.V, coordinate_residue(c, k), ops.boundary_vertices);
-      const DisplacementStats s1 = displacement_stats(m.V, rec_mu.reconstruct(r, ReconstructionTarget::Delta), ops.boundary_vertices);
-      const DisplacementStats s2 = displacement_stats(m.V, rec_nu.reconstruct(r, ReconstructionTarget::Delta), ops.boundary_vertices);
-      std::printf("| %s | %d | %zu | r%d | %.2e | %.2e | %.2e | %.2e | %.2e | %.2e |\n", base(p).c_str(), m.num_vertices(),
-                  ops.boundary_vertices.size(), k, sc.boundary_mean / diag, sc.boundary_max / diag,
+      const DisplacementStats s1 =
+          displacement_stats(m.V, rec_mu.reconstruct(r, ReconstructionTarget::Delta), ops.boundary_vertices);
+      const DisplacementStats s2 =
+          displacement_stats(m.V, rec_nu.reconstruct(r, ReconstructionTarget::Delta), ops.boundary_vertices);
+      std::printf("| %s | %d | %zu | r%d | %.2e | %.2e | %.2e | %.2e | %.2e | %.2e |\n", base(p).c_str(),
+                  m.num_vertices(), ops.boundary_vertices.size(), k, sc.boundary_mean / diag, sc.boundary_max / diag,
                   s1.boundary_mean / diag, s1.boundary_max / diag, s2.boundary_mean / diag, s2.boundary_max / diag);
     }
   }
@@ -116,8 +121,11 @@ int main(int argc, char** argv) {
     std::printf("| %s | %.2e | %.2e |\n", base(p).c_str(), (a - ours(moved)).norm() / scale,
                 (b - coords(moved)).norm() / scale);
   }
-  std::printf("\n### (c) Scale of each IMF: mean distance to the nearest neighbouring extremum (mean edge lengths)\n\n");
-  std::printf("| mesh | ours IMF 1 | IMF 2 | IMF 3 | coordinates IMF 1 | IMF 2 | IMF 3 | coords IMF2/IMF3 extrema |\n|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "\n### (c) Scale of each IMF: mean distance to the nearest neighbouring extremum (mean edge lengths)\n\n");
+  std::printf(
+      "| mesh | ours IMF 1 | IMF 2 | IMF 3 | coordinates IMF 1 | IMF 2 | IMF 3 | coords IMF2/IMF3 extrema "
+      "|\n|---|---|---|---|---|---|---|---|\n");
   for (const auto& p : all) {
     const Mesh m = read_mesh(p).mesh;
     const SurfaceOperators ops = build_surface_operators(m);
@@ -127,7 +135,8 @@ int main(int argc, char** argv) {
     double ours[3] = {NAN, NAN, NAN}, co[3] = {NAN, NAN, NAN};
     int cext[3] = {0, 0, 0};
     for (int k = 0; k < 3; ++k) {
-      if (k < static_cast<int>(d.imfs.size())) ours[k] = extremum_spacing(m, ops.topology, d.imfs[static_cast<size_t>(k)]) / h;
+      if (k < static_cast<int>(d.imfs.size()))
+        ours[k] = extremum_spacing(m, ops.topology, d.imfs[static_cast<size_t>(k)]) / h;
       if (k < c.levels()) {
         double s = 0;
         for (int a = 0; a < 3; ++a) {

@@ -27,9 +27,9 @@ struct View {
 std::vector<unsigned char> render(const MeshFile& file, const std::string& field, const View& view) {
   const int S = 2 * view.size;
   const double az = view.azimuth * std::numbers::pi / 180, el = view.elevation * std::numbers::pi / 180;
-  const Eigen::Matrix3d R = (Eigen::AngleAxisd(el, Eigen::Vector3d::UnitX()) *
-                             Eigen::AngleAxisd(-az, Eigen::Vector3d::UnitY()))
-                                .toRotationMatrix();
+  const Eigen::Matrix3d R =
+      (Eigen::AngleAxisd(el, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(-az, Eigen::Vector3d::UnitY()))
+          .toRotationMatrix();
   const Mesh& m = file.mesh;
   const Eigen::RowVector3d centre = 0.5 * (m.V.colwise().maxCoeff() + m.V.colwise().minCoeff());
   Eigen::MatrixXd P = (m.V.rowwise() - centre) * R.transpose();
@@ -61,8 +61,7 @@ std::vector<unsigned char> render(const MeshFile& file, const std::string& field
       for (int px = x0; px <= x1; ++px) {
         const double cx = px + 0.5, cy = py + 0.5;
         const double b0 = ((x[1] - cx) * (y[2] - cy) - (x[2] - cx) * (y[1] - cy)) / area,
-                     b1 = ((x[2] - cx) * (y[0] - cy) - (x[0] - cx) * (y[2] - cy)) / area,
-                     b2 = 1 - b0 - b1;
+                     b1 = ((x[2] - cx) * (y[0] - cy) - (x[0] - cx) * (y[2] - cy)) / area, b2 = 1 - b0 - b1;
         if (b0 < 0 || b1 < 0 || b2 < 0) continue;
         const double zz = b0 * z[0] + b1 * z[1] + b2 * z[2];
         const size_t idx = static_cast<size_t>(py) * S + px;
@@ -71,8 +70,7 @@ std::vector<unsigned char> render(const MeshFile& file, const std::string& field
         const double b[3] = {b0, b1, b2};
         for (int c = 0; c < 3; ++c) {
           double val = 0;
-          for (int k = 0; k < 3; ++k)
-            val += b[k] * shade[k] * colour[static_cast<size_t>(m.F(f, k))][c] / 255.0;
+          for (int k = 0; k < 3; ++k) val += b[k] * shade[k] * colour[static_cast<size_t>(m.F(f, k))][c] / 255.0;
           img[3 * idx + c] = static_cast<float>(val);
         }
       }
@@ -94,7 +92,8 @@ std::vector<unsigned char> render(const MeshFile& file, const std::string& field
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: %s OUT.png [--field NAME] [--azimuth DEG] [--elevation DEG] [--size PX] MESH...\n", argv[0]);
+    std::fprintf(stderr, "usage: %s OUT.png [--field NAME] [--azimuth DEG] [--elevation DEG] [--size PX] MESH...\n",
+                 argv[0]);
     return 2;
   }
   const std::string out = argv[1];
@@ -103,11 +102,16 @@ int main(int argc, char** argv) {
   std::vector<std::string> inputs;
   for (int a = 2; a < argc; ++a) {
     const std::string s = argv[a];
-    if (s == "--field" && a + 1 < argc) field = argv[++a];
-    else if (s == "--azimuth" && a + 1 < argc) view.azimuth = std::atof(argv[++a]);
-    else if (s == "--elevation" && a + 1 < argc) view.elevation = std::atof(argv[++a]);
-    else if (s == "--size" && a + 1 < argc) view.size = std::atoi(argv[++a]);
-    else inputs.push_back(s);
+    if (s == "--field" && a + 1 < argc)
+      field = argv[++a];
+    else if (s == "--azimuth" && a + 1 < argc)
+      view.azimuth = std::atof(argv[++a]);
+    else if (s == "--elevation" && a + 1 < argc)
+      view.elevation = std::atof(argv[++a]);
+    else if (s == "--size" && a + 1 < argc)
+      view.size = std::atoi(argv[++a]);
+    else
+      inputs.push_back(s);
   }
   try {
     const int W = view.size * static_cast<int>(inputs.size()), H = view.size;

@@ -65,3 +65,6 @@ gtest_discover_tests(meshemd_host_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 
 add_test(NAME library_symbols
   COMMAND ${CMAKE_COMMAND} -E env RUNTIME_ARCHIVE=$<TARGET_FILE:meshemd_runtime>
           bash ${CMAKE_CURRENT_SOURCE_DIR}/host/check_symbols.sh $<TARGET_FILE:meshemd> $<TARGET_FILE:meshemd_host_module>)
+
+# The checked-in .clang-format applied to every source file.
+add_test(NAME format_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${PROJECT_SOURCE_DIR})

@@ -12,12 +12,12 @@
 #include <string>
 #include <utility>
 
-#include "meshemd/denoise/denoise.h"
 #include "meshemd/decompose/fpmd.h"
+#include "meshemd/denoise/denoise.h"
 #include "meshemd/metrics/compare.h"
 #include "meshemd/metrics/noise.h"
-#include "util/vector_exp.h"
 #include "test_helpers.h"
+#include "util/vector_exp.h"
 
 using namespace meshemd;
 
@@ -83,7 +83,8 @@ TEST(Fpmd, EdgeAwareLaplacianHoldsTheWeightsOfEq13) {
     double sum = 0, row = 0;
     for (int j : nb) {
       const bool cut = is_feature[static_cast<size_t>(i)] && !is_feature[static_cast<size_t>(j)];
-      const double w = cut ? 0.0 : std::max(std::exp(-(g[i] - g[j]) * (g[i] - g[j]) / (2 * o.tau * var)), o.weight_floor);
+      const double w =
+          cut ? 0.0 : std::max(std::exp(-(g[i] - g[j]) * (g[i] - g[j]) / (2 * o.tau * var)), o.weight_floor);
       ASSERT_NEAR(R.coeff(i, j), -w, 1e-14) << i << " " << j;
       sum += w;
       zeros += cut;
@@ -113,10 +114,9 @@ TEST(Fpmd, FasterEnvelopeSolversDoNotChangeTheLevels) {
   ASSERT_EQ(a.imfs.size(), 3u);
   double worst = 0;
   for (size_t k = 0; k < a.imfs.size(); ++k)
-    worst = std::max({worst, (a.imfs[k] - b.imfs[k]).norm(), (a.imfs[k] - c.imfs[k]).norm(),
-                      (a.imfs[k] - f.imfs[k]).norm()});
-  std::printf("largest level difference optimised vs serial / naive / full pattern %.2e (|g| %.2e)\n", worst,
-              s.norm());
+    worst = std::max(
+        {worst, (a.imfs[k] - b.imfs[k]).norm(), (a.imfs[k] - c.imfs[k]).norm(), (a.imfs[k] - f.imfs[k]).norm()});
+  std::printf("largest level difference optimised vs serial / naive / full pattern %.2e (|g| %.2e)\n", worst, s.norm());
   EXPECT_LT(worst, 1e-10 * s.norm());
 }
 
@@ -148,7 +148,8 @@ TEST(Fpmd, WithoutFeaturesAndLargeTauTheEnvelopeIsTheUniformLeastSquaresInterpol
     Eigen::MatrixXd AFF(F.size(), F.size());
     Eigen::VectorXd rhs = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(F.size()));
     for (size_t a = 0; a < F.size(); ++a) {
-      for (size_t b = 0; b < F.size(); ++b) AFF(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = A(F[a], F[b]);
+      for (size_t b = 0; b < F.size(); ++b)
+        AFF(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = A(F[a], F[b]);
       for (int c : C) rhs[static_cast<Eigen::Index>(a)] -= A(F[a], c) * g[c];
     }
     const Eigen::VectorXd xf = AFF.ldlt().solve(rhs);
@@ -262,7 +263,7 @@ TEST(Features, DetectionDoesNotDependOnTheMeshOrder) {
   std::vector<int> vmap(static_cast<size_t>(m.num_vertices())), forder(static_cast<size_t>(m.num_faces()));
   std::iota(vmap.begin(), vmap.end(), 0);
   std::iota(forder.begin(), forder.end(), 0);
-  std::shuffle(vmap.begin(), vmap.end(), rng);  // old vertex i becomes vmap[i]
+  std::shuffle(vmap.begin(), vmap.end(), rng);      // old vertex i becomes vmap[i]
   std::shuffle(forder.begin(), forder.end(), rng);  // new face p is old face forder[p]
   Mesh r = m;
   for (int i = 0; i < m.num_vertices(); ++i) r.V.row(vmap[static_cast<size_t>(i)]) = m.V.row(i);
@@ -272,7 +273,8 @@ TEST(Features, DetectionDoesNotDependOnTheMeshOrder) {
   const Eigen::MatrixXd Nm = filtered_face_normals(m, d.ops.topology, 10, 0.35);
   const Eigen::MatrixXd Nr = filtered_face_normals(r, tr, 10, 0.35);
   double worst = 0;
-  for (int p = 0; p < m.num_faces(); ++p) worst = std::max(worst, (Nr.row(p) - Nm.row(forder[static_cast<size_t>(p)])).cwiseAbs().maxCoeff());
+  for (int p = 0; p < m.num_faces(); ++p)
+    worst = std::max(worst, (Nr.row(p) - Nm.row(forder[static_cast<size_t>(p)])).cwiseAbs().maxCoeff());
   EXPECT_LT(worst, 1e-12);
   std::vector<int> mapped;
   for (int v : d.features) mapped.push_back(vmap[static_cast<size_t>(v)]);
@@ -289,7 +291,8 @@ TEST(Features, DetectionDoesNotDependOnTheMeshOrder) {
 TEST(Features, BatchedExpMatchesTheScalarExpToAFewUlp) {
   for (const size_t n : {0, 1, 2, 3, 4, 5, 6, 7, 9, 1001}) {
     std::vector<double> x(n), y(n);
-    for (size_t k = 0; k < n; ++k) x[k] = y[k] = n > 1 ? -745.0 + 1454.0 * static_cast<double>(k) / static_cast<double>(n - 1) : -0.3;
+    for (size_t k = 0; k < n; ++k)
+      x[k] = y[k] = n > 1 ? -745.0 + 1454.0 * static_cast<double>(k) / static_cast<double>(n - 1) : -0.3;
     exp_in_place(y.data(), n);
     for (size_t k = 0; k < n; ++k) {
       const double e = std::exp(x[k]);
@@ -300,7 +303,8 @@ TEST(Features, BatchedExpMatchesTheScalarExpToAFewUlp) {
   std::vector<double> expect(small.size());
   for (size_t k = 0; k < small.size(); ++k) expect[k] = std::exp(small[k]);
   exp_in_place(small.data(), small.size());
-  for (size_t k = 0; k < small.size(); ++k) EXPECT_NEAR(small[k], expect[k], 4 * std::numeric_limits<double>::epsilon() * expect[k]);
+  for (size_t k = 0; k < small.size(); ++k)
+    EXPECT_NEAR(small[k], expect[k], 4 * std::numeric_limits<double>::epsilon() * expect[k]);
   EXPECT_EQ(small[1], 1.0);  // exp(0) is exact
 }
 
@@ -345,8 +349,8 @@ TEST(Denoise, LowersEaAndEvBelowTheNoisyInputAndBilateral) {
     const DenoiseResult r = denoise_fpmd(noisy, DenoiseOptions{});
     const QualityMetrics q1 = compare_meshes(r.mesh, clean);
     const QualityMetrics qb = compare_meshes(denoise_bilateral(noisy), clean);
-    std::printf("  %-10s Ea/Ev*1e3: noisy %.2f/%.3f  fpmd %.2f/%.3f  bilateral %.2f/%.3f\n", name.c_str(), q0.ea_degrees,
-                q0.ev * 1e3, q1.ea_degrees, q1.ev * 1e3, qb.ea_degrees, qb.ev * 1e3);
+    std::printf("  %-10s Ea/Ev*1e3: noisy %.2f/%.3f  fpmd %.2f/%.3f  bilateral %.2f/%.3f\n", name.c_str(),
+                q0.ea_degrees, q0.ev * 1e3, q1.ea_degrees, q1.ev * 1e3, qb.ea_degrees, qb.ev * 1e3);
     EXPECT_LT(q1.ea_degrees, q0.ea_degrees) << name;
     EXPECT_LT(q1.ev, q0.ev) << name;
     // The goal on CAD: better than bilateral mesh denoising on both measures.

@@ -136,8 +136,10 @@ TEST(Envelope, ReducedSystemSolvesLikeTheFullFixedPattern) {
     for (Eigen::SparseMatrix<double>::InnerIterator it(A, j); it; ++it) {
       const int r = rank[static_cast<size_t>(it.row())];
       if (r < 0) continue;
-      if (many[static_cast<size_t>(j)]) rhs[r] -= it.value() * values[j];
-      else trip.emplace_back(r, rank[static_cast<size_t>(j)], it.value());
+      if (many[static_cast<size_t>(j)])
+        rhs[r] -= it.value() * values[j];
+      else
+        trip.emplace_back(r, rank[static_cast<size_t>(j)], it.value());
     }
   Eigen::SparseMatrix<double> Aff(nf, nf);
   Aff.setFromTriplets(trip.begin(), trip.end());
@@ -164,7 +166,8 @@ TEST(Envelope, ReducedSystemOfASmallMeshSolvesLikeTheFullFixedPattern) {
     const Eigen::SparseMatrix<double> A = shifted_bilaplacian(ops);
     const Eigen::VectorXd b = Eigen::VectorXd::Random(n), values = Eigen::VectorXd::Random(n);
     std::vector<char> fixed(static_cast<size_t>(n), 0);
-    for (Eigen::Index i = 0; i < n; ++i) fixed[static_cast<size_t>(i)] = (static_cast<std::uint64_t>(i) * 2654435761u) % 100 < 40;
+    for (Eigen::Index i = 0; i < n; ++i)
+      fixed[static_cast<size_t>(i)] = (static_cast<std::uint64_t>(i) * 2654435761u) % 100 < 40;
     ConstrainedQuadraticSolver reduced(A, &ops.topology), full(A, &ops.topology);
     full.set_reduced_systems(false);
     const Eigen::VectorXd x = reduced.solve(b, fixed, values), y = full.solve(b, fixed, values);
@@ -221,7 +224,8 @@ TEST(Emd, ExtremaBecomeFewerFromImfOneToThree) {
     int counts[3];
     for (int k = 0; k < 3; ++k) {
       // Plateau vertices (fandisk's flat faces, where the IMFs are 0) are not oscillations.
-      const Extrema e = find_strict_extrema(ops.topology, d.imfs[static_cast<size_t>(k)], 1e-9 * s.cwiseAbs().maxCoeff());
+      const Extrema e =
+          find_strict_extrema(ops.topology, d.imfs[static_cast<size_t>(k)], 1e-9 * s.cwiseAbs().maxCoeff());
       counts[k] = static_cast<int>(e.maxima.size() + e.minima.size());
     }
     std::printf("  %-14s extrema of IMF 1..3: %d %d %d\n", name, counts[0], counts[1], counts[2]);

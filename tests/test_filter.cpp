@@ -26,7 +26,8 @@ TEST(Filter, UnitGainsReproduceTheSignalAndGainsAreLinear) {
   const Decomposition d = emd(ops, s);
   EXPECT_LT((apply_gains(d, std::vector<double>{1, 1, 1}) - s).norm(), 1e-12 * s.norm());
   EXPECT_LT((apply_gains(d, std::vector<double>{0, 0, 0}) - d.residue).norm(), 1e-15 * s.norm());
-  const Eigen::VectorXd a = apply_gains(d, std::vector<double>{1, 2.5, 1}), b = apply_gains(d, std::vector<double>{1, 0, 1});
+  const Eigen::VectorXd a = apply_gains(d, std::vector<double>{1, 2.5, 1}),
+                        b = apply_gains(d, std::vector<double>{1, 0, 1});
   EXPECT_LT((a - b - 2.5 * d.imfs[1]).norm(), 1e-12 * s.norm());
   // Per-vertex gains equal to a constant tuple give the same result.
   const Eigen::MatrixXd G = blend_gains(Eigen::VectorXd::Ones(m.num_vertices()), {1, 2.5, 1}, {0, 0, 0});
@@ -71,28 +72,28 @@ TEST(Filter, OneFactorisationServesManyFilters) {
 TEST(Filter, PoseIndependentUnlikeTheCoordinateBaseline) {
   // fandisk: flat regions where s is 0 up to round-off (the tie tolerance of the extrema).
   for (const char* name : {"lion.off", "fandisk.off"}) {
-  const Mesh m = test::load(name);
-  Mesh moved = m;
-  const Eigen::Matrix3d R = test::random_rotation(5);
-  const Eigen::RowVector3d shift(0.3, -0.2, 0.1);
-  moved.V = (m.V * R.transpose()).rowwise() + shift;
-  const std::vector<double> gains{1, 2.5, 1};
-  auto ours = [&](const Mesh& x) {
-    const SurfaceOperators ops = build_surface_operators(x);
-    return SurfaceFilter(x, ops, emd(ops, mean_curvature_signal(ops, x.V))).apply(gains, ReconstructionTarget::Delta);
-  };
-  auto coords = [&](const Mesh& x) {
-    const SurfaceOperators ops = build_surface_operators(x);
-    return apply_gains(emd_coordinates(ops, x.V), gains);
-  };
-  const double scale = (m.V.rowwise() - m.V.colwise().mean()).norm();
-  const Eigen::MatrixXd a = (ours(m) * R.transpose()).rowwise() + shift, b = ours(moved);
-  const double err_ours = (a - b).norm() / scale;
-  const Eigen::MatrixXd c = (coords(m) * R.transpose()).rowwise() + shift, e = coords(moved);
-  const double err_coords = (c - e).norm() / scale;
-  std::printf("  %s pose dependence (relative): ours %.3g, coordinate EMD %.3g\n", name, err_ours, err_coords);
-  EXPECT_LT(err_ours, 1e-8) << name;
-  EXPECT_GT(err_coords, 1e-4) << name;
+    const Mesh m = test::load(name);
+    Mesh moved = m;
+    const Eigen::Matrix3d R = test::random_rotation(5);
+    const Eigen::RowVector3d shift(0.3, -0.2, 0.1);
+    moved.V = (m.V * R.transpose()).rowwise() + shift;
+    const std::vector<double> gains{1, 2.5, 1};
+    auto ours = [&](const Mesh& x) {
+      const SurfaceOperators ops = build_surface_operators(x);
+      return SurfaceFilter(x, ops, emd(ops, mean_curvature_signal(ops, x.V))).apply(gains, ReconstructionTarget::Delta);
+    };
+    auto coords = [&](const Mesh& x) {
+      const SurfaceOperators ops = build_surface_operators(x);
+      return apply_gains(emd_coordinates(ops, x.V), gains);
+    };
+    const double scale = (m.V.rowwise() - m.V.colwise().mean()).norm();
+    const Eigen::MatrixXd a = (ours(m) * R.transpose()).rowwise() + shift, b = ours(moved);
+    const double err_ours = (a - b).norm() / scale;
+    const Eigen::MatrixXd c = (coords(m) * R.transpose()).rowwise() + shift, e = coords(moved);
+    const double err_coords = (c - e).norm() / scale;
+    std::printf("  %s pose dependence (relative): ours %.3g, coordinate EMD %.3g\n", name, err_ours, err_coords);
+    EXPECT_LT(err_ours, 1e-8) << name;
+    EXPECT_GT(err_coords, 1e-4) << name;
   }
 }
 

@@ -17,9 +17,7 @@ Mesh sample_mesh() {
   return test::jitter(icosphere(2, 1.2345678901234567), 0.01, 11);
 }
 
-void write_text(const std::string& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
+void write_text(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
 void expect_same(const Mesh& a, const Mesh& b) {
   ASSERT_EQ(a.V.rows(), b.V.rows());

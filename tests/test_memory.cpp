@@ -1,6 +1,6 @@
-// The process runtime's allocator settings (runtime/memory.h), checked against the kernel's own account of the process's
-// mappings (/proc/self/smaps). Each test runs in a process of its own (gtest_discover_tests),
-// so the process-wide policy does not reach the other tests.
+// The process runtime's allocator settings (runtime/memory.h), checked against the kernel's own account of the
+// process's mappings (/proc/self/smaps). Each test runs in a process of its own (gtest_discover_tests), so the
+// process-wide policy does not reach the other tests.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -34,8 +34,9 @@ std::string vm_flags_at(std::uintptr_t a) {
 
 TEST(Memory, LargeBlocksComeFromTheHeapMarkedForHugePagesAndStayMapped) {
   const std::size_t marked = meshemd::runtime::heap_on_huge_pages();
-  if (marked == 0) GTEST_SKIP() << "no huge pages on request here (transparent_hugepage not 'madvise', strict "
-                                   "overcommit, or a C library other than glibc)";
+  if (marked == 0)
+    GTEST_SKIP() << "no huge pages on request here (transparent_hugepage not 'madvise', strict "
+                    "overcommit, or a C library other than glibc)";
   EXPECT_EQ(marked % (std::size_t{2} << 20), 0u);
   const std::size_t bytes = std::size_t{256} << 20;  // an envelope factor's size at 416k vertices
   auto* a = static_cast<char*>(std::malloc(bytes));

@@ -1,5 +1,4 @@
 // Geometry operators against independent computations and exact facts.
-#include "util/spatial_order.h"
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +12,7 @@
 #include <vector>
 
 #include "test_helpers.h"
+#include "util/spatial_order.h"
 
 using namespace meshemd;
 
@@ -44,8 +44,7 @@ TEST(Cotan, MatchesAngleFormulaSymmetricRowsSumToZero) {
   for (int f = 0; f < m.num_faces(); ++f)
     for (int k = 0; k < 3; ++k) {
       const int o = m.F(f, k), i = m.F(f, (k + 1) % 3), j = m.F(f, (k + 2) % 3);
-      const Eigen::Vector3d a = (m.V.row(i) - m.V.row(o)).normalized(),
-                            b = (m.V.row(j) - m.V.row(o)).normalized();
+      const Eigen::Vector3d a = (m.V.row(i) - m.V.row(o)).normalized(), b = (m.V.row(j) - m.V.row(o)).normalized();
       const double w = 1.0 / std::tan(std::acos(a.dot(b)));
       ref(i, j) += w;
       ref(j, i) += w;
@@ -67,7 +66,7 @@ TEST(Cotan, DegenerateTrianglesGiveFiniteOperators) {
   m.V << 0, 0, 0, 1, 0, 0, 2, 0, 0, 1, 1, 0, 1, 1e-13, 0, 0, -1, 0;
   m.F.resize(4, 3);
   m.F << 0, 1, 3, 1, 2, 3, 0, 2, 4, 0, 5, 1;  // face 2 is collinear (0, 2 and 4 nearly)
-  m.F.row(2) << 0, 1, 2;                       // exactly collinear: zero area
+  m.F.row(2) << 0, 1, 2;                      // exactly collinear: zero area
   const SurfaceOperators ops = build_surface_operators(m);
   EXPECT_TRUE(Eigen::MatrixXd(ops.L).allFinite());
   EXPECT_TRUE(ops.areas.allFinite());
@@ -83,8 +82,7 @@ TEST(Cotan, DegenerateTrianglesGiveFiniteOperators) {
 }
 
 TEST(VoronoiAreas, SumToSurfaceAreaIncludingObtuseTriangles) {
-  for (const Mesh& m : {icosphere(3), test::jitter(grid(12, 9, 2.0, 1.0), 0.06, 5, true),
-                        test::load("fandisk.off")}) {
+  for (const Mesh& m : {icosphere(3), test::jitter(grid(12, 9, 2.0, 1.0), 0.06, 5, true), test::load("fandisk.off")}) {
     double total = 0;
     for (int f = 0; f < m.num_faces(); ++f) {
       const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
@@ -193,7 +191,9 @@ TEST(Topology, EdgeCountsAndRingsMatchAnIndependentCount) {
     for (int i = 0; i < m.num_vertices(); ++i) {
       std::sort(ring[static_cast<size_t>(i)].begin(), ring[static_cast<size_t>(i)].end());
       const auto nb = t.neighbors(i);
-      EXPECT_TRUE(std::equal(nb.begin(), nb.end(), ring[static_cast<size_t>(i)].begin(), ring[static_cast<size_t>(i)].end())) << i;
+      EXPECT_TRUE(
+          std::equal(nb.begin(), nb.end(), ring[static_cast<size_t>(i)].begin(), ring[static_cast<size_t>(i)].end()))
+          << i;
     }
   }
   EXPECT_EQ(build_topology(fin).num_nonmanifold_edges, 1);
@@ -331,7 +331,8 @@ TEST(SpatialOrder, MortonOrderVisitsAlignedBlocksContiguously) {
   for (size_t i = 0; i < shuffle.size(); ++i) shuffle[i] = static_cast<int>(i);
   std::shuffle(shuffle.begin(), shuffle.end(), std::mt19937(7));
   Eigen::MatrixXd P(static_cast<Eigen::Index>(grid.size()) + 2, 3);
-  for (size_t i = 0; i < grid.size(); ++i) P.row(static_cast<Eigen::Index>(i)) = grid[static_cast<size_t>(shuffle[i])].transpose();
+  for (size_t i = 0; i < grid.size(); ++i)
+    P.row(static_cast<Eigen::Index>(i)) = grid[static_cast<size_t>(shuffle[i])].transpose();
   P.row(64) << NAN, 0, 0;
   P.row(65) << 1, INFINITY, 1;
   const std::vector<int> order = morton_order(P);

@@ -9,11 +9,11 @@
 #include <thread>
 #include <vector>
 
+#include "linalg/gram.h"
+#include "linalg/ordering.h"
+#include "linalg/sparse_cholesky.h"
 #include "meshemd/generators/generators.h"
 #include "meshemd/operators/surface_operators.h"
-#include "linalg/ordering.h"
-#include "linalg/gram.h"
-#include "linalg/sparse_cholesky.h"
 
 using namespace meshemd;
 
@@ -129,7 +129,7 @@ TEST(Ordering, ParallelNestedDissectionIsAPermutationWithMetisFill) {
   std::vector<int> sorted = p;
   std::sort(sorted.begin(), sorted.end());
   for (int k = 0; k < static_cast<int>(sorted.size()); ++k) ASSERT_EQ(sorted[static_cast<size_t>(k)], k);
-  EXPECT_EQ(nested_dissection(A, o), p);  // deterministic
+  EXPECT_EQ(nested_dissection(A, o), p);    // deterministic
   NestedDissectionOptions in_sequence = o;  // the same halves, one after the other
   in_sequence.parallel = false;
   EXPECT_EQ(nested_dissection(A, in_sequence), p);
@@ -191,7 +191,7 @@ TEST(Ordering, OneRingGuidedDissectionOrdersTheTwoRingPattern) {
   };
   const std::vector<int> p = nested_dissection(A, o, &ring);
   ASSERT_TRUE(is_permutation(p));
-  EXPECT_NE(p, nested_dissection(A, o));  // the guide was used
+  EXPECT_NE(p, nested_dissection(A, o));         // the guide was used
   EXPECT_EQ(nested_dissection(A, o, &ring), p);  // deterministic
   NestedDissectionOptions in_process = o;
   in_process.parallel = false;
@@ -260,7 +260,8 @@ TEST(Ordering, ThreadRandIsTheCLibrarysGeneratorOnAStateOfTheThreadsOwn) {
     const ScopedThreadRand own;
     EXPECT_EQ(rand(), 1804289383);
     EXPECT_EQ(rand(), 846930886);
-  }).join();
+  })
+      .join();
   constexpr int kDraws = 20000;
   auto draws = [](unsigned seed) {
     srand(seed);

@@ -19,8 +19,8 @@ struct Case {
 
 Case make(const Mesh& m) { return {m, build_surface_operators(m)}; }
 
-double identity_error(const Case& c, ReconstructionTarget target, BoundaryRows rows,
-                      double nu = 1.0, DisplacementStats* stats = nullptr) {
+double identity_error(const Case& c, ReconstructionTarget target, BoundaryRows rows, double nu = 1.0,
+                      DisplacementStats* stats = nullptr) {
   ReconstructionOptions o;
   o.boundary_rows = rows;
   o.nu = nu;
@@ -32,8 +32,7 @@ double identity_error(const Case& c, ReconstructionTarget target, BoundaryRows r
 }
 
 // E(V') of the header, evaluated directly.
-double energy(const Case& c, const ReconstructionOptions& o, const Eigen::MatrixXd& targets,
-              const Eigen::MatrixXd& V) {
+double energy(const Case& c, const ReconstructionOptions& o, const Eigen::MatrixXd& targets, const Eigen::MatrixXd& V) {
   Eigen::MatrixXd R = c.ops.L * V - targets;
   project_boundary_rows(c.ops, o.boundary_rows, R);
   double e = R.squaredNorm();
@@ -88,8 +87,7 @@ TEST(Reconstruct, PaperTargetDisplacementAndBoundaryRows) {
     int k = 0;
     for (BoundaryRows rows : {BoundaryRows::Plain, BoundaryRows::NormalPlane, BoundaryRows::NormalLine}) {
       e[k] = identity_error(c, ReconstructionTarget::Paper, rows, 1.0, &d);
-      std::printf("  %-20s %-12s %8.4f %8.4f\n", name, boundary_rows_name(rows), e[k],
-                  d.max / c.ops.mean_edge_length);
+      std::printf("  %-20s %-12s %8.4f %8.4f\n", name, boundary_rows_name(rows), e[k], d.max / c.ops.mean_edge_length);
       ++k;
     }
     EXPECT_LT(e[2], 0.5 * e[0]) << name << ": normal-line rows should lower the paper-target error";
@@ -126,8 +124,8 @@ TEST(Reconstruct, MatchesIndependentDenseLeastSquares) {
     o.boundary_rows = rows;
     o.max_woodbury_directions = 0;  // CG with M^{-1} alone
     const SurfaceReconstructor rec(c.mesh, c.ops, o);
-    const Eigen::VectorXd s_new = rec.signal() + 0.3 * Eigen::VectorXd::Random(c.mesh.num_vertices()) *
-                                                     rec.signal().cwiseAbs().mean();
+    const Eigen::VectorXd s_new =
+        rec.signal() + 0.3 * Eigen::VectorXd::Random(c.mesh.num_vertices()) * rec.signal().cwiseAbs().mean();
     const Eigen::MatrixXd targets = c.ops.normals.array().colwise() * s_new.array();
     const Eigen::MatrixXd V = rec.solve_targets(targets);
 

@@ -35,8 +35,7 @@ TEST(Signal, ScalesLinearlyWithTheMesh) {
   const Mesh m = test::load("fandisk.off");
   Mesh big = m;
   big.V *= 3.0;
-  EXPECT_LT((signal_of(big) - 3.0 * signal_of(m)).cwiseAbs().maxCoeff(),
-            1e-12 * signal_of(big).cwiseAbs().maxCoeff());
+  EXPECT_LT((signal_of(big) - 3.0 * signal_of(m)).cwiseAbs().maxCoeff(), 1e-12 * signal_of(big).cwiseAbs().maxCoeff());
 }
 
 TEST(Signal, SphereMatchesMinusFourAreaOverRadius) {
@@ -95,8 +94,7 @@ TEST(Signal, BoundaryRowsLoseTheirAlongBoundaryComponent) {
     }
   // Normal-line rows are parallel to the normal.
   const Eigen::MatrixXd line = laplacian_vectors(ops, m.V, BoundaryRows::NormalLine);
-  for (int v : ops.boundary_vertices)
-  {
+  for (int v : ops.boundary_vertices) {
     const Eigen::Vector3d a = line.row(v).transpose(), n = ops.normals.row(v).transpose();
     EXPECT_LT(a.cross(n).norm(), 1e-12 * a.norm() + 1e-300);
   }

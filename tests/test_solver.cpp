@@ -1,7 +1,6 @@
 // SparseCholesky against an independent dense factorisation; parallel_chunks.
-#include <gtest/gtest.h>
-
 #include <dlfcn.h>
+#include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
@@ -12,16 +11,16 @@
 #include <string>
 #include <vector>
 
+#include "linalg/gram.h"
+#include "linalg/ordering.h"
+#include "linalg/sparse_cholesky.h"
 #include "meshemd/errors.h"
+#include "meshemd/generators/generators.h"
 #include "meshemd/linalg/cholesky_solver.h"
 #include "meshemd/linalg/constrained_quadratic.h"
-#include "meshemd/generators/generators.h"
 #include "meshemd/operators/surface_operators.h"
 #include "meshemd/runtime/process_runtime.h"
-#include "linalg/ordering.h"
 #include "util/parallel.h"
-#include "linalg/gram.h"
-#include "linalg/sparse_cholesky.h"
 
 #ifdef MESHEMD_TEST_OPENMP
 #include <omp.h>
@@ -116,7 +115,8 @@ TEST(Cholesky, InverseGramMatchesDenseSolves) {
     std::vector<Eigen::Triplet<double>> trip;
     for (Eigen::Index k = 0; k < m; ++k)
       for (Eigen::Index j = 0; j < 4 && k != 7; ++j)
-        trip.emplace_back(static_cast<int>((k * 97 + j * 13) % n), static_cast<int>(k), 1.0 + 0.1 * static_cast<double>(j));
+        trip.emplace_back(static_cast<int>((k * 97 + j * 13) % n), static_cast<int>(k),
+                          1.0 + 0.1 * static_cast<double>(j));
     trip.emplace_back(0, 3, -2.0);  // two columns sharing a row
     Eigen::SparseMatrix<double> B(n, m);
     B.setFromTriplets(trip.begin(), trip.end());
@@ -127,7 +127,8 @@ TEST(Cholesky, InverseGramMatchesDenseSolves) {
       if (SparseCholesky::backend() == "cholmod") {
         EXPECT_EQ(s.supernodes() > 0, supernodal) << n;
       }
-      const Eigen::MatrixXd ref = Bd.transpose() * (n < 1000 ? Eigen::MatrixXd(Eigen::MatrixXd(A).llt().solve(Bd)) : s.solve(Bd));
+      const Eigen::MatrixXd ref =
+          Bd.transpose() * (n < 1000 ? Eigen::MatrixXd(Eigen::MatrixXd(A).llt().solve(Bd)) : s.solve(Bd));
       const std::int64_t before = s.solves();
       const Eigen::MatrixXd G = s.inverse_gram(B);
       // With CHOLMOD the sparse path itself ran (one call), not the dense fallback (2 per block).
@@ -161,7 +162,8 @@ TEST(Cholesky, CopiedAnalysisFactorisesAnotherMatrixOfThePattern) {
 TEST(Cholesky, PermutedLowerIsTheLowerTriangleOfThePermutedMatrix) {
   if (SparseCholesky::backend() != "cholmod") GTEST_SKIP() << "needs CHOLMOD";
   Eigen::SparseMatrix<double> A = two_ring_system(0.01);
-  for (Eigen::Index k = 0; k < A.nonZeros(); ++k) A.valuePtr()[k] += 1e-3 * static_cast<double>(k % 7);  // distinct values
+  for (Eigen::Index k = 0; k < A.nonZeros(); ++k)
+    A.valuePtr()[k] += 1e-3 * static_cast<double>(k % 7);              // distinct values
   A = Eigen::SparseMatrix<double>(A.selfadjointView<Eigen::Lower>());  // symmetric again
   A.makeCompressed();
   SparseCholesky s(Ordering::Metis);
@@ -225,10 +227,9 @@ TEST(Cholesky, FactorisingThePermutedLowerTriangleSolvesLikeTheMatrix) {
 
 // CHOLMOD's OpenMP regions (Debian's build opens them in its supernodal factorisation) run
 // inline inside the solver (the process runtime's GOMP_parallel, runtime/inline_openmp.cpp,
-// with ExecutionPolicy::serial_solver_openmp, as in this test program: test_main.cpp). Called from a thread of a team of two
-// (a caller's own parallel region), where an inline body would see two threads and do half of
-// each loop, they go through libgomp as nested teams of one: the same arithmetic, so the same
-// solution bit for bit.
+// with ExecutionPolicy::serial_solver_openmp, as in this test program: test_main.cpp). Called from a thread of a team
+// of two (a caller's own parallel region), where an inline body would see two threads and do half of each loop, they go
+// through libgomp as nested teams of one: the same arithmetic, so the same solution bit for bit.
 TEST(Cholesky, OpenMPRegionsRunInlineOutsideATeamAndThroughLibgompInOne) {
   if (SparseCholesky::backend() != "cholmod") GTEST_SKIP() << "needs CHOLMOD";
   if (!dlsym(RTLD_DEFAULT, "omp_get_num_threads")) GTEST_SKIP() << "no OpenMP runtime in the process";
@@ -445,8 +446,10 @@ TEST(PublicLinalg, ConstrainedQuadraticEqualsADenseElimination) {
   Eigen::VectorXd bF(F.size()), gC(C.size());
   for (size_t r = 0; r < F.size(); ++r) {
     bF[static_cast<Eigen::Index>(r)] = b[F[r]];
-    for (size_t c = 0; c < F.size(); ++c) AFF(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = D(F[r], F[c]);
-    for (size_t c = 0; c < C.size(); ++c) AFC(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = D(F[r], C[c]);
+    for (size_t c = 0; c < F.size(); ++c)
+      AFF(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = D(F[r], F[c]);
+    for (size_t c = 0; c < C.size(); ++c)
+      AFC(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = D(F[r], C[c]);
   }
   for (size_t c = 0; c < C.size(); ++c) gC[static_cast<Eigen::Index>(c)] = values[C[c]];
   const Eigen::VectorXd xF = AFF.llt().solve(bF - AFC * gC);

@@ -50,8 +50,7 @@ TEST(VertexUpdate, TheCleanNormalsRestoreANoisyCube) {
   const QualityMetrics q0 = compare_meshes(m, clean);
   fit_vertices_to_normals(m, build_topology(m), face_normals(clean), 50);
   const QualityMetrics q1 = compare_meshes(m, clean);
-  std::printf("  Ea/Ev*1e3 noisy %.2f/%.3f -> %.3f/%.3f\n", q0.ea_degrees, q0.ev * 1e3,
-              q1.ea_degrees, q1.ev * 1e3);
+  std::printf("  Ea/Ev*1e3 noisy %.2f/%.3f -> %.3f/%.3f\n", q0.ea_degrees, q0.ev * 1e3, q1.ea_degrees, q1.ev * 1e3);
   EXPECT_LT(q1.ea_degrees, 0.05 * q0.ea_degrees);
   EXPECT_LT(q1.ev, 0.5 * q0.ev);
 }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-
 namespace meshemd {
 
 int CoordinateDecomposition::levels() const {

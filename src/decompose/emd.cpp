@@ -2,11 +2,11 @@
 
 #include <cmath>
 
-#include "meshemd/errors.h"
-#include "decompose/envelope.h"
-#include "meshemd/decompose/extrema.h"
 #include "decompose/context.h"
+#include "decompose/envelope.h"
 #include "linalg/execution.h"
+#include "meshemd/decompose/extrema.h"
+#include "meshemd/errors.h"
 
 namespace meshemd {
 
@@ -23,8 +23,7 @@ namespace {
 // Per-component maximum or minimum of h: the envelope of a component without extrema.
 std::vector<double> component_extreme(const MeshTopology& t, const Eigen::VectorXd& h, bool maximum) {
   std::vector<double> out(static_cast<size_t>(t.num_components),
-                          maximum ? -std::numeric_limits<double>::infinity()
-                                  : std::numeric_limits<double>::infinity());
+                          maximum ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity());
   for (int i = 0; i < t.num_vertices; ++i) {
     double& o = out[static_cast<size_t>(t.component[static_cast<size_t>(i)])];
     o = maximum ? std::max(o, h[i]) : std::min(o, h[i]);
@@ -90,8 +89,7 @@ Decomposition emd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const E
     d.stats.push_back(st);
     r = r - h;
   }
-  if (d.stop_reason.empty())
-    d.stop_reason = "extracted the requested " + std::to_string(options.levels) + " IMFs";
+  if (d.stop_reason.empty()) d.stop_reason = "extracted the requested " + std::to_string(options.levels) + " IMFs";
   // Residue as g - sum f_k, so that the decomposition sums back to g up to rounding.
   d.residue = g;
   for (const auto& f : d.imfs) d.residue -= f;

@@ -4,13 +4,12 @@
 // Laplacian, M the mixed Voronoi mass matrix), the discrete integral of (Delta_M Phi)^2 and
 // the symmetric form of "L^2" in Eq. 8, subject to Phi = g at the extrema
 // (linalg/constrained_quadratic_solver.h).
+#include <Eigen/Core>
+#include <Eigen/Sparse>
 #include <cstdint>
 #include <memory>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Sparse>
 
 #include "linalg/constrained_quadratic_solver.h"
 #include "meshemd/operators/surface_operators.h"

@@ -20,19 +20,22 @@ Extrema find_extrema(const MeshTopology& t, const Eigen::VectorXd& g, double tol
   // Vertices are independent: flags on both cores, lists in order.
   const int n = t.num_vertices;
   std::vector<char> flag(static_cast<size_t>(n), 0);  // bit 0: maximum, bit 1: minimum
-  parallel_chunks(n, [&](std::int64_t i0, std::int64_t i1) {
-    for (auto i = static_cast<int>(i0); i < static_cast<int>(i1); ++i) {
-      const auto nb = t.neighbors(i);
-      if (nb.empty()) continue;
-      bool is_max = true, is_min = true;
-      for (int j : nb) {
-        if (g[j] > g[i] + tol) is_max = false;
-        if (g[j] < g[i] - tol) is_min = false;
-        if (!is_max && !is_min) break;
-      }
-      flag[static_cast<size_t>(i)] = static_cast<char>((is_max ? 1 : 0) | (is_min ? 2 : 0));
-    }
-  }, 0, 16384);
+  parallel_chunks(
+      n,
+      [&](std::int64_t i0, std::int64_t i1) {
+        for (auto i = static_cast<int>(i0); i < static_cast<int>(i1); ++i) {
+          const auto nb = t.neighbors(i);
+          if (nb.empty()) continue;
+          bool is_max = true, is_min = true;
+          for (int j : nb) {
+            if (g[j] > g[i] + tol) is_max = false;
+            if (g[j] < g[i] - tol) is_min = false;
+            if (!is_max && !is_min) break;
+          }
+          flag[static_cast<size_t>(i)] = static_cast<char>((is_max ? 1 : 0) | (is_min ? 2 : 0));
+        }
+      },
+      0, 16384);
   return extrema_from_flags(flag);
 }
 

@@ -4,14 +4,14 @@
 #include <limits>
 #include <memory>
 
-#include "meshemd/errors.h"
-#include "decompose/envelope.h"
-#include "meshemd/decompose/extrema.h"
-#include "meshemd/operators/kring.h"
-#include "linalg/gram.h"
-#include "util/parallel.h"
 #include "decompose/context.h"
+#include "decompose/envelope.h"
 #include "linalg/execution.h"
+#include "linalg/gram.h"
+#include "meshemd/decompose/extrema.h"
+#include "meshemd/errors.h"
+#include "meshemd/operators/kring.h"
+#include "util/parallel.h"
 
 namespace meshemd {
 
@@ -50,7 +50,8 @@ namespace {
 // Eq. 13-14 by rows: row i holds {i} and its 1-ring (ascending, as vv is), written directly in
 // compressed rows, the rows on both cores.
 Eigen::SparseMatrix<double, Eigen::RowMajor> edge_aware_rows(const SurfaceOperators& ops, const Eigen::VectorXd& g,
-                                                             const std::vector<char>& is_feature, const FpmdOptions& o) {
+                                                             const std::vector<char>& is_feature,
+                                                             const FpmdOptions& o) {
   const MeshTopology& t = ops.topology;
   const int n = t.num_vertices;
   const double scale = g.size() ? g.cwiseAbs().maxCoeff() : 0.0;
@@ -143,11 +144,12 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
   d.input = g;
   Eigen::VectorXd r = g;
   std::unique_ptr<ConstrainedQuadraticSolver> envelopes;  // one analysis for every level
-  std::unique_ptr<GramProduct> product;  // one product pattern for every level
+  std::unique_ptr<GramProduct> product;                   // one product pattern for every level
   for (int k = 1; k <= o.levels; ++k) {
     Extrema e = kring_extrema(t, r, k, o.t, tol);
     auto drop_features = [&](std::vector<int>& v) {
-      v.erase(std::remove_if(v.begin(), v.end(), [&](int i) { return is_feature[static_cast<size_t>(i)] != 0; }), v.end());
+      v.erase(std::remove_if(v.begin(), v.end(), [&](int i) { return is_feature[static_cast<size_t>(i)] != 0; }),
+              v.end());
     };
     drop_features(e.maxima);
     drop_features(e.minima);
@@ -158,7 +160,7 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
       envelopes->set_reuse_analysis(o.reuse_analysis);
       envelopes->set_reduced_systems(o.reduced_systems);
     } else {
-      envelopes->set_matrix(std::move(sys.A));  // swapped in, no copy of the 2-ring matrix
+      envelopes->set_matrix(std::move(sys.A));    // swapped in, no copy of the 2-ring matrix
       Eigen::SparseMatrix<double>().swap(sys.A);  // the previous level's, freed before the pair
     }
     std::vector<char> cmax(static_cast<size_t>(n), 0), cmin(static_cast<size_t>(n), 0);

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "linalg/execution.h"
+#include "linalg/sparse_cholesky.h"
 #include "meshemd/errors.h"
 #include "meshemd/operators/signal.h"
 #include "meshemd/operators/surface_operators.h"
 #include "meshemd/operators/vertex_normals.h"
-#include "linalg/sparse_cholesky.h"
-#include "linalg/execution.h"
 
 namespace meshemd {
 
@@ -96,7 +96,8 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std
   std::vector<char> is_feature(static_cast<size_t>(noisy.num_vertices()), 0);
   auto mark_features = [&] {
     for (int v : res.features) {
-      if (v < 0 || v >= noisy.num_vertices()) throw InvalidInput("feature vertex " + std::to_string(v) + " is out of range");
+      if (v < 0 || v >= noisy.num_vertices())
+        throw InvalidInput("feature vertex " + std::to_string(v) + " is out of range");
       is_feature[static_cast<size_t>(v)] = 1;
     }
   };
@@ -105,9 +106,10 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std
     const SurfaceOperators ops = build_surface_operators(res.mesh);
     // Filtered face normals: for the feature detector (first pass) and the normal update.
     const bool need_filtered = o.update_normals || (pass == 0 && o.features == FeatureSource::Auto);
-    const Eigen::MatrixXd Nf = need_filtered ? filtered_face_normals(res.mesh, ops.topology, o.feature_options.normal_iterations,
-                                                                     o.feature_options.normal_sigma)
-                                             : Eigen::MatrixXd();
+    const Eigen::MatrixXd Nf = need_filtered
+                                   ? filtered_face_normals(res.mesh, ops.topology, o.feature_options.normal_iterations,
+                                                           o.feature_options.normal_sigma)
+                                   : Eigen::MatrixXd();
     if (pass == 0 && o.features == FeatureSource::Auto) {
       res.features = o.feature_options.method == FeatureMethod::Voting
                          ? voting_features(res.mesh, ops.topology, Nf, o.feature_options)
@@ -131,13 +133,15 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std
                  (ops.normals.array().colwise() * s.array()).matrix();
     res.mesh.V = rec.solve_targets(targets);
     if (o.vertex_update_iterations > 0) {
-      const double sigma = o.vertex_update_sigma_scale > 0
-                               ? std::clamp(o.vertex_update_sigma_scale * median_normal_difference(res.mesh, ops.topology),
-                                            std::min(o.vertex_update_sigma_floor, o.vertex_update_normal_sigma),
-                                            o.vertex_update_normal_sigma)
-                               : o.vertex_update_normal_sigma;
+      const double sigma =
+          o.vertex_update_sigma_scale > 0
+              ? std::clamp(o.vertex_update_sigma_scale * median_normal_difference(res.mesh, ops.topology),
+                           std::min(o.vertex_update_sigma_floor, o.vertex_update_normal_sigma),
+                           o.vertex_update_normal_sigma)
+              : o.vertex_update_normal_sigma;
       res.vertex_update_sigma = sigma;
-      const Eigen::MatrixXd Nv = filtered_face_normals(res.mesh, ops.topology, o.vertex_update_normal_iterations, sigma);
+      const Eigen::MatrixXd Nv =
+          filtered_face_normals(res.mesh, ops.topology, o.vertex_update_normal_iterations, sigma);
       fit_vertices_to_normals(res.mesh, ops.topology, Nv, o.vertex_update_iterations);
     }
   }
@@ -183,8 +187,7 @@ Mesh denoise_bilateral(const Mesh& noisy, const BilateralOptions& o) {
   return m;
 }
 
-Mesh denoise_laplacian_features(const Mesh& noisy, const std::vector<int>& features,
-                                const LaplacianFeatureOptions& o) {
+Mesh denoise_laplacian_features(const Mesh& noisy, const std::vector<int>& features, const LaplacianFeatureOptions& o) {
   validate_mesh(noisy);
   if (!(o.feature_weight > 0) || !(o.position_weight > 0)) throw InvalidInput("laplacian: weights must be positive");
   const MeshTopology t = build_topology(noisy);

@@ -23,8 +23,7 @@ FeatureMethod parse_feature_method(const std::string& name) {
 }
 
 std::string FeatureOptions::validate() const {
-  if (!(dihedral_degrees > 0 && dihedral_degrees < 180))
-    return "dihedral angle must be in (0, 180) degrees";
+  if (!(dihedral_degrees > 0 && dihedral_degrees < 180)) return "dihedral angle must be in (0, 180) degrees";
   if (normal_iterations < 0) return "normal iterations must be >= 0";
   if (!(normal_sigma > 0)) return "normal sigma must be positive";
   if (min_support < 0) return "min support must be >= 0";
@@ -47,8 +46,7 @@ std::vector<int> dihedral_features(const Mesh& mesh, const MeshTopology& t, doub
         (count == 0 ? f0 : f1) = f;
         ++count;
       }
-      if (count == 2 && N.row(f0).dot(N.row(f1)) < c)
-        mark[static_cast<size_t>(i)] = mark[static_cast<size_t>(j)] = 1;
+      if (count == 2 && N.row(f0).dot(N.row(f1)) < c) mark[static_cast<size_t>(i)] = mark[static_cast<size_t>(j)] = 1;
     }
   std::vector<int> out;
   for (int i = 0; i < mesh.num_vertices(); ++i)
@@ -56,16 +54,14 @@ std::vector<int> dihedral_features(const Mesh& mesh, const MeshTopology& t, doub
   return out;
 }
 
-Eigen::MatrixXd filtered_face_normals(const Mesh& mesh, const MeshTopology& t, int iterations,
-                                      double sigma) {
+Eigen::MatrixXd filtered_face_normals(const Mesh& mesh, const MeshTopology& t, int iterations, double sigma) {
   Eigen::MatrixXd N = face_normals(mesh);
   const int nf = mesh.num_faces();
   Eigen::MatrixXd C(nf, 3);
   Eigen::VectorXd A(nf);
   parallel_chunks(nf, [&](std::int64_t f0, std::int64_t f1) {
     for (auto f = static_cast<int>(f0); f < static_cast<int>(f1); ++f) {
-      const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)),
-                            c = mesh.V.row(mesh.F(f, 2));
+      const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
       C.row(f) = ((a + b + c) / 3).transpose();
       A[f] = 0.5 * (b - a).cross(c - a).norm();
     }
@@ -190,8 +186,7 @@ double median_normal_difference(const Mesh& mesh, const MeshTopology& t) {
 std::vector<int> detect_features(const Mesh& mesh, const MeshTopology& t, const FeatureOptions& o) {
   if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
   if (o.method == FeatureMethod::Dihedral) return dihedral_features(mesh, t, o.dihedral_degrees);
-  return voting_features(mesh, t,
-                         filtered_face_normals(mesh, t, o.normal_iterations, o.normal_sigma), o);
+  return voting_features(mesh, t, filtered_face_normals(mesh, t, o.normal_iterations, o.normal_sigma), o);
 }
 
 std::vector<int> voting_features(const Mesh& mesh, const MeshTopology& t, const Eigen::MatrixXd& N,
@@ -207,8 +202,7 @@ std::vector<int> voting_features(const Mesh& mesh, const MeshTopology& t, const 
   Eigen::VectorXd area(nf);
   parallel_chunks(nf, [&](std::int64_t f0, std::int64_t f1) {
     for (auto f = static_cast<int>(f0); f < static_cast<int>(f1); ++f) {
-      const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)),
-                            c = mesh.V.row(mesh.F(f, 2));
+      const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
       area[f] = 0.5 * (b - a).cross(c - a).norm();
     }
   });
@@ -260,14 +254,12 @@ std::vector<int> voting_features(const Mesh& mesh, const MeshTopology& t, const 
         // A corner is the crest of l3 (a third normal family); its neighbours near the corner
         // are treated as edge candidates.
         bool crest = true;
-        for (int j : t.neighbors(i))
-          crest = crest && !(l3[static_cast<size_t>(j)] > l3[static_cast<size_t>(i)]);
+        for (int j : t.neighbors(i)) crest = crest && !(l3[static_cast<size_t>(j)] > l3[static_cast<size_t>(i)]);
         if (crest) continue;
       }
       const Eigen::RowVector3d e = edge_dir.row(i);
       for (int j : t.neighbors(i)) {
-        if (!cand[static_cast<size_t>(j)] ||
-            !(l2[static_cast<size_t>(j)] > margin * l2[static_cast<size_t>(i)]))
+        if (!cand[static_cast<size_t>(j)] || !(l2[static_cast<size_t>(j)] > margin * l2[static_cast<size_t>(i)]))
           continue;
         const Eigen::RowVector3d d = mesh.V.row(j) - mesh.V.row(i);
         const double len = d.norm();
@@ -300,11 +292,9 @@ std::vector<int> voting_features(const Mesh& mesh, const MeshTopology& t, const 
           // feature lines. (Testing one end only, the first in index order, made the result
           // depend on the vertex numbering; both ends: precision +0.02, recall -0.004 on the
           // quality table's noisy CAD meshes, docs/performance.md.)
-          const Eigen::RowVector3d da = mesh.V.row(nb[a]) - mesh.V.row(i),
-                                   db = mesh.V.row(nb[b]) - mesh.V.row(i);
+          const Eigen::RowVector3d da = mesh.V.row(nb[a]) - mesh.V.row(i), db = mesh.V.row(nb[b]) - mesh.V.row(i);
           const Eigen::RowVector3d ab = db - da;
-          if (da.dot(db) < -0.5 * da.norm() * db.norm() &&
-              std::abs(ab.dot(edge_dir.row(nb[a]))) > 0.866 * ab.norm() &&
+          if (da.dot(db) < -0.5 * da.norm() * db.norm() && std::abs(ab.dot(edge_dir.row(nb[a]))) > 0.866 * ab.norm() &&
               std::abs(ab.dot(edge_dir.row(nb[b]))) > 0.866 * ab.norm()) {
             keep[static_cast<size_t>(i)] = 1;
             break;
@@ -338,8 +328,7 @@ std::vector<int> read_vertex_list(const std::string& path) {
         used = 0;
       }
       if (used != tok.size() || x < 0 || x > 2147483647LL)
-        throw IOError(path + ":" + std::to_string(lineno) + ": '" + tok +
-                      "' is not a vertex index");
+        throw IOError(path + ":" + std::to_string(lineno) + ": '" + tok + "' is not a vertex index");
       v.push_back(static_cast<int>(x));
     }
   }

@@ -9,9 +9,7 @@
 
 namespace meshemd {
 
-std::vector<std::string> preset_names() {
-  return {"low-pass", "high-enhancement", "band-stop", "band-enhancement"};
-}
+std::vector<std::string> preset_names() { return {"low-pass", "high-enhancement", "band-stop", "band-enhancement"}; }
 
 std::vector<double> preset_gains(const std::string& name, int K) {
   if (K < 1) throw InvalidInput("preset: need at least one level");
@@ -21,11 +19,17 @@ std::vector<double> preset_gains(const std::string& name, int K) {
     const double u = K > 1 ? (i - 1.0) / (K - 1.0) : 1.0;                  // 0 .. 1
     const double tri = K > 1 ? 1.0 - std::abs(i - mid) / (mid - 1.0) : 1;  // 0 at ends, 1 middle
     double v;
-    if (name == "low-pass") v = u;
-    else if (name == "high-enhancement") v = 1.0 + 1.5 * (1.0 - u);
-    else if (name == "band-stop") v = 1.0 - tri;
-    else if (name == "band-enhancement") v = 1.0 + 1.5 * tri;
-    else throw InvalidInput("unknown filter preset '" + name + "' (use low-pass, high-enhancement, band-stop or band-enhancement)");
+    if (name == "low-pass")
+      v = u;
+    else if (name == "high-enhancement")
+      v = 1.0 + 1.5 * (1.0 - u);
+    else if (name == "band-stop")
+      v = 1.0 - tri;
+    else if (name == "band-enhancement")
+      v = 1.0 + 1.5 * tri;
+    else
+      throw InvalidInput("unknown filter preset '" + name +
+                         "' (use low-pass, high-enhancement, band-stop or band-enhancement)");
     g[static_cast<size_t>(i - 1)] = v;
   }
   return g;
@@ -61,14 +65,15 @@ Eigen::VectorXd apply_local_gains(const Decomposition& d, const Eigen::MatrixXd&
   if (G.rows() != d.residue.size()) throw InvalidInput("per-vertex gains need one row per vertex");
   Eigen::VectorXd s = d.residue;
   for (size_t i = 0; i < d.imfs.size(); ++i) {
-    if (static_cast<Eigen::Index>(i) < G.cols()) s += G.col(static_cast<Eigen::Index>(i)).cwiseProduct(d.imfs[i]);
-    else s += d.imfs[i];
+    if (static_cast<Eigen::Index>(i) < G.cols())
+      s += G.col(static_cast<Eigen::Index>(i)).cwiseProduct(d.imfs[i]);
+    else
+      s += d.imfs[i];
   }
   return s;
 }
 
-Eigen::MatrixXd blend_gains(const Eigen::VectorXd& w, const std::vector<double>& in,
-                            const std::vector<double>& out) {
+Eigen::MatrixXd blend_gains(const Eigen::VectorXd& w, const std::vector<double>& in, const std::vector<double>& out) {
   const size_t K = std::max(in.size(), out.size());
   Eigen::MatrixXd G(w.size(), static_cast<Eigen::Index>(K));
   for (size_t k = 0; k < K; ++k) {
@@ -87,8 +92,8 @@ double smoothstep_falloff(double d, double width) {
 }
 }  // namespace
 
-Eigen::VectorXd region_weights_vertices(const Mesh& mesh, const MeshTopology& t,
-                                        const std::vector<int>& vertices, double width) {
+Eigen::VectorXd region_weights_vertices(const Mesh& mesh, const MeshTopology& t, const std::vector<int>& vertices,
+                                        double width) {
   for (int v : vertices)
     if (v < 0 || v >= mesh.num_vertices())
       throw InvalidInput("region vertex " + std::to_string(v) + " is out of range (mesh has " +
@@ -99,8 +104,7 @@ Eigen::VectorXd region_weights_vertices(const Mesh& mesh, const MeshTopology& t,
   return w;
 }
 
-Eigen::VectorXd region_weights_sphere(const Mesh& mesh, const Eigen::Vector3d& c, double radius,
-                                      double width) {
+Eigen::VectorXd region_weights_sphere(const Mesh& mesh, const Eigen::Vector3d& c, double radius, double width) {
   Eigen::VectorXd w(mesh.num_vertices());
   for (Eigen::Index i = 0; i < w.size(); ++i)
     w[i] = smoothstep_falloff((mesh.V.row(i).transpose() - c).norm() - radius, width);

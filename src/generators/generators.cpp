@@ -21,8 +21,7 @@ Mesh from_lists(const std::vector<Eigen::Vector3d>& V, const std::vector<Eigen::
 }  // namespace
 
 Mesh octahedron(double r) {
-  std::vector<Eigen::Vector3d> V = {{r, 0, 0}, {-r, 0, 0}, {0, r, 0},
-                                    {0, -r, 0}, {0, 0, r}, {0, 0, -r}};
+  std::vector<Eigen::Vector3d> V = {{r, 0, 0}, {-r, 0, 0}, {0, r, 0}, {0, -r, 0}, {0, 0, r}, {0, 0, -r}};
   std::vector<Eigen::Vector3i> F = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
                                     {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
   return from_lists(V, F);
@@ -31,22 +30,19 @@ Mesh octahedron(double r) {
 Mesh cube() {
   std::vector<Eigen::Vector3d> V;
   for (int i = 0; i < 8; ++i) V.emplace_back(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1);
-  std::vector<Eigen::Vector3i> F = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6},
-                                    {0, 1, 5}, {0, 5, 4}, {2, 6, 7}, {2, 7, 3},
-                                    {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  std::vector<Eigen::Vector3i> F = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                                    {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
   return from_lists(V, F);
 }
 
 Mesh icosphere(int subdivisions, double radius) {
   if (subdivisions < 0) throw InvalidInput("icosphere: subdivisions must be >= 0");
   const double p = (1 + std::sqrt(5.0)) / 2;
-  std::vector<Eigen::Vector3d> V = {{-1, p, 0}, {1, p, 0}, {-1, -p, 0}, {1, -p, 0},
-                                    {0, -1, p}, {0, 1, p}, {0, -1, -p}, {0, 1, -p},
-                                    {p, 0, -1}, {p, 0, 1}, {-p, 0, -1}, {-p, 0, 1}};
-  std::vector<Eigen::Vector3i> F = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                    {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                    {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                    {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  std::vector<Eigen::Vector3d> V = {{-1, p, 0},  {1, p, 0},  {-1, -p, 0}, {1, -p, 0}, {0, -1, p},  {0, 1, p},
+                                    {0, -1, -p}, {0, 1, -p}, {p, 0, -1},  {p, 0, 1},  {-p, 0, -1}, {-p, 0, 1}};
+  std::vector<Eigen::Vector3i> F = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                                    {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                                    {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   Mesh m = from_lists(V, F);
   for (int s = 0; s < subdivisions; ++s) m = midpoint_subdivide(m);
   for (Eigen::Index i = 0; i < m.V.rows(); ++i) m.V.row(i) *= radius / m.V.row(i).norm();
@@ -63,8 +59,7 @@ Mesh uv_sphere(int rings, int segments, double radius) {
     const double th = pi * r / rings;
     for (int s = 0; s < segments; ++s) {
       const double ph = 2 * pi * s / segments;
-      V.emplace_back(radius * std::sin(th) * std::cos(ph), radius * std::sin(th) * std::sin(ph),
-                     radius * std::cos(th));
+      V.emplace_back(radius * std::sin(th) * std::cos(ph), radius * std::sin(th) * std::sin(ph), radius * std::cos(th));
     }
   }
   V.emplace_back(0, 0, -radius);
@@ -89,8 +84,7 @@ Mesh torus(int rings, int segments, double R, double r) {
     const double u = 2 * pi * i / rings;
     for (int j = 0; j < segments; ++j) {
       const double v = 2 * pi * j / segments;
-      V.emplace_back((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u),
-                     r * std::sin(v));
+      V.emplace_back((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v));
     }
   }
   auto idx = [&](int i, int j) { return (i % rings) * segments + (j % segments); };

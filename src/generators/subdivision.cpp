@@ -12,10 +12,10 @@ namespace {
 // The undirected edges of a mesh with, per face corner, the id of the edge opposite it... and
 // for each edge its end points and the (up to two) opposite vertices.
 struct EdgeTable {
-  std::vector<int> a, b;                  // end points
-  std::vector<int> opp0, opp1;            // opposite vertices, -1 if missing
-  std::vector<int> faces;                 // incident face count
-  std::vector<int> corner_edge;           // 3 per face: edge (F(f,k), F(f,k+1))
+  std::vector<int> a, b;         // end points
+  std::vector<int> opp0, opp1;   // opposite vertices, -1 if missing
+  std::vector<int> faces;        // incident face count
+  std::vector<int> corner_edge;  // 3 per face: edge (F(f,k), F(f,k+1))
 };
 
 EdgeTable edge_table(const Mesh& m) {
@@ -47,8 +47,10 @@ EdgeTable edge_table(const Mesh& m) {
       const int f = hs[q].corner / 3, k = hs[q].corner % 3;
       t.corner_edge[static_cast<size_t>(hs[q].corner)] = e;
       const int o = m.F(f, (k + 2) % 3);
-      if (q == i) t.opp0.back() = o;
-      else if (q == i + 1) t.opp1.back() = o;
+      if (q == i)
+        t.opp0.back() = o;
+      else if (q == i + 1)
+        t.opp1.back() = o;
     }
     i = j;
   }
@@ -123,8 +125,7 @@ Mesh loop_subdivide(const Mesh& mesh, int times) {
     for (size_t e = 0; e < t.a.size(); ++e) {
       const Eigen::Index r = nv + static_cast<Eigen::Index>(e);
       if (t.faces[e] == 2)
-        out.V.row(r) = 0.375 * (m.V.row(t.a[e]) + m.V.row(t.b[e])) +
-                       0.125 * (m.V.row(t.opp0[e]) + m.V.row(t.opp1[e]));
+        out.V.row(r) = 0.375 * (m.V.row(t.a[e]) + m.V.row(t.b[e])) + 0.125 * (m.V.row(t.opp0[e]) + m.V.row(t.opp1[e]));
       else
         out.V.row(r) = 0.5 * (m.V.row(t.a[e]) + m.V.row(t.b[e]));
     }

@@ -13,11 +13,9 @@
 
 namespace meshemd {
 
-void write_file_atomically(const std::string& path,
-                           const std::function<void(std::ostream&)>& writer) {
+void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& writer) {
   static std::atomic<int> counter{0};
-  const std::string tmp =
-      path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw IOError(path + ": cannot create file (" + std::strerror(errno) + ")");

@@ -11,8 +11,7 @@ PolygonSoup read_off(const std::string& path) {
   std::string_view line;
   if (!sc.next_line(line)) sc.fail("empty file, expected an OFF header");
   std::string_view tok = next_token(line);
-  if (tok.size() < 3 || tok.substr(tok.size() - 3) != "OFF" || tok.find('4') != tok.npos ||
-      tok.find('n') != tok.npos)
+  if (tok.size() < 3 || tok.substr(tok.size() - 3) != "OFF" || tok.find('4') != tok.npos || tok.find('n') != tok.npos)
     sc.fail("not an OFF file (header '" + std::string(tok) + "')");
   if (line.find_first_not_of(" \t\r") == std::string_view::npos) {
     if (!sc.next_line(line)) sc.fail("missing vertex/face counts");
@@ -37,8 +36,7 @@ PolygonSoup read_off(const std::string& path) {
     soup.add_vertex(p[0], p[1], p[2]);
   }
   for (long long f = 0; f < nf; ++f) {
-    if (!sc.next_line(line))
-      sc.fail("file ends after " + std::to_string(f) + " of " + std::to_string(nf) + " faces");
+    if (!sc.next_line(line)) sc.fail("file ends after " + std::to_string(f) + " of " + std::to_string(nf) + " faces");
     long long k = 0;
     if (!parse_int(next_token(line), k) || k < 0 || k > 1000000) sc.fail("bad face size");
     for (long long j = 0; j < k; ++j) {
@@ -52,8 +50,7 @@ PolygonSoup read_off(const std::string& path) {
 }
 
 void write_off(std::ostream& out, const Mesh& mesh) {
-  std::string buf = "OFF\n" + std::to_string(mesh.V.rows()) + " " +
-                    std::to_string(mesh.F.rows()) + " 0\n";
+  std::string buf = "OFF\n" + std::to_string(mesh.V.rows()) + " " + std::to_string(mesh.F.rows()) + " 0\n";
   for (Eigen::Index i = 0; i < mesh.V.rows(); ++i) {
     for (int k = 0; k < 3; ++k) {
       if (k) buf += ' ';

@@ -19,24 +19,41 @@ namespace {
 enum class Type { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
 
 bool type_from_name(std::string_view s, Type& t) {
-  if (s == "char" || s == "int8") t = Type::Int8;
-  else if (s == "uchar" || s == "uint8") t = Type::UInt8;
-  else if (s == "short" || s == "int16") t = Type::Int16;
-  else if (s == "ushort" || s == "uint16") t = Type::UInt16;
-  else if (s == "int" || s == "int32") t = Type::Int32;
-  else if (s == "uint" || s == "uint32") t = Type::UInt32;
-  else if (s == "float" || s == "float32") t = Type::Float32;
-  else if (s == "double" || s == "float64") t = Type::Float64;
-  else return false;
+  if (s == "char" || s == "int8")
+    t = Type::Int8;
+  else if (s == "uchar" || s == "uint8")
+    t = Type::UInt8;
+  else if (s == "short" || s == "int16")
+    t = Type::Int16;
+  else if (s == "ushort" || s == "uint16")
+    t = Type::UInt16;
+  else if (s == "int" || s == "int32")
+    t = Type::Int32;
+  else if (s == "uint" || s == "uint32")
+    t = Type::UInt32;
+  else if (s == "float" || s == "float32")
+    t = Type::Float32;
+  else if (s == "double" || s == "float64")
+    t = Type::Float64;
+  else
+    return false;
   return true;
 }
 
 size_t type_size(Type t) {
   switch (t) {
-    case Type::Int8: case Type::UInt8: return 1;
-    case Type::Int16: case Type::UInt16: return 2;
-    case Type::Int32: case Type::UInt32: case Type::Float32: return 4;
-    case Type::Float64: return 8;
+    case Type::Int8:
+    case Type::UInt8:
+      return 1;
+    case Type::Int16:
+    case Type::UInt16:
+      return 2;
+    case Type::Int32:
+    case Type::UInt32:
+    case Type::Float32:
+      return 4;
+    case Type::Float64:
+      return 8;
   }
   return 0;
 }
@@ -72,14 +89,46 @@ class BodyReader {
     if (enc_ == Encoding::BinaryBE)
       for (size_t i = 0; i < sz / 2; ++i) std::swap(b[i], b[sz - 1 - i]);
     switch (t) {
-      case Type::Int8: { std::int8_t v; std::memcpy(&v, b, 1); return v; }
-      case Type::UInt8: { std::uint8_t v; std::memcpy(&v, b, 1); return v; }
-      case Type::Int16: { std::int16_t v; std::memcpy(&v, b, 2); return v; }
-      case Type::UInt16: { std::uint16_t v; std::memcpy(&v, b, 2); return v; }
-      case Type::Int32: { std::int32_t v; std::memcpy(&v, b, 4); return v; }
-      case Type::UInt32: { std::uint32_t v; std::memcpy(&v, b, 4); return v; }
-      case Type::Float32: { float v; std::memcpy(&v, b, 4); return v; }
-      case Type::Float64: { double v; std::memcpy(&v, b, 8); return v; }
+      case Type::Int8: {
+        std::int8_t v;
+        std::memcpy(&v, b, 1);
+        return v;
+      }
+      case Type::UInt8: {
+        std::uint8_t v;
+        std::memcpy(&v, b, 1);
+        return v;
+      }
+      case Type::Int16: {
+        std::int16_t v;
+        std::memcpy(&v, b, 2);
+        return v;
+      }
+      case Type::UInt16: {
+        std::uint16_t v;
+        std::memcpy(&v, b, 2);
+        return v;
+      }
+      case Type::Int32: {
+        std::int32_t v;
+        std::memcpy(&v, b, 4);
+        return v;
+      }
+      case Type::UInt32: {
+        std::uint32_t v;
+        std::memcpy(&v, b, 4);
+        return v;
+      }
+      case Type::Float32: {
+        float v;
+        std::memcpy(&v, b, 4);
+        return v;
+      }
+      case Type::Float64: {
+        double v;
+        std::memcpy(&v, b, 8);
+        return v;
+      }
     }
     return 0;
   }
@@ -89,8 +138,7 @@ class BodyReader {
     record_ = record;
   }
   [[noreturn]] void fail(const std::string& what) const {
-    throw IOError(path_ + ": " + what + " in element '" + element_ + "' record " +
-                  std::to_string(record_));
+    throw IOError(path_ + ": " + what + " in element '" + element_ + "' record " + std::to_string(record_));
   }
 
  private:
@@ -115,9 +163,7 @@ class BodyReader {
   long long record_ = 0;
 };
 
-bool is_colour(const std::string& n) {
-  return n == "red" || n == "green" || n == "blue" || n == "alpha";
-}
+bool is_colour(const std::string& n) { return n == "red" || n == "green" || n == "blue" || n == "alpha"; }
 
 }  // namespace
 
@@ -140,10 +186,14 @@ PolygonSoup read_ply(const std::string& path) {
     if (kw == "comment" || kw == "obj_info") continue;
     if (kw == "format") {
       std::string_view f = next_token(line);
-      if (f == "ascii") enc = Encoding::Ascii;
-      else if (f == "binary_little_endian") enc = Encoding::BinaryLE;
-      else if (f == "binary_big_endian") enc = Encoding::BinaryBE;
-      else sc.fail("unknown PLY format '" + std::string(f) + "'");
+      if (f == "ascii")
+        enc = Encoding::Ascii;
+      else if (f == "binary_little_endian")
+        enc = Encoding::BinaryLE;
+      else if (f == "binary_big_endian")
+        enc = Encoding::BinaryBE;
+      else
+        sc.fail("unknown PLY format '" + std::string(f) + "'");
       have_format = true;
     } else if (kw == "element") {
       Element e;
@@ -187,22 +237,23 @@ PolygonSoup read_ply(const std::string& path) {
       for (size_t k = 0; k < e.props.size(); ++k) {
         const Property& p = e.props[k];
         if (p.is_list) continue;
-        if (p.name == "x") ix = static_cast<int>(k);
-        else if (p.name == "y") iy = static_cast<int>(k);
-        else if (p.name == "z") iz = static_cast<int>(k);
+        if (p.name == "x")
+          ix = static_cast<int>(k);
+        else if (p.name == "y")
+          iy = static_cast<int>(k);
+        else if (p.name == "z")
+          iz = static_cast<int>(k);
         else if (!is_colour(p.name)) {
           field_of[k] = static_cast<int>(soup.fields.size());
           soup.fields.push_back({p.name, Eigen::VectorXd(e.count)});
         }
       }
-      if (ix < 0 || iy < 0 || iz < 0)
-        throw IOError(path + ": vertex element lacks x, y or z");
+      if (ix < 0 || iy < 0 || iz < 0) throw IOError(path + ": vertex element lacks x, y or z");
       soup.xyz.reserve(static_cast<size_t>(3 * e.count));
     }
     if (is_face)
       for (size_t k = 0; k < e.props.size(); ++k)
-        if (e.props[k].is_list &&
-            (e.props[k].name == "vertex_indices" || e.props[k].name == "vertex_index"))
+        if (e.props[k].is_list && (e.props[k].name == "vertex_indices" || e.props[k].name == "vertex_index"))
           iface = static_cast<int>(k);
     double xyz[3] = {0, 0, 0};
     for (long long r = 0; r < e.count; ++r) {
@@ -226,10 +277,14 @@ PolygonSoup read_ply(const std::string& path) {
         } else {
           const double v = rd.read(p.type);
           if (is_vertex) {
-            if (static_cast<int>(k) == ix) xyz[0] = v;
-            else if (static_cast<int>(k) == iy) xyz[1] = v;
-            else if (static_cast<int>(k) == iz) xyz[2] = v;
-            else if (field_of[k] >= 0) soup.fields[static_cast<size_t>(field_of[k])].values[r] = v;
+            if (static_cast<int>(k) == ix)
+              xyz[0] = v;
+            else if (static_cast<int>(k) == iy)
+              xyz[1] = v;
+            else if (static_cast<int>(k) == iz)
+              xyz[2] = v;
+            else if (field_of[k] >= 0)
+              soup.fields[static_cast<size_t>(field_of[k])].values[r] = v;
           }
         }
       }
@@ -266,9 +321,7 @@ void write_ply(std::ostream& out, const Mesh& mesh, const WriteOptions& options)
   if (!colours.empty()) buf += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   buf += "element face " + std::to_string(mesh.F.rows()) + "\n";
   buf += "property list uchar int vertex_indices\nend_header\n";
-  auto put_raw = [&buf](const void* p, size_t sz) {
-    buf.append(static_cast<const char*>(p), sz);
-  };
+  auto put_raw = [&buf](const void* p, size_t sz) { buf.append(static_cast<const char*>(p), sz); };
   for (Eigen::Index i = 0; i < n; ++i) {
     if (options.binary) {
       for (int k = 0; k < 3; ++k) {

@@ -5,7 +5,6 @@
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
 #include <OpenMesh/Core/System/omstream.hh>
-
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -118,16 +117,14 @@ PolygonSoup read_stl(const std::string& path) {
   omerr().enable();
   if (!ok) throw IOError(path + ": OpenMesh could not parse this STL file");
   if (soup.face_offsets.size() <= 1) throw IOError(path + ": STL file without triangles");
-  soup.welded_vertices =
-      static_cast<int>(3 * (soup.face_offsets.size() - 1) - soup.num_vertices());
+  soup.welded_vertices = static_cast<int>(3 * (soup.face_offsets.size() - 1) - soup.num_vertices());
   return soup;
 }
 
 void write_stl(std::ostream& out, const Mesh& mesh, bool binary) {
   std::string buf;
   auto face_normal = [&](Eigen::Index f) {
-    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)),
-                          c = mesh.V.row(mesh.F(f, 2));
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
     Eigen::Vector3d n = (b - a).cross(c - a);
     const double len = n.norm();
     return len > 0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();

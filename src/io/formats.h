@@ -11,8 +11,8 @@
 namespace meshemd::io_detail {
 
 struct PolygonSoup {
-  std::vector<double> xyz;            // 3 per vertex
-  std::vector<int> face_offsets{0};   // CSR offsets into face_indices
+  std::vector<double> xyz;           // 3 per vertex
+  std::vector<int> face_offsets{0};  // CSR offsets into face_indices
   std::vector<long long> face_indices;
   std::vector<ScalarField> fields;
   bool binary = false;

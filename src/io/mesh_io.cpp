@@ -37,10 +37,8 @@ bool TextScanner::next_line(std::string_view& line, bool strip_comments) {
       const size_t hash = line.find('#');
       if (hash != std::string_view::npos) line = line.substr(0, hash);
     }
-    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back())))
-      line.remove_suffix(1);
-    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.front())))
-      line.remove_prefix(1);
+    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.remove_suffix(1);
+    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.front()))) line.remove_prefix(1);
     if (!line.empty()) return true;
   }
   return false;
@@ -92,10 +90,14 @@ MeshFormat format_from_path(const std::string& path) {
 
 const char* format_name(MeshFormat format) {
   switch (format) {
-    case MeshFormat::OFF: return "off";
-    case MeshFormat::OBJ: return "obj";
-    case MeshFormat::PLY: return "ply";
-    case MeshFormat::STL: return "stl";
+    case MeshFormat::OFF:
+      return "off";
+    case MeshFormat::OBJ:
+      return "obj";
+    case MeshFormat::PLY:
+      return "ply";
+    case MeshFormat::STL:
+      return "stl";
   }
   return "?";
 }
@@ -105,8 +107,8 @@ const ScalarField& MeshFile::field(const std::string& name) const {
     if (f.name == name) return f;
   std::string have;
   for (const auto& f : fields) have += (have.empty() ? "" : ", ") + f.name;
-  throw InvalidInput("no vertex field named '" + name + "' (fields present: " +
-                     (have.empty() ? std::string("none") : have) + ")");
+  throw InvalidInput("no vertex field named '" + name +
+                     "' (fields present: " + (have.empty() ? std::string("none") : have) + ")");
 }
 
 namespace {
@@ -124,8 +126,7 @@ MeshFile finalize(PolygonSoup&& soup, const std::string& path, MeshFormat format
   for (long long i = 0; i < n; ++i)
     for (int k = 0; k < 3; ++k) {
       const double x = soup.xyz[static_cast<size_t>(3 * i + k)];
-      if (!std::isfinite(x))
-        throw IOError(path + ": vertex " + std::to_string(i) + " has a non-finite coordinate");
+      if (!std::isfinite(x)) throw IOError(path + ": vertex " + std::to_string(i) + " has a non-finite coordinate");
       out.mesh.V(i, k) = x;
     }
 
@@ -137,9 +138,8 @@ MeshFile finalize(PolygonSoup&& soup, const std::string& path, MeshFormat format
     for (int k = b; k < e; ++k) {
       const long long v = soup.face_indices[static_cast<size_t>(k)];
       if (v < 0 || v >= n)
-        throw IOError(path + ": face " + std::to_string(f) + " refers to vertex " +
-                      std::to_string(v) + ", but the file has " + std::to_string(n) +
-                      " vertices");
+        throw IOError(path + ": face " + std::to_string(f) + " refers to vertex " + std::to_string(v) +
+                      ", but the file has " + std::to_string(n) + " vertices");
     }
     const int m = e - b;
     if (m < 3) {
@@ -168,8 +168,7 @@ MeshFile finalize(PolygonSoup&& soup, const std::string& path, MeshFormat format
   std::sort(keyed.begin(), keyed.end());
   std::vector<char> keep(tris.size(), 1);
   for (size_t i = 1; i < keyed.size(); ++i)
-    if (keyed[i][0] == keyed[i - 1][0] && keyed[i][1] == keyed[i - 1][1] &&
-        keyed[i][2] == keyed[i - 1][2]) {
+    if (keyed[i][0] == keyed[i - 1][0] && keyed[i][1] == keyed[i - 1][1] && keyed[i][2] == keyed[i - 1][2]) {
       keep[static_cast<size_t>(keyed[i][3])] = 0;
       ++out.report.duplicate_faces_removed;
     }
@@ -191,8 +190,7 @@ MeshFile finalize(PolygonSoup&& soup, const std::string& path, MeshFormat format
     if (field.values.size() != n) continue;
     for (Eigen::Index i = 0; i < field.values.size(); ++i)
       if (!std::isfinite(field.values[i]))
-        throw IOError(path + ": vertex field '" + field.name + "' is not finite at vertex " +
-                      std::to_string(i));
+        throw IOError(path + ": vertex field '" + field.name + "' is not finite at vertex " + std::to_string(i));
     out.fields.push_back(std::move(field));
   }
   return out;
@@ -204,10 +202,18 @@ MeshFile read_mesh(const std::string& path) {
   const MeshFormat format = format_from_path(path);
   PolygonSoup soup;
   switch (format) {
-    case MeshFormat::OFF: soup = io_detail::read_off(path); break;
-    case MeshFormat::OBJ: soup = io_detail::read_obj(path); break;
-    case MeshFormat::PLY: soup = io_detail::read_ply(path); break;
-    case MeshFormat::STL: soup = io_detail::read_stl(path); break;
+    case MeshFormat::OFF:
+      soup = io_detail::read_off(path);
+      break;
+    case MeshFormat::OBJ:
+      soup = io_detail::read_obj(path);
+      break;
+    case MeshFormat::PLY:
+      soup = io_detail::read_ply(path);
+      break;
+    case MeshFormat::STL:
+      soup = io_detail::read_stl(path);
+      break;
   }
   return finalize(std::move(soup), path, format);
 }
@@ -217,14 +223,22 @@ void write_mesh(const std::string& path, const Mesh& mesh, const WriteOptions& o
   validate_mesh(mesh);
   for (const auto& f : options.fields)
     if (f.values.size() != mesh.V.rows())
-      throw InvalidInput("field '" + f.name + "' has " + std::to_string(f.values.size()) +
-                         " values for " + std::to_string(mesh.V.rows()) + " vertices");
+      throw InvalidInput("field '" + f.name + "' has " + std::to_string(f.values.size()) + " values for " +
+                         std::to_string(mesh.V.rows()) + " vertices");
   write_file_atomically(path, [&](std::ostream& out) {
     switch (format) {
-      case MeshFormat::OFF: io_detail::write_off(out, mesh); break;
-      case MeshFormat::OBJ: io_detail::write_obj(out, mesh); break;
-      case MeshFormat::PLY: io_detail::write_ply(out, mesh, options); break;
-      case MeshFormat::STL: io_detail::write_stl(out, mesh, options.binary); break;
+      case MeshFormat::OFF:
+        io_detail::write_off(out, mesh);
+        break;
+      case MeshFormat::OBJ:
+        io_detail::write_obj(out, mesh);
+        break;
+      case MeshFormat::PLY:
+        io_detail::write_ply(out, mesh, options);
+        break;
+      case MeshFormat::STL:
+        io_detail::write_stl(out, mesh, options.binary);
+        break;
     }
   });
 }

@@ -5,12 +5,12 @@
 #include <numeric>
 #include <system_error>
 
-#include "meshemd/errors.h"
 #include "linalg/blas_threads.h"
 #include "linalg/execution.h"
-#include "linalg/process_hooks.h"
 #include "linalg/gram.h"
 #include "linalg/ordering.h"
+#include "linalg/process_hooks.h"
+#include "meshemd/errors.h"
 #include "util/parallel.h"
 
 namespace meshemd {
@@ -108,11 +108,13 @@ bool ConstrainedQuadraticSolver::start_background_analysis(const SeparatorGraph*
   ordered_ = order;
   permuted_stale_ = false;  // set again by the task if it cannot make permuted_
   auto task = [this, order] {
-    solver_.analyze_permuted(*order);  // (reads order's pattern in place)
+    solver_.analyze_permuted(*order);         // (reads order's pattern in place)
     if (!solver_.accepts_permuted()) return;  // simplicial: solves go through A itself
     auto p = std::make_shared<const PermutedLower>(order->reordered(solver_.permutation()));
-    if (p->valid()) permuted_ = std::move(p);
-    else permuted_stale_ = true;  // built from A after the join
+    if (p->valid())
+      permuted_ = std::move(p);
+    else
+      permuted_stale_ = true;  // built from A after the join
   };
   if (detail::execution().background_analysis && default_threads() >= 2) {
     try {
@@ -217,9 +219,12 @@ void ConstrainedQuadraticSolver::eliminate(const Eigen::VectorXd& b, const std::
     const bool fc = fixed[static_cast<size_t>(c)];
     for (Eigen::Index k = outer[c]; k < outer[c + 1]; ++k) {
       const Eigen::Index r = inner[k];
-      if (!fc && !fixed[static_cast<size_t>(r)]) m[k] = a[k];
-      else if (r == c) m[k] = a[k] > 0 ? a[k] : 1.0;
-      else m[k] = 0.0;
+      if (!fc && !fixed[static_cast<size_t>(r)])
+        m[k] = a[k];
+      else if (r == c)
+        m[k] = a[k] > 0 ? a[k] : 1.0;
+      else
+        m[k] = 0.0;
     }
   }
 }
@@ -293,8 +298,7 @@ Eigen::VectorXd ConstrainedQuadraticSolver::factor_and_solve(SparseCholesky& sol
     w.reduced_solver.analyze_permuted(w.reduced_pattern);
     Eigen::SparseMatrix<double>().swap(w.reduced);  // (gather keeps a pattern of the same size)
     PermutedLower final_order;
-    if (w.reduced_solver.accepts_permuted())
-      final_order = w.reduced_pattern.reordered(w.reduced_solver.permutation());
+    if (w.reduced_solver.accepts_permuted()) final_order = w.reduced_pattern.reordered(w.reduced_solver.permutation());
     if (final_order.valid()) {
       final_order.gather(A_.valuePtr(), w.reduced, w.threads);
       final_order = PermutedLower{};  // both patterns freed before the factor is allocated
@@ -309,12 +313,14 @@ Eigen::VectorXd ConstrainedQuadraticSolver::factor_and_solve(SparseCholesky& sol
     for (Eigen::Index k = 0; k < m; ++k) rhs[k] = w.rhs[w.reduced_vertex[static_cast<size_t>(k)]];
     const Eigen::VectorXd y = w.reduced_solver.solve(rhs);
     w.reduced_solver = SparseCholesky(Ordering::Default);  // its factor is not needed again
-    Eigen::VectorXd x = values;  // fixed vertices exact
+    Eigen::VectorXd x = values;                            // fixed vertices exact
     for (Eigen::Index k = 0; k < m; ++k) x[w.reduced_vertex[static_cast<size_t>(k)]] = y[k];
     return x;
   }
-  if (permuted_) solver.factorize_permuted_lower(w.permuted);
-  else solver.factorize(w.matrix);
+  if (permuted_)
+    solver.factorize_permuted_lower(w.permuted);
+  else
+    solver.factorize(w.matrix);
   Eigen::VectorXd x = solver.solve(w.rhs);
   for (Eigen::Index i = 0; i < x.size(); ++i)
     if (fixed[static_cast<size_t>(i)]) x[i] = values[i];  // exact, not up to round-off
@@ -354,8 +360,10 @@ SparseCholesky& ConstrainedQuadraticSolver::second_solver() {
   join_analysis();
   if (!second_) second_ = std::make_unique<SparseCholesky>(solver_.ordering());
   if (!second_current_) {
-    if (SparseCholesky::can_copy_analysis()) second_->copy_analysis(solver_);
-    else second_->analyze(A_);  // (non-CHOLMOD builds: the ordering is AMD)
+    if (SparseCholesky::can_copy_analysis())
+      second_->copy_analysis(solver_);
+    else
+      second_->analyze(A_);  // (non-CHOLMOD builds: the ordering is AMD)
     second_current_ = true;
   }
   return *second_;

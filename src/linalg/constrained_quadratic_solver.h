@@ -14,14 +14,13 @@
 // pass without ordering. With CHOLMOD and METIS, only the ordering (the nested dissection)
 // is computed up front; CHOLMOD's symbolic pass over it runs in a low-priority thread while
 // reduced solves, which need the ordering only, go ahead (constrained_quadratic_solver.cpp, analyze_pattern).
+#include <Eigen/Core>
+#include <Eigen/Sparse>
 #include <cstdint>
 #include <future>
 #include <memory>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Sparse>
 
 #include "linalg/ordering.h"
 #include "linalg/sparse_cholesky.h"
@@ -152,10 +151,10 @@ class ConstrainedQuadraticSolver {
   Eigen::VectorXd diag_;
   Work work_, work2_;
   SparseCholesky solver_;
-  std::unique_ptr<SparseCholesky> second_;  ///< parallel solve_pair only; shares solver_'s analysis
+  std::unique_ptr<SparseCholesky> second_;         ///< parallel solve_pair only; shares solver_'s analysis
   std::shared_ptr<const PermutedLower> permuted_;  ///< of the current analysis (both solvers share it)
-  bool permuted_stale_ = true;              ///< permuted_ not yet built for the current analysis
-  bool second_current_ = false;             ///< second_ holds the analysis of A_'s pattern
+  bool permuted_stale_ = true;                     ///< permuted_ not yet built for the current analysis
+  bool second_current_ = false;                    ///< second_ holds the analysis of A_'s pattern
   bool reuse_analysis_ = true;
   double reduced_min_fixed_ = kReducedMinFixed;
   std::int64_t reduced_solves_ = 0;

@@ -1,8 +1,8 @@
 #include "linalg/execution.h"
 
 #include "linalg/blas_threads.h"
-#include "util/parallel.h"
 #include "linalg/symbols.h"
+#include "util/parallel.h"
 
 namespace meshemd::detail {
 
@@ -13,8 +13,7 @@ thread_local const ExecutionPolicy* current_policy = nullptr;
 
 const ExecutionPolicy& execution() { return current_policy ? *current_policy : kDefault; }
 
-ExecutionScope::ExecutionScope(const ExecutionPolicy& policy, bool inherit)
-    : previous_(current_policy) {
+ExecutionScope::ExecutionScope(const ExecutionPolicy& policy, bool inherit) : previous_(current_policy) {
   if (current_policy && !inherit) return;
   policy_ = policy;
   current_policy = &policy_;

@@ -39,9 +39,9 @@ class GramProduct {
 
  private:
   int rows_ = 0, cols_ = 0, threads_ = 0;
-  std::vector<int> l_outer_, l_inner_;  // L's pattern (by rows)
+  std::vector<int> l_outer_, l_inner_;        // L's pattern (by rows)
   std::vector<int> c_outer_, c_row_, c_src_;  // L by columns: row and position in L's values
-  std::vector<int> a_outer_, a_inner_;  // the product's pattern
+  std::vector<int> a_outer_, a_inner_;        // the product's pattern
 };
 
 }  // namespace meshemd

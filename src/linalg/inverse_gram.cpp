@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "linalg/blas.h"
-#include "linalg/supernodal_solve.h"
 #include "linalg/blas_threads.h"
 #include "linalg/execution.h"
+#include "linalg/supernodal_solve.h"
 #include "util/parallel.h"
 
 namespace meshemd::detail {
@@ -30,11 +30,9 @@ struct Block {
 
 }  // namespace
 
-bool supernodal_inverse_gram(const cholmod_factor* F, const Eigen::SparseMatrix<double>& B,
-                             Eigen::MatrixXd& G, int block) {
-  if (!F || !F->is_super || !F->is_ll || F->xtype != CHOLMOD_REAL || F->itype != CHOLMOD_INT ||
-      block < 1)
-    return false;
+bool supernodal_inverse_gram(const cholmod_factor* F, const Eigen::SparseMatrix<double>& B, Eigen::MatrixXd& G,
+                             int block) {
+  if (!F || !F->is_super || !F->is_ll || F->xtype != CHOLMOD_REAL || F->itype != CHOLMOD_INT || block < 1) return false;
   const auto n = static_cast<int>(F->n);
   const auto m = static_cast<int>(B.cols());
   if (B.rows() != n) return false;
@@ -61,28 +59,23 @@ bool supernodal_inverse_gram(const cholmod_factor* F, const Eigen::SparseMatrix<
   for (int j = 0; j < m; ++j)
     for (Eigen::SparseMatrix<double>::InnerIterator it(B, j); it; ++it)
       key[static_cast<size_t>(j)] =
-          std::min(key[static_cast<size_t>(j)],
-                   owner[static_cast<size_t>(iperm[static_cast<size_t>(it.row())])]);
+          std::min(key[static_cast<size_t>(j)], owner[static_cast<size_t>(iperm[static_cast<size_t>(it.row())])]);
   std::vector<int> order(static_cast<size_t>(m));
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&key](int a, int b) {
-    return key[static_cast<size_t>(a)] < key[static_cast<size_t>(b)];
-  });
-  const auto solved =
-      static_cast<int>(std::count_if(key.begin(), key.end(), [ns](int k) { return k < ns; }));
+  std::stable_sort(order.begin(), order.end(),
+                   [&key](int a, int b) { return key[static_cast<size_t>(a)] < key[static_cast<size_t>(b)]; });
+  const auto solved = static_cast<int>(std::count_if(key.begin(), key.end(), [ns](int k) { return k < ns; }));
   const int nb = (solved + block - 1) / block;
   std::vector<Block> blocks(static_cast<size_t>(nb));
 
   // Forward solve of one block on its reach. stamp / where: per thread, ns entries.
-  const auto solve_block = [&](int b, std::vector<int>& stamp, std::vector<int>& where,
-                               std::vector<int>& local, std::vector<double>& w) {
+  const auto solve_block = [&](int b, std::vector<int>& stamp, std::vector<int>& where, std::vector<int>& local,
+                               std::vector<double>& w) {
     Block& k = blocks[static_cast<size_t>(b)];
     k.first = b * block;
     k.width = std::min(block, solved - k.first);
     for (int c = 0; c < k.width; ++c)
-      for (Eigen::SparseMatrix<double>::InnerIterator it(B,
-                                                         order[static_cast<size_t>(k.first + c)]);
-           it; ++it)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(B, order[static_cast<size_t>(k.first + c)]); it; ++it)
         for (int q = owner[static_cast<size_t>(iperm[static_cast<size_t>(it.row())])];
              q >= 0 && stamp[static_cast<size_t>(q)] != b; q = parent[static_cast<size_t>(q)]) {
           stamp[static_cast<size_t>(q)] = b;
@@ -102,11 +95,8 @@ bool supernodal_inverse_gram(const cholmod_factor* F, const Eigen::SparseMatrix<
     const int ld = k.rows, width = k.width;
     k.Y.assign(static_cast<size_t>(ld) * static_cast<size_t>(width), 0.0);
     for (int c = 0; c < width; ++c)
-      for (Eigen::SparseMatrix<double>::InnerIterator it(B,
-                                                         order[static_cast<size_t>(k.first + c)]);
-           it; ++it)
-        k.Y[static_cast<size_t>(at(iperm[static_cast<size_t>(it.row())])) +
-            static_cast<size_t>(c) * ld] += it.value();
+      for (Eigen::SparseMatrix<double>::InnerIterator it(B, order[static_cast<size_t>(k.first + c)]); it; ++it)
+        k.Y[static_cast<size_t>(at(iperm[static_cast<size_t>(it.row())])) + static_cast<size_t>(c) * ld] += it.value();
     const double one = 1.0, zero = 0.0;
     for (size_t i = 0; i < k.supers.size(); ++i) {
       const int q = k.supers[i], nc = S.ncols(q), nr = S.nrows(q), below = nr - nc;
@@ -131,8 +121,7 @@ bool supernodal_inverse_gram(const cholmod_factor* F, const Eigen::SparseMatrix<
     std::atomic<bool> failed{false};
     const auto worker = [&] {
       try {
-        std::vector<int> stamp(static_cast<size_t>(ns), -1), where(static_cast<size_t>(ns), 0),
-            local;
+        std::vector<int> stamp(static_cast<size_t>(ns), -1), where(static_cast<size_t>(ns), 0), local;
         std::vector<double> w;
         for (int b; !failed && (b = next++) < nb;) solve_block(b, stamp, where, local, w);
       } catch (...) {  // (out of memory)
@@ -155,8 +144,7 @@ bool supernodal_inverse_gram(const cholmod_factor* F, const Eigen::SparseMatrix<
   // whose reach holds q. Supernodes held by the same blocks are stacked into one update.
   std::vector<std::vector<int>> held(static_cast<size_t>(ns));
   for (int b = 0; b < nb; ++b)
-    for (const int q : blocks[static_cast<size_t>(b)].supers)
-      held[static_cast<size_t>(q)].push_back(b);
+    for (const int q : blocks[static_cast<size_t>(b)].supers) held[static_cast<size_t>(q)].push_back(b);
   std::map<std::vector<int>, std::vector<int>> groups;  // blocks -> supernodes (ascending)
   for (int q = 0; q < ns; ++q)
     if (!held[static_cast<size_t>(q)].empty()) groups[held[static_cast<size_t>(q)]].push_back(q);
@@ -173,11 +161,10 @@ bool supernodal_inverse_gram(const cholmod_factor* F, const Eigen::SparseMatrix<
       const Block& k = blocks[static_cast<size_t>(b)];
       int r0 = 0;
       for (const int q : qs) {
-        const auto i = static_cast<size_t>(std::lower_bound(k.supers.begin(), k.supers.end(), q) -
-                                           k.supers.begin());
+        const auto i = static_cast<size_t>(std::lower_bound(k.supers.begin(), k.supers.end(), q) - k.supers.begin());
         const int nc = S.ncols(q);
-        const Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>> Yk(
-            k.Y.data() + k.offset[i], nc, k.width, Eigen::OuterStride<>(k.rows));
+        const Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>> Yk(k.Y.data() + k.offset[i], nc, k.width,
+                                                                            Eigen::OuterStride<>(k.rows));
         Z.block(r0, c0, nc, k.width) = Yk;
         r0 += nc;
       }
@@ -195,8 +182,7 @@ bool supernodal_inverse_gram(const cholmod_factor* F, const Eigen::SparseMatrix<
       for (size_t b = 0; b <= a; ++b) {
         const Block& kb = blocks[static_cast<size_t>(bs[b])];
         for (int j = 0; j < kb.width; ++j)
-          for (int i = a == b ? j : 0; i < ka.width; ++i)
-            Gs(ka.first + i, kb.first + j) += C(ca + i, cb + j);
+          for (int i = a == b ? j : 0; i < ka.width; ++i) Gs(ka.first + i, kb.first + j) += C(ca + i, cb + j);
         cb += kb.width;
       }
       ca += ka.width;

@@ -21,7 +21,7 @@ namespace meshemd::detail {
 
 /// False (G untouched) if the factor is not a real supernodal LL' factor with int indices or B
 /// does not have its size.
-bool supernodal_inverse_gram(const cholmod_factor* L, const Eigen::SparseMatrix<double>& B,
-                             Eigen::MatrixXd& G, int block = 32);
+bool supernodal_inverse_gram(const cholmod_factor* L, const Eigen::SparseMatrix<double>& B, Eigen::MatrixXd& G,
+                             int block = 32);
 
 }  // namespace meshemd::detail

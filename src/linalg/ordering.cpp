@@ -10,8 +10,8 @@
 #include <system_error>
 
 #include "linalg/execution.h"
-#include "util/parallel.h"
 #include "linalg/process_hooks.h"
+#include "util/parallel.h"
 
 #ifdef MESHEMD_WITH_METIS
 #include <metis.h>
@@ -216,8 +216,8 @@ bool g1_separator(const Guided& c, const std::vector<idx_t>& verts, int ufactor,
   r.outside.resize(static_cast<size_t>(n));
   for (idx_t k = 0; k < n; ++k) {
     const auto v = static_cast<size_t>(verts[static_cast<size_t>(k)]);
-    r.outside[static_cast<size_t>(k)] = s.xadj[static_cast<size_t>(k) + 1] - s.xadj[static_cast<size_t>(k)] <
-                                        c.g1.xadj[v + 1] - c.g1.xadj[v];
+    r.outside[static_cast<size_t>(k)] =
+        s.xadj[static_cast<size_t>(k) + 1] - s.xadj[static_cast<size_t>(k)] < c.g1.xadj[v + 1] - c.g1.xadj[v];
   }
   r.part.assign(static_cast<size_t>(n), 0);
   if (s.adj.empty()) return false;
@@ -274,8 +274,10 @@ bool thicken(const Guided& c, const std::vector<idx_t>& verts, const Separation&
   sep.clear();
   for (idx_t k = 0; k < n; ++k) {
     const idx_t v = verts[static_cast<size_t>(k)], side = part[static_cast<size_t>(k)];
-    if (side == 2 || (side == thick && across[static_cast<size_t>(k)])) sep.push_back(v);
-    else (side == 0 ? p0 : p1).push_back(v);
+    if (side == 2 || (side == thick && across[static_cast<size_t>(k)]))
+      sep.push_back(v);
+    else
+      (side == 0 ? p0 : p1).push_back(v);
   }
   return p0.size() < verts.size() && p1.size() < verts.size() && sep.size() < verts.size();
 }
@@ -322,8 +324,8 @@ std::vector<idx_t> guided_parallel(const Guided& c, const std::vector<idx_t>& ve
                                    const Separation* first = nullptr) {
   std::vector<idx_t> pos(static_cast<size_t>(c.g2.size()), -1), out, p0, p1, sep;
   out.reserve(verts.size());
-  const bool split = parallel_split(c.o, verts.size(), depth) &&
-                     guided_split(c, verts, c.o.split_imbalance, pos, p0, p1, sep, first);
+  const bool split =
+      parallel_split(c.o, verts.size(), depth) && guided_split(c, verts, c.o.split_imbalance, pos, p0, p1, sep, first);
   if (!split) {
     guided_order(c, verts, pos, out);
     return out;
@@ -427,8 +429,10 @@ std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>& A, const N
         } catch (const std::system_error&) {  // no thread to be had: built afterwards
         }
         have_first = g1_separator(c, all, o.split_imbalance, all, first);  // (all: its own positions)
-        if (builder.valid()) builder.get();
-        else build();
+        if (builder.valid())
+          builder.get();
+        else
+          build();
       } else {
         build();
       }

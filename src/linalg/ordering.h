@@ -16,11 +16,10 @@
 /// this file's own recursion instead: separators of the sparser graph, thickened, and
 /// METIS_NodeND only on the small parts at the bottom (fewer flops and a faster analysis on
 /// meshes: docs/performance.md).
+#include <Eigen/Sparse>
 #include <cstdint>
 #include <mutex>
 #include <vector>
-
-#include <Eigen/Sparse>
 
 namespace meshemd {
 

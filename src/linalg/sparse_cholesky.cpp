@@ -1,17 +1,17 @@
 #include "linalg/sparse_cholesky.h"
 
-#include "meshemd/errors.h"
-#include "linalg/blas_threads.h"
-#include "linalg/execution.h"
-#include "linalg/ordering.h"
-#include "util/parallel.h"
-
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <string>
 #include <thread>
 #include <utility>
+
+#include "linalg/blas_threads.h"
+#include "linalg/execution.h"
+#include "linalg/ordering.h"
+#include "meshemd/errors.h"
+#include "util/parallel.h"
 
 #ifdef MESHEMD_WITH_CHOLMOD
 #include <Eigen/CholmodSupport>
@@ -117,7 +117,7 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
     double beta[2] = {0.0, 0.0};
     cholmod_super_numeric(&s, nullptr, beta, m_cholmodFactor, &cholmod());
     m_info = (m_cholmodFactor->minor == m_cholmodFactor->n && cholmod().status >= CHOLMOD_OK) ? Eigen::Success
-                                                                                             : Eigen::NumericalIssue;
+                                                                                              : Eigen::NumericalIssue;
     m_factorizationIsOk = true;
   }
   // Turns the factor back into its symbolic analysis (frees the numeric values).
@@ -165,8 +165,8 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
     cholmod_common c;
     cholmod_start(&c);
     cholmod_factor* L = cholmod_copy_factor(m_cholmodFactor, &c);
-    bool ok = L != nullptr &&
-              cholmod_change_factor(CHOLMOD_REAL, true, false, false, false, L, &c) != 0 && c.status == CHOLMOD_OK;
+    bool ok = L != nullptr && cholmod_change_factor(CHOLMOD_REAL, true, false, false, false, L, &c) != 0 &&
+              c.status == CHOLMOD_OK;
     const int n = ok ? static_cast<int>(L->n) : 0;
     const auto m = static_cast<int>(B.cols());
     std::vector<int> iperm(static_cast<size_t>(n));
@@ -198,7 +198,8 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
               static_cast<int*>(bset->p)[0] = 0;
               static_cast<int*>(bset->p)[1] = cnt;
               if (cnt > 0) {
-                chunk_ok = cholmod_solve2(CHOLMOD_L, L, b, bset, &X, &Xset, &Yw, &E, &cc) != 0 && cc.status == CHOLMOD_OK;
+                chunk_ok =
+                    cholmod_solve2(CHOLMOD_L, L, b, bset, &X, &Xset, &Yw, &E, &cc) != 0 && cc.status == CHOLMOD_OK;
                 if (chunk_ok) {
                   const auto* xi = static_cast<const int*>(Xset->i);
                   const int xn = static_cast<const int*>(Xset->p)[1];
@@ -252,7 +253,8 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
         outer[static_cast<size_t>(k) + 1] = static_cast<int>(inner.size());
         std::vector<std::pair<int, double>>().swap(col);
       }
-      const Eigen::Map<const Eigen::SparseMatrix<double>> Ys(n, m, outer.back(), outer.data(), inner.data(), values.data());
+      const Eigen::Map<const Eigen::SparseMatrix<double>> Ys(n, m, outer.back(), outer.data(), inner.data(),
+                                                             values.data());
       const Eigen::SparseMatrix<double> Yst = Ys.transpose();
       G.resize(m, m);
 #ifdef MESHEMD_WITH_BLAS
@@ -334,9 +336,7 @@ SparseCholesky::SparseCholesky(Ordering ordering) : impl_(std::make_unique<Impl>
 #endif
 }
 
-Ordering SparseCholesky::ordering_for(Ordering preferred) {
-  return detail::execution().ordering.value_or(preferred);
-}
+Ordering SparseCholesky::ordering_for(Ordering preferred) { return detail::execution().ordering.value_or(preferred); }
 bool SparseCholesky::wide_amalgamation(Eigen::Index rows) const {
   Amalgamation a = amalgamation_;
   if (a == Amalgamation::Auto && !detail::execution().wide_supernodes) a = Amalgamation::Cholmod;
@@ -391,7 +391,7 @@ void SparseCholesky::analyze(const Eigen::SparseMatrix<double>& A, const Separat
     given = static_cast<Eigen::Index>(perm.size()) == A.rows() && impl_->solver.analyze_given(A, perm);
   }
 #endif
-  if (!given) {  // also the fallback if METIS failed
+  if (!given) {                  // also the fallback if METIS failed
     const MetisLock metis_lock;  // CHOLMOD may call METIS
     impl_->solver.analyzePattern(A);
   }
@@ -418,7 +418,8 @@ void SparseCholesky::analyze_permuted(const PermutedLower& order) {
   prepare_analysis(n);
   const ScopedNoOpenMP serial_openmp;
 #ifdef MESHEMD_WITH_CHOLMOD
-  if (impl_->solver.analyze_pattern_in_order(order.outer, order.inner) && !impl_->solver.compose_permutation(order.perm))
+  if (impl_->solver.analyze_pattern_in_order(order.outer, order.inner) &&
+      !impl_->solver.compose_permutation(order.perm))
     throw SolverError("Cholesky: symbolic analysis failed");
 #else
   Eigen::SparseMatrix<double> S;
@@ -464,8 +465,7 @@ void SparseCholesky::keep_analysis_only() {
 }
 
 void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
-  if (!impl_->analyzed || A.rows() != impl_->n)
-    throw SolverError("Cholesky: factorize() without a matching analyze()");
+  if (!impl_->analyzed || A.rows() != impl_->n) throw SolverError("Cholesky: factorize() without a matching analyze()");
   {
     const ScopedBlasThreads blas(blas_threads_for(impl_->flops));
     const ScopedNoOpenMP serial_openmp;

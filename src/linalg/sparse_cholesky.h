@@ -4,13 +4,12 @@
 /// simplicial, chosen by CHOLMOD) when built with MESHEMD_WITH_CHOLMOD, else Eigen's
 /// SimplicialLDLT. Symbolic analysis and numeric factorisation are separate, so a system whose
 /// pattern is fixed is analysed once and refactorised only when its values change.
+#include <Eigen/Core>
+#include <Eigen/Sparse>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Sparse>
 
 #include "meshemd/linalg/execution_policy.h"
 
@@ -125,8 +124,8 @@ class SparseCholesky {
   /// BLAS): blocks of 32 columns with neighbouring reaches solved on the union of their reaches
   /// by the BLAS, and Y^T Y as one symmetric rank-k update per set of supernodes that the same
   /// blocks reach (src/solver/inverse_gram.h; lion Loop x3, 476k vertices, 1,640 columns: 0.36 s,
-  /// where column by column took 3.5-4.6 s, the first reconstruction's difference). A simplicial factor: one sparse triangular solve per
-  /// column that visits only its reach (on a simplicial copy of the factor), and Y^T Y from a
+  /// where column by column took 3.5-4.6 s, the first reconstruction's difference). A simplicial factor: one sparse
+  /// triangular solve per column that visits only its reach (on a simplicial copy of the factor), and Y^T Y from a
   /// sparse product plus, for Y's rows that are in a quarter of the columns or more (those near
   /// the tree's root), a symmetric rank-k update by the BLAS (dsyrk; Eigen's dense product in
   /// builds without a BLAS found). Otherwise dense solves of B's columns.
@@ -191,8 +190,8 @@ struct PermutedLower {
 /// pattern copies it instead of analysing again (the reconstruction after the envelopes: both
 /// are on the 2-ring pattern of L^T L).
 struct SharedAnalysis {
-  SparseCholesky solver;                       ///< analysed; no numeric factor
-  std::vector<int> outer, inner;               ///< the analysed pattern (compressed columns)
+  SparseCholesky solver;                          ///< analysed; no numeric factor
+  std::vector<int> outer, inner;                  ///< the analysed pattern (compressed columns)
   std::shared_ptr<const PermutedLower> permuted;  ///< of the pattern and the analysis, or null
   /// Whether A (compressed) has exactly the analysed pattern.
   bool matches(const Eigen::SparseMatrix<double>& A) const;

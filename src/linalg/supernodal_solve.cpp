@@ -75,7 +75,7 @@ bool supernodal_solve_two_threads(const cholmod_factor* L, const Eigen::MatrixXd
     size[static_cast<size_t>(k)] = static_cast<double>(S.nrows(k)) * S.ncols(k);
   }
   std::vector<std::vector<int>> children(static_cast<size_t>(ns));
-  std::vector<int> open;  // subtree roots not yet given to a thread
+  std::vector<int> open;                               // subtree roots not yet given to a thread
   std::vector<int> count(static_cast<size_t>(ns), 1);  // supernodes in the subtree
   for (int k = 0; k < ns; ++k) {
     // Postorder: the subtree of k is exactly [first[k], k] (else leave it to CHOLMOD).
@@ -97,7 +97,8 @@ bool supernodal_solve_two_threads(const cholmod_factor* L, const Eigen::MatrixXd
   const auto by_size = [&size](int a, int b) { return size[static_cast<size_t>(a)] < size[static_cast<size_t>(b)]; };
   while (true) {
     const auto big = std::max_element(open.begin(), open.end(), by_size);
-    if (big == open.end() || size[static_cast<size_t>(*big)] <= 0.5 * total || children[static_cast<size_t>(*big)].empty())
+    if (big == open.end() || size[static_cast<size_t>(*big)] <= 0.5 * total ||
+        children[static_cast<size_t>(*big)].empty())
       break;
     const int k = *big;
     open.erase(big);
@@ -125,7 +126,8 @@ bool supernodal_solve_two_threads(const cholmod_factor* L, const Eigen::MatrixXd
   const auto run_forward = [&](int t) {
     std::vector<double> w;
     for (int r : mine[t])
-      for (int k = first[static_cast<size_t>(r)]; k <= r; ++k) forward(S, k, Y.data(), T[t].data(), top_row.data(), n, m, w);
+      for (int k = first[static_cast<size_t>(r)]; k <= r; ++k)
+        forward(S, k, Y.data(), T[t].data(), top_row.data(), n, m, w);
   };
   {
     const ScopedBlasThreads one_each(1);

@@ -9,9 +9,9 @@
 // above; the backward solve the other way round. Each supernode is one triangular solve and
 // one product of the BLAS, as in CHOLMOD's own solve: one BLAS thread each in the two
 // threads' subtrees, the caller's BLAS threads for the (large, dense) supernodes above.
-#include <Eigen/Core>
-
 #include <cholmod.h>
+
+#include <Eigen/Core>
 
 namespace meshemd::detail {
 
@@ -23,8 +23,10 @@ struct Supernodes {
   const int* s = nullptr;      // row indices: the supernode's columns first, then the rows below
   const double* x = nullptr;   // values, column-major nrows x ncols per supernode
   explicit Supernodes(const cholmod_factor* L)
-      : super(static_cast<const int*>(L->super)), pi(static_cast<const int*>(L->pi)),
-        px(static_cast<const int*>(L->px)), s(static_cast<const int*>(L->s)),
+      : super(static_cast<const int*>(L->super)),
+        pi(static_cast<const int*>(L->pi)),
+        px(static_cast<const int*>(L->px)),
+        s(static_cast<const int*>(L->s)),
         x(static_cast<const double*>(L->x)) {}
   int ncols(int k) const { return super[k + 1] - super[k]; }
   int nrows(int k) const { return pi[k + 1] - pi[k]; }

@@ -87,7 +87,8 @@ FeatureScores compare_features(const std::vector<int>& detected, const std::vect
   s.true_positives = static_cast<int>(common.size());
   s.detected = static_cast<int>(a.size());
   s.reference = static_cast<int>(b.size());
-  s.precision = a.empty() ? (b.empty() ? 1.0 : 0.0) : static_cast<double>(common.size()) / static_cast<double>(a.size());
+  s.precision =
+      a.empty() ? (b.empty() ? 1.0 : 0.0) : static_cast<double>(common.size()) / static_cast<double>(a.size());
   s.recall = b.empty() ? 1.0 : static_cast<double>(common.size()) / static_cast<double>(b.size());
   return s;
 }

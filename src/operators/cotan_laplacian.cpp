@@ -12,10 +12,9 @@ namespace {
 
 // Cotangents of the three angles of face f (angle at corner k), or false if degenerate.
 bool face_cotangents(const Mesh& mesh, int f, const CotanOptions& o, double cot[3]) {
-  const Eigen::Vector3d p[3] = {mesh.V.row(mesh.F(f, 0)), mesh.V.row(mesh.F(f, 1)),
-                                mesh.V.row(mesh.F(f, 2))};
-  const double longest = std::max({(p[1] - p[0]).squaredNorm(), (p[2] - p[1]).squaredNorm(),
-                                   (p[0] - p[2]).squaredNorm()});
+  const Eigen::Vector3d p[3] = {mesh.V.row(mesh.F(f, 0)), mesh.V.row(mesh.F(f, 1)), mesh.V.row(mesh.F(f, 2))};
+  const double longest =
+      std::max({(p[1] - p[0]).squaredNorm(), (p[2] - p[1]).squaredNorm(), (p[0] - p[2]).squaredNorm()});
   const double twice_area = (p[1] - p[0]).cross(p[2] - p[0]).norm();
   if (!(twice_area > o.degenerate_area * longest)) return false;
   for (int k = 0; k < 3; ++k) {

@@ -6,8 +6,8 @@
 namespace meshemd {
 namespace {
 
-void dijkstra(const Mesh& mesh, const MeshTopology& t, const std::vector<int>& sources,
-              double max_distance, Eigen::VectorXd& dist, std::vector<int>* nearest) {
+void dijkstra(const Mesh& mesh, const MeshTopology& t, const std::vector<int>& sources, double max_distance,
+              Eigen::VectorXd& dist, std::vector<int>* nearest) {
   dist = Eigen::VectorXd::Constant(t.num_vertices, std::numeric_limits<double>::infinity());
   if (nearest) nearest->assign(static_cast<size_t>(t.num_vertices), -1);
   using Item = std::pair<double, int>;
@@ -34,8 +34,8 @@ void dijkstra(const Mesh& mesh, const MeshTopology& t, const std::vector<int>& s
 
 }  // namespace
 
-void edge_voronoi(const Mesh& mesh, const MeshTopology& t, const std::vector<int>& sources,
-                  Eigen::VectorXd& distance, std::vector<int>& nearest_source) {
+void edge_voronoi(const Mesh& mesh, const MeshTopology& t, const std::vector<int>& sources, Eigen::VectorXd& distance,
+                  std::vector<int>& nearest_source) {
   dijkstra(mesh, t, sources, std::numeric_limits<double>::infinity(), distance, &nearest_source);
 }
 

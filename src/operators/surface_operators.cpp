@@ -49,9 +49,12 @@ BoundaryRows parse_boundary_rows(const std::string& name) {
 
 const char* boundary_rows_name(BoundaryRows rows) {
   switch (rows) {
-    case BoundaryRows::Plain: return "plain";
-    case BoundaryRows::NormalPlane: return "normal-plane";
-    case BoundaryRows::NormalLine: return "normal-line";
+    case BoundaryRows::Plain:
+      return "plain";
+    case BoundaryRows::NormalPlane:
+      return "normal-plane";
+    case BoundaryRows::NormalLine:
+      return "normal-line";
   }
   return "?";
 }
@@ -79,8 +82,7 @@ void project_boundary_rows(const SurfaceOperators& ops, BoundaryRows mode, Eigen
   }
 }
 
-Eigen::MatrixXd laplacian_vectors(const SurfaceOperators& ops, const Eigen::MatrixXd& V,
-                                  BoundaryRows mode) {
+Eigen::MatrixXd laplacian_vectors(const SurfaceOperators& ops, const Eigen::MatrixXd& V, BoundaryRows mode) {
   Eigen::MatrixXd D = ops.L * V;
   project_boundary_rows(ops, mode, D);
   return D;

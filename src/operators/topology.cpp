@@ -120,8 +120,7 @@ MeshTopology build_topology(const Mesh& mesh) {
     std::sort(boundary_he.begin(), boundary_he.end());
     std::vector<char> used(boundary_he.size(), 0);
     auto first_out = [&](int v) {
-      return std::lower_bound(boundary_he.begin(), boundary_he.end(), std::make_pair(v, -1)) -
-             boundary_he.begin();
+      return std::lower_bound(boundary_he.begin(), boundary_he.end(), std::make_pair(v, -1)) - boundary_he.begin();
     };
     for (size_t s = 0; s < boundary_he.size(); ++s) {
       if (used[s]) continue;
@@ -134,8 +133,8 @@ MeshTopology build_topology(const Mesh& mesh) {
         if (t.boundary_next[static_cast<size_t>(a)] < 0) t.boundary_next[static_cast<size_t>(a)] = b;
         if (t.boundary_prev[static_cast<size_t>(b)] < 0) t.boundary_prev[static_cast<size_t>(b)] = a;
         long nxt = -1;
-        for (auto k = first_out(b); k < static_cast<long>(boundary_he.size()) &&
-                                    boundary_he[static_cast<size_t>(k)].first == b; ++k)
+        for (auto k = first_out(b);
+             k < static_cast<long>(boundary_he.size()) && boundary_he[static_cast<size_t>(k)].first == b; ++k)
           if (!used[static_cast<size_t>(k)]) {
             nxt = k;
             break;
@@ -170,8 +169,8 @@ MeshTopology build_topology(const Mesh& mesh) {
 
 int genus(const MeshTopology& t) {
   const int nc = t.num_components;
-  std::vector<long long> V(static_cast<size_t>(nc), 0), E(static_cast<size_t>(nc), 0),
-      F(static_cast<size_t>(nc), 0), B(static_cast<size_t>(nc), 0);
+  std::vector<long long> V(static_cast<size_t>(nc), 0), E(static_cast<size_t>(nc), 0), F(static_cast<size_t>(nc), 0),
+      B(static_cast<size_t>(nc), 0);
   for (int i = 0; i < t.num_vertices; ++i) {
     const auto c = static_cast<size_t>(t.component[static_cast<size_t>(i)]);
     ++V[c];

@@ -7,16 +7,14 @@ namespace meshemd {
 Eigen::VectorXd voronoi_areas(const Mesh& mesh, const CotanOptions& options) {
   Eigen::VectorXd A = Eigen::VectorXd::Zero(mesh.num_vertices());
   for (int f = 0; f < mesh.num_faces(); ++f) {
-    const Eigen::Vector3d p[3] = {mesh.V.row(mesh.F(f, 0)), mesh.V.row(mesh.F(f, 1)),
-                                  mesh.V.row(mesh.F(f, 2))};
-    const double longest = std::max({(p[1] - p[0]).squaredNorm(), (p[2] - p[1]).squaredNorm(),
-                                     (p[0] - p[2]).squaredNorm()});
+    const Eigen::Vector3d p[3] = {mesh.V.row(mesh.F(f, 0)), mesh.V.row(mesh.F(f, 1)), mesh.V.row(mesh.F(f, 2))};
+    const double longest =
+        std::max({(p[1] - p[0]).squaredNorm(), (p[2] - p[1]).squaredNorm(), (p[0] - p[2]).squaredNorm()});
     const double twice_area = (p[1] - p[0]).cross(p[2] - p[0]).norm();
     if (!(twice_area > options.degenerate_area * longest)) continue;
     const double area = 0.5 * twice_area;
     double dots[3];
-    for (int k = 0; k < 3; ++k)
-      dots[k] = (p[(k + 1) % 3] - p[k]).dot(p[(k + 2) % 3] - p[k]);
+    for (int k = 0; k < 3; ++k) dots[k] = (p[(k + 1) % 3] - p[k]).dot(p[(k + 2) % 3] - p[k]);
     const int obtuse = dots[0] < 0 ? 0 : dots[1] < 0 ? 1 : dots[2] < 0 ? 2 : -1;
     for (int k = 0; k < 3; ++k) {
       double a;

@@ -1,19 +1,18 @@
 #include "meshemd/reconstruct/reconstruct.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Eigenvalues>
-
-#include "meshemd/errors.h"
-#include "meshemd/operators/signal.h"
+#include "decompose/context.h"
 #include "linalg/constrained_quadratic_solver.h"
+#include "linalg/execution.h"
 #include "linalg/gram.h"
 #include "linalg/ordering.h"
-#include "util/parallel.h"
-#include "decompose/context.h"
-#include "linalg/execution.h"
 #include "linalg/sparse_cholesky.h"
+#include "meshemd/errors.h"
+#include "meshemd/operators/signal.h"
+#include "util/parallel.h"
 
 namespace meshemd {
 
@@ -39,8 +38,7 @@ std::string ReconstructionOptions::validate() const {
 
 SurfaceReconstructor::SurfaceReconstructor(const Mesh& mesh, const SurfaceOperators& ops,
                                            const ReconstructionOptions& options, const DecompositionContext* context)
-    : options_(options), V_(mesh.V), N_(ops.normals), L_(ops.L),
-      solver_([&] {
+    : options_(options), V_(mesh.V), N_(ops.normals), L_(ops.L), solver_([&] {
         const detail::ExecutionScope execution(options.execution);
         return std::make_unique<SparseCholesky>(SparseCholesky::ordering_for(options.ordering));
       }()) {
@@ -124,7 +122,8 @@ void SurfaceReconstructor::build_capacitance() const {
     Eigen::SparseMatrix<double> Lam(n, m);  // column k = l_{i_k}, the i_k-th row of L
     Lam.setFromTriplets(trip.begin(), trip.end());
     const Eigen::MatrixXd G = solver_->inverse_gram(Lam);
-    const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(m, m) - (G.array() * (dir_ * dir_.transpose()).array()).matrix();
+    const Eigen::MatrixXd C =
+        Eigen::MatrixXd::Identity(m, m) - (G.array() * (dir_ * dir_.transpose()).array()).matrix();
     capacitance_.compute(0.5 * (C + C.transpose()));
     woodbury_ = capacitance_.info() == Eigen::Success;
   }
@@ -164,8 +163,7 @@ Eigen::MatrixXd SurfaceReconstructor::apply_system(const Eigen::MatrixXd& X) con
 
 Eigen::MatrixXd SurfaceReconstructor::solve_targets(const Eigen::MatrixXd& targets) const {
   const detail::ExecutionScope execution(options_.execution);
-  if (targets.rows() != V_.rows() || targets.cols() != 3)
-    throw InvalidInput("reconstruction targets must be #V by 3");
+  if (targets.rows() != V_.rows() || targets.cols() != 3) throw InvalidInput("reconstruction targets must be #V by 3");
   if (!targets.allFinite()) throw InvalidInput("reconstruction targets are not finite");
   Eigen::MatrixXd T = targets;
   project(T);
@@ -230,12 +228,11 @@ Eigen::MatrixXd SurfaceReconstructor::solve_targets(const Eigen::MatrixXd& targe
   return X;
 }
 
-Eigen::MatrixXd SurfaceReconstructor::reconstruct(const Eigen::VectorXd& s_new,
-                                                  ReconstructionTarget target) const {
+Eigen::MatrixXd SurfaceReconstructor::reconstruct(const Eigen::VectorXd& s_new, ReconstructionTarget target) const {
   const detail::ExecutionScope execution(options_.execution);
   if (s_new.size() != V_.rows())
-    throw InvalidInput("signal has " + std::to_string(s_new.size()) + " values for " +
-                       std::to_string(V_.rows()) + " vertices");
+    throw InvalidInput("signal has " + std::to_string(s_new.size()) + " values for " + std::to_string(V_.rows()) +
+                       " vertices");
   if (!s_new.allFinite()) throw InvalidInput("signal contains NaN or Inf");
   Eigen::MatrixXd T;
   if (target == ReconstructionTarget::Paper) {

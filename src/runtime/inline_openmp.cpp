@@ -39,8 +39,7 @@ CountFn team_size() {
 }
 }  // namespace
 
-extern "C" __attribute__((visibility("default"))) void GOMP_parallel(RegionFn fn, void* data,
-                                                                     unsigned num_threads,
+extern "C" __attribute__((visibility("default"))) void GOMP_parallel(RegionFn fn, void* data, unsigned num_threads,
                                                                      unsigned flags) {
   const ParallelFn next = next_parallel();
   const CountFn size = team_size();

@@ -47,9 +47,7 @@ std::size_t heap_on_huge_pages() {
   if (!retain_freed_memory()) return 0;
   // Only where huge pages are given on request: with "[always]" the heap has them anyway,
   // with "[never]" not at all; under strict overcommit the reservation would be charged.
-  if (first_line("/sys/kernel/mm/transparent_hugepage/enabled").find("[madvise]") ==
-      std::string::npos)
-    return 0;
+  if (first_line("/sys/kernel/mm/transparent_hugepage/enabled").find("[madvise]") == std::string::npos) return 0;
   if (first_line("/proc/sys/vm/overcommit_memory") == "2") return 0;
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
   if (pages <= 0 || page <= 0) return 0;
@@ -61,8 +59,7 @@ std::size_t heap_on_huge_pages() {
   constexpr std::uintptr_t huge = std::uintptr_t{2} << 20;
   const auto begin = (reinterpret_cast<std::uintptr_t>(p) + huge - 1) & ~(huge - 1);
   const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(huge - 1);
-  const bool ok =
-      end > begin && madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE) == 0;
+  const bool ok = end > begin && madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE) == 0;
   std::free(p);
   return ok ? end - begin : 0;
 #else

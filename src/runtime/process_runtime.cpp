@@ -1,8 +1,8 @@
 #include "meshemd/runtime/process_runtime.h"
 
-#include "meshemd/runtime/memory.h"
 #include "linalg/process_hooks.h"
 #include "linalg/symbols.h"
+#include "meshemd/runtime/memory.h"
 
 #if defined(__linux__)
 #include <sys/resource.h>
@@ -34,15 +34,12 @@ ProcessRuntimeStatus install(const ProcessRuntimeOptions& options) {
   ProcessRuntimeStatus status;
   meshemd::detail::ProcessHooks hooks;
   hooks.thread_local_rand = status.thread_local_rand = detail::thread_rand_in_effect();
-  if (options.lower_background_priority)
-    hooks.background_thread_started = &lower_this_thread_priority;
+  if (options.lower_background_priority) hooks.background_thread_started = &lower_this_thread_priority;
   meshemd::detail::set_process_hooks(hooks);
   using ParallelFn = void (*)(void (*)(void*), void*, unsigned, unsigned);
-  status.inline_openmp =
-      meshemd::detail::process_symbol<ParallelFn>("GOMP_parallel") == &GOMP_parallel;
+  status.inline_openmp = meshemd::detail::process_symbol<ParallelFn>("GOMP_parallel") == &GOMP_parallel;
   if (options.huge_pages) status.huge_page_bytes = heap_on_huge_pages();
-  if (options.huge_pages || options.retain_freed_memory)
-    status.retained_heap = retain_freed_memory();
+  if (options.huge_pages || options.retain_freed_memory) status.retained_heap = retain_freed_memory();
   return status;
 }
 

@@ -14,8 +14,7 @@ std::array<unsigned char, 3> coolwarm(double t) {
   const double* b = t < 0 ? blue : red;
   const double u = std::abs(t);
   std::array<unsigned char, 3> c{};
-  for (int k = 0; k < 3; ++k)
-    c[k] = static_cast<unsigned char>(std::lround((1 - u) * a[k] + u * b[k]));
+  for (int k = 0; k < 3; ++k) c[k] = static_cast<unsigned char>(std::lround((1 - u) * a[k] + u * b[k]));
   return c;
 }
 

@@ -1,12 +1,11 @@
 #include "util/parallel.h"
 
-#include "linalg/execution.h"
-
 #include <algorithm>
 #include <exception>
 #include <thread>
 #include <vector>
 
+#include "linalg/execution.h"
 
 namespace meshemd {
 
@@ -16,8 +15,8 @@ int default_threads() {
   return h == 0 ? 1 : static_cast<int>(std::min(h, 8u));
 }
 
-void parallel_chunks(std::int64_t n, const std::function<void(std::int64_t, std::int64_t)>& body,
-                     int threads, std::int64_t min_chunk) {
+void parallel_chunks(std::int64_t n, const std::function<void(std::int64_t, std::int64_t)>& body, int threads,
+                     std::int64_t min_chunk) {
   if (n <= 0) return;
   if (threads <= 0) threads = default_threads();
   const std::int64_t by_size = std::max<std::int64_t>(1, n / std::max<std::int64_t>(1, min_chunk));

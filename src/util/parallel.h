@@ -15,7 +15,7 @@ int default_threads();
 /// body that writes only its own elements gives the same result as a serial loop. Below
 /// `min_chunk` elements per thread fewer threads are used (down to a plain call). An exception
 /// thrown by a chunk is rethrown after all chunks finished.
-void parallel_chunks(std::int64_t n, const std::function<void(std::int64_t, std::int64_t)>& body,
-                     int threads = 0, std::int64_t min_chunk = 2048);
+void parallel_chunks(std::int64_t n, const std::function<void(std::int64_t, std::int64_t)>& body, int threads = 0,
+                     std::int64_t min_chunk = 2048);
 
 }  // namespace meshemd

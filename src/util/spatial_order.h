@@ -5,9 +5,8 @@
 /// 1-rings) run over elements in this order: a mesh's own order may scatter neighbours
 /// across memory (a subdivided mesh lists its new edge vertices after the old ones, a scan
 /// its points in acquisition order), and each gather then misses the caches.
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 namespace meshemd {
 

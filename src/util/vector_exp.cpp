@@ -26,7 +26,7 @@ const bool has_avx2 = [] {
   __builtin_cpu_init();
   return __builtin_cpu_supports("avx2") != 0;
 }();
-}
+}  // namespace
 #endif
 
 namespace meshemd {

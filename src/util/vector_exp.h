@@ -3,7 +3,8 @@
 /// exp of many doubles at once. The feature detector's normal filter evaluates ~10^8 range
 /// weights at 400k vertices, over half of its time in the C library's scalar exp; glibc's
 /// vector math library (libmvec, shipped with the C library) does two per call (four where the
-/// processor has AVX2, chosen at run time), within a few ulp of std::exp (docs/performance.md). Without libmvec (another C library or processor): std::exp.
+/// processor has AVX2, chosen at run time), within a few ulp of std::exp (docs/performance.md). Without libmvec
+/// (another C library or processor): std::exp.
 #include <cstddef>
 
 namespace meshemd {

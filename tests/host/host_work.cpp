@@ -10,8 +10,7 @@ namespace {
 double checksum(const meshemd::Decomposition& d) {
   double c = 0;
   for (std::size_t k = 0; k < d.imfs.size(); ++k)
-    for (Eigen::Index i = 0; i < d.imfs[k].size(); ++i)
-      c += static_cast<double>((i % 97) + 1) * (k + 1) * d.imfs[k][i];
+    for (Eigen::Index i = 0; i < d.imfs[k].size(); ++i) c += static_cast<double>((i % 97) + 1) * (k + 1) * d.imfs[k][i];
   return c;
 }
 double sum_error(const meshemd::Decomposition& d) {

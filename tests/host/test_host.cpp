@@ -78,16 +78,14 @@ void expect_correct(const meshemd_host::WorkResult& r) {
 TEST(Host, SymbolsOfTheCLibraryAndLibgompAreTheSystems) {
   EXPECT_NE(defined_in("rand").find("libc.so"), std::string::npos) << defined_in("rand");
   EXPECT_NE(defined_in("srand").find("libc.so"), std::string::npos) << defined_in("srand");
-  EXPECT_NE(defined_in("GOMP_parallel").find("libgomp"), std::string::npos)
-      << defined_in("GOMP_parallel");
+  EXPECT_NE(defined_in("GOMP_parallel").find("libgomp"), std::string::npos) << defined_in("GOMP_parallel");
 }
 
 TEST(Host, RandAndOpenMPAndBlasSettingsUntouchedBeforeDuringAndAfter) {
   const std::vector<int> expected = reference_sequence(42, 64);
   ASSERT_EQ(rand_sequence(42, 64), expected);
   ASSERT_EQ(openmp_team_of_two(), 2) << "this machine's OpenMP gives no team of two";
-  const int levels = omp_get_max_active_levels(), max_threads = omp_get_max_threads(),
-            blas = blas_threads();
+  const int levels = omp_get_max_active_levels(), max_threads = omp_get_max_threads(), blas = blas_threads();
 
   // The host's own OpenMP regions, on a thread of its own, while the library works.
   std::atomic<bool> done{false};
@@ -120,8 +118,7 @@ TEST(Host, RandAndOpenMPAndBlasSettingsUntouchedBeforeDuringAndAfter) {
 }
 
 TEST(Host, ResultsAreTheSameFromRunToRun) {
-  const meshemd_host::WorkResult a = meshemd_host::run_work(kMesh),
-                                 b = meshemd_host::run_work(kMesh);
+  const meshemd_host::WorkResult a = meshemd_host::run_work(kMesh), b = meshemd_host::run_work(kMesh);
   expect_correct(a);
   EXPECT_EQ(a.emd_checksum, b.emd_checksum);
   EXPECT_EQ(a.fpmd_checksum, b.fpmd_checksum);

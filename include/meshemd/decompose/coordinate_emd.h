@@ -3,10 +3,9 @@
 /// The baseline the paper compares against (Wang et al. 2012, ref. [34]; docs/method.md §8): EMD of the
 /// three coordinate functions x, y, z separately. Filters act on each coordinate and the
 /// results are positions directly (no reconstruction). Pose-dependent by construction.
+#include <Eigen/Core>
 #include <array>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "meshemd/decompose/emd.h"
 #include "meshemd/operators/surface_operators.h"

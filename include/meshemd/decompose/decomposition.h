@@ -2,20 +2,19 @@
 /// \file decomposition.h
 /// The result of a decomposition (EMD, paper §4.1; FPMD, §4.2): g = sum_k f_k + r_K, and the
 /// context that carries what later solves on the same mesh reuse.
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
 namespace meshemd {
 
 struct ImfStats {
-  int sifting_iterations = 0;  ///< envelope pairs computed for this IMF
-  double final_sd = 0;         ///< SD = sum (h_j - h_{j-1})^2 / sum h_{j-1}^2 at the last step
-  int maxima = 0, minima = 0;  ///< 1-ring extrema of the IMF itself
+  int sifting_iterations = 0;              ///< envelope pairs computed for this IMF
+  double final_sd = 0;                     ///< SD = sum (h_j - h_{j-1})^2 / sum h_{j-1}^2 at the last step
+  int maxima = 0, minima = 0;              ///< 1-ring extrema of the IMF itself
   int input_maxima = 0, input_minima = 0;  ///< of the residue it was sifted from
-  double energy = 0;           ///< sum_i f_k(v_i)^2
+  double energy = 0;                       ///< sum_i f_k(v_i)^2
 };
 
 /// One decomposition: detail functions (IMFs for EMD, detail levels D_k for FPMD) + residue.

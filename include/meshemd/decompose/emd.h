@@ -2,15 +2,14 @@
 /// \file emd.h
 /// Empirical Mode Decomposition of a per-vertex function (paper §4.1, Algorithm 1; docs/method.md §3),
 /// after Wang et al. 2012 (the paper's ref. [34]): g = sum_k f_k + r_N.
+#include <Eigen/Core>
 #include <functional>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
-#include "meshemd/operators/surface_operators.h"
 #include "meshemd/decompose/decomposition.h"
 #include "meshemd/linalg/execution_policy.h"
+#include "meshemd/operators/surface_operators.h"
 
 namespace meshemd {
 

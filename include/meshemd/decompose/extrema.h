@@ -1,9 +1,8 @@
 #pragma once
 /// \file extrema.h
 /// Local extrema of a per-vertex function (paper §4.1.1 and §4.2.1.2).
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "meshemd/operators/topology.h"
 

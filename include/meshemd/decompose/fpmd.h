@@ -18,11 +18,10 @@
 ///    fixed pattern of L^T L: analysed once per mesh, one numeric factorisation per envelope
 ///    (of the free vertices' system alone when many are fixed, in the analysis' order:
 ///    ConstrainedQuadraticSolver::set_reduced_min_fixed).
+#include <Eigen/Core>
 #include <functional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "meshemd/decompose/emd.h"
 #include "meshemd/decompose/extrema.h"
@@ -31,10 +30,10 @@
 namespace meshemd {
 
 struct FpmdOptions {
-  int levels = 3;             ///< N: number of detail levels (default 3)
-  double t = 0.8;             ///< t: extremum fraction of the k-ring (§4.2.1.2)
-  double tau = 0.6;           ///< τ: feature enforcement of the edge-aware weights (0.3 for CAD)
-  double lambda = 0.1;        ///< λ: weight of the feature soft constraints (Eq. 12)
+  int levels = 3;       ///< N: number of detail levels (default 3)
+  double t = 0.8;       ///< t: extremum fraction of the k-ring (§4.2.1.2)
+  double tau = 0.6;     ///< τ: feature enforcement of the edge-aware weights (0.3 for CAD)
+  double lambda = 0.1;  ///< λ: weight of the feature soft constraints (Eq. 12)
   /// Lower bound of the Eq. 13 weights. 1e-3 let envelopes explode on noisy fandisk with
   /// τ = 0.3 (residue 34x the clean signal's maximum); 1e-2 does not.
   double weight_floor = 1e-2;

@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "meshemd/mesh.h"
-#include "meshemd/denoise/features.h"
 #include "meshemd/decompose/fpmd.h"
+#include "meshemd/denoise/features.h"
 #include "meshemd/denoise/vertex_update.h"
+#include "meshemd/mesh.h"
 #include "meshemd/reconstruct/reconstruct.h"
 
 namespace meshemd {
@@ -44,11 +44,11 @@ struct DenoiseOptions {
   /// n'_i = normalize(sum_{j in {i} u N(i)} A_j n_j), over feature neighbours only when v_i
   /// is a feature vertex, with n_j the vertex normals of the filtered face normals.
   bool update_normals = true;
-  int passes = 1;                       ///< FPMD + reconstruction repeated on the result
+  int passes = 1;  ///< FPMD + reconstruction repeated on the result
   /// Vertex update after the reconstruction (not in the paper): this many steps fitting the
   /// faces to normals filtered again on the reconstructed mesh (fit_vertices_to_normals).
   int vertex_update_iterations = 20;
-  int vertex_update_normal_iterations = 10; ///< normal filter passes for those normals
+  int vertex_update_normal_iterations = 10;  ///< normal filter passes for those normals
   /// Range width of the bilateral filter for those normals: scale x the median normal
   /// difference of the reconstructed mesh (median_normal_difference, a measure of the noise
   /// left), clamped to [floor, vertex_update_normal_sigma]; with scale 0, the fixed
@@ -78,8 +78,8 @@ DenoisePreset parse_denoise_preset(const std::string& name);
 
 struct DenoiseResult {
   Mesh mesh;
-  std::vector<int> features;      ///< the feature vertices used
-  Decomposition decomposition;    ///< of the last pass
+  std::vector<int> features;       ///< the feature vertices used
+  Decomposition decomposition;     ///< of the last pass
   double vertex_update_sigma = 0;  ///< range width the vertex update's normal filter used (last pass)
 };
 
@@ -90,7 +90,8 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& options,
 
 /// Bilateral mesh denoising (Fleishman, Drori, Cohen-Or 2003): each vertex moves along its
 /// normal by the bilateral average of its neighbours' heights over the tangent plane;
-/// neighbours: the 1-ring plus every vertex within 2 sigma_c reached through such vertices. sigma_c, sigma_s in units of the mean edge length rho.
+/// neighbours: the 1-ring plus every vertex within 2 sigma_c reached through such vertices. sigma_c, sigma_s in units
+/// of the mean edge length rho.
 struct BilateralOptions {
   double sigma_c = 0.4;   ///< spatial width / rho
   double sigma_s = 0.05;  ///< range (height) width / rho

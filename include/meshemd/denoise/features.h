@@ -48,8 +48,7 @@ struct FeatureOptions {
 };
 
 /// Feature vertex indices, ascending.
-std::vector<int> detect_features(const Mesh& mesh, const MeshTopology& topology,
-                                 const FeatureOptions& options = {});
+std::vector<int> detect_features(const Mesh& mesh, const MeshTopology& topology, const FeatureOptions& options = {});
 
 /// Steps 2-4 of `Voting` on face normals N that are already filtered (step 1), so that a
 /// caller that also needs the filtered normals computes them once.
@@ -63,8 +62,7 @@ std::vector<int> dihedral_features(const Mesh& mesh, const MeshTopology& topolog
 /// Face normals after `iterations` passes of bilateral normal filtering over face neighbours
 /// sharing a vertex (spatial weight by face distance / mean edge length, range weight
 /// exp(-|n_f - n_g|^2 / (2 sigma^2)), area-weighted).
-Eigen::MatrixXd filtered_face_normals(const Mesh& mesh, const MeshTopology& topology, int iterations,
-                                      double sigma);
+Eigen::MatrixXd filtered_face_normals(const Mesh& mesh, const MeshTopology& topology, int iterations, double sigma);
 
 /// Median of |n_f - n_g| over the pairs of faces sharing a vertex: a robust measure of the
 /// normal noise (flat and smooth regions dominate the median, sharp edges do not). 0 for a

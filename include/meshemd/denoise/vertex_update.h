@@ -13,7 +13,7 @@ namespace meshemd {
 /// the form of Sun et al.: v_i += 1/|F(i)| sum_{f in F(i)} n_f (n_f . (c_f - v_i)), with c_f
 /// the current centroid of face f and n_f the row f of `target_normals` (unit). Boundary
 /// vertices move too. Each step moves a vertex only along the target normals of its faces.
-void fit_vertices_to_normals(Mesh& mesh, const MeshTopology& topology,
-                             const Eigen::MatrixXd& target_normals, int iterations);
+void fit_vertices_to_normals(Mesh& mesh, const MeshTopology& topology, const Eigen::MatrixXd& target_normals,
+                             int iterations);
 
 }  // namespace meshemd

@@ -2,14 +2,13 @@
 /// \file filter.h
 /// Filter design on a decomposition (paper §6.1, Eq. 19; docs/method.md §7): s' = sum_i mu(i) f_i + r_k,
 /// with one gain per IMF, or per vertex and IMF for local filtering (Fig. 10).
+#include <Eigen/Core>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
-#include "meshemd/mesh.h"
 #include "meshemd/decompose/coordinate_emd.h"
 #include "meshemd/decompose/decomposition.h"
+#include "meshemd/mesh.h"
 #include "meshemd/operators/surface_operators.h"
 #include "meshemd/reconstruct/reconstruct.h"
 
@@ -51,8 +50,7 @@ Eigen::MatrixXd blend_gains(const Eigen::VectorXd& weights, const std::vector<do
 Eigen::VectorXd region_weights_vertices(const Mesh& mesh, const MeshTopology& topology,
                                         const std::vector<int>& vertices, double width);
 /// 1 inside the ball (centre, radius), smoothstep to 0 at radius + width (Euclidean).
-Eigen::VectorXd region_weights_sphere(const Mesh& mesh, const Eigen::Vector3d& centre,
-                                      double radius, double width);
+Eigen::VectorXd region_weights_sphere(const Mesh& mesh, const Eigen::Vector3d& centre, double radius, double width);
 
 /// Detail of Eq. 20: d = sum_{i<=k} f_i (k clipped to the IMFs present).
 Eigen::VectorXd detail_signal(const Decomposition& d, int k);

@@ -11,7 +11,6 @@ namespace meshemd {
 /// Calls `writer` on a binary stream for a temporary file next to `path`, then renames it to
 /// `path`. \throw IOError if the file cannot be created, written or renamed (the temporary is
 /// removed); exceptions from `writer` are passed on after the temporary is removed.
-void write_file_atomically(const std::string& path,
-                           const std::function<void(std::ostream&)>& writer);
+void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& writer);
 
 }  // namespace meshemd

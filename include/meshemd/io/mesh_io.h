@@ -11,10 +11,9 @@
 /// round coordinates to float; PLY custom properties are only read by OpenMesh from ASCII
 /// files). STL, a float format, is read through OpenMesh, which also welds its triangle soup.
 /// Output is written to a temporary file in the target folder and renamed into place.
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "meshemd/mesh.h"
 

@@ -6,12 +6,11 @@
 /// factorisation are separate steps, so that a matrix whose values change on a fixed pattern is
 /// analysed once (the precompute) and only refactorised; a solve takes any number of
 /// right-hand sides at once.
+#include <Eigen/Core>
+#include <Eigen/Sparse>
 #include <cstdint>
 #include <memory>
 #include <string>
-
-#include <Eigen/Core>
-#include <Eigen/Sparse>
 
 #include "meshemd/linalg/execution_policy.h"
 

@@ -8,12 +8,11 @@
 /// of A's pattern, done once; each solve is one numeric factorisation of the eliminated system
 /// and one solve, whatever the constraint set, and new values of A on the same pattern cost no
 /// new analysis.
+#include <Eigen/Core>
+#include <Eigen/Sparse>
 #include <cstdint>
 #include <memory>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Sparse>
 
 #include "meshemd/linalg/execution_policy.h"
 

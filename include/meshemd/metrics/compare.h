@@ -1,9 +1,8 @@
 #pragma once
 /// \file compare.h
 /// Quality of a result against a ground truth (docs/method.md §9).
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "meshemd/mesh.h"
 
@@ -25,11 +24,11 @@ class SurfaceDistance {
 };
 
 struct QualityMetrics {
-  double ea_degrees = 0;    ///< Ea: mean angle between corresponding face normals
-  double ev = 0;            ///< Ev: mean distance of result vertices to the reference / diag
-  double max_distance = 0;  ///< max distance of result vertices to the reference / diag
-  double flipped_faces = 0; ///< share of faces whose normal turned by more than 90 degrees
-  double diagonal = 0;      ///< bounding-box diagonal of the reference
+  double ea_degrees = 0;     ///< Ea: mean angle between corresponding face normals
+  double ev = 0;             ///< Ev: mean distance of result vertices to the reference / diag
+  double max_distance = 0;   ///< max distance of result vertices to the reference / diag
+  double flipped_faces = 0;  ///< share of faces whose normal turned by more than 90 degrees
+  double diagonal = 0;       ///< bounding-box diagonal of the reference
 };
 
 /// \pre result and reference have the same faces (checked: InvalidInput otherwise).

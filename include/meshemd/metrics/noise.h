@@ -8,9 +8,9 @@
 namespace meshemd {
 
 struct NoiseOptions {
-  double sigma = 0.1;        ///< K: standard deviation in units of the mean edge length
-  std::uint64_t seed = 1;    ///< generator seed (std::mt19937_64)
-  bool along_normal = false; ///< displace along the vertex normal instead of isotropically
+  double sigma = 0.1;         ///< K: standard deviation in units of the mean edge length
+  std::uint64_t seed = 1;     ///< generator seed (std::mt19937_64)
+  bool along_normal = false;  ///< displace along the vertex normal instead of isotropically
 };
 
 /// Zero-mean Gaussian noise: each vertex moves by N(0, (K h)^2) in each coordinate (or along

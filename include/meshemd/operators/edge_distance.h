@@ -1,10 +1,9 @@
 #pragma once
 /// \file edge_distance.h
 /// Shortest-path distances along mesh edges (Dijkstra), an upper bound of geodesic distance.
+#include <Eigen/Core>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "meshemd/mesh.h"
 #include "meshemd/operators/topology.h"
@@ -13,8 +12,7 @@ namespace meshemd {
 
 /// Distance from the nearest source vertex along edges; +inf where unreachable or beyond
 /// `max_distance` (the search stops there).
-Eigen::VectorXd edge_distance(const Mesh& mesh, const MeshTopology& topology,
-                              const std::vector<int>& sources,
+Eigen::VectorXd edge_distance(const Mesh& mesh, const MeshTopology& topology, const std::vector<int>& sources,
                               double max_distance = std::numeric_limits<double>::infinity());
 
 /// Multi-source Dijkstra from `sources` that also reports, per vertex, which source is nearest.

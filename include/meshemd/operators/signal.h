@@ -14,8 +14,8 @@ struct SignalOptions {
 };
 
 /// s_i = Delta(v_i) . n_i with Delta the cotan Laplacian vector (Eq. 1-2, '+' sign) and n_i the
-/// unit area-weighted vertex normal of `ops`; V must be the positions `ops` was built from (outward for counter-clockwise faces).
-/// Sign convention: on a sphere of radius r with outward normals, s_i ≈ -4 A_i / r, i.e. s is
+/// unit area-weighted vertex normal of `ops`; V must be the positions `ops` was built from (outward for
+/// counter-clockwise faces). Sign convention: on a sphere of radius r with outward normals, s_i ≈ -4 A_i / r, i.e. s is
 /// negative where the surface is convex and positive where it is concave. Units: length
 /// (s scales with the mesh); rotation- and translation-invariant.
 Eigen::VectorXd mean_curvature_signal(const SurfaceOperators& ops, const Eigen::MatrixXd& V,

@@ -2,11 +2,10 @@
 /// \file surface_operators.h
 /// Everything the signal, the reconstruction and the decompositions need from a mesh,
 /// computed once: topology, cotan Laplacian, mixed areas, normals and boundary tangents.
-#include <string>
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/Sparse>
+#include <string>
+#include <vector>
 
 #include "meshemd/mesh.h"
 #include "meshemd/operators/cotan_laplacian.h"
@@ -20,13 +19,13 @@ struct SurfaceOperators {
   Eigen::VectorXd areas;          ///< mixed Voronoi areas A_i
   Eigen::MatrixXd normals;        ///< #V by 3 unit area-weighted vertex normals n_i
   double mean_edge_length = 0;
-  int degenerate_triangles = 0;   ///< faces skipped by the cotan guard
+  int degenerate_triangles = 0;  ///< faces skipped by the cotan guard
 
   /// Boundary vertices (in loop order) and, per boundary vertex, the unit tangent
   /// t_i = normalize(v_next - v_prev) of its boundary loop (docs/method.md §2).
   std::vector<int> boundary_vertices;
-  Eigen::MatrixXd boundary_tangents;   ///< #B by 3
-  std::vector<int> boundary_slot;      ///< per vertex: row in boundary_tangents, or -1
+  Eigen::MatrixXd boundary_tangents;  ///< #B by 3
+  std::vector<int> boundary_slot;     ///< per vertex: row in boundary_tangents, or -1
 };
 
 /// \throw InvalidInput if the mesh fails validate_mesh.

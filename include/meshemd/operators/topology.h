@@ -18,14 +18,14 @@ struct MeshTopology {
   std::vector<int> vf;          ///< faces incident to each vertex
 
   int num_edges = 0;
-  int num_boundary_edges = 0;       ///< edges with one incident face
-  int num_nonmanifold_edges = 0;    ///< edges with more than two incident faces
-  int num_inconsistent_edges = 0;   ///< interior edges whose two faces disagree in orientation
-  int num_isolated_vertices = 0;    ///< vertices used by no face
+  int num_boundary_edges = 0;      ///< edges with one incident face
+  int num_nonmanifold_edges = 0;   ///< edges with more than two incident faces
+  int num_inconsistent_edges = 0;  ///< interior edges whose two faces disagree in orientation
+  int num_isolated_vertices = 0;   ///< vertices used by no face
 
-  std::vector<char> is_boundary;                ///< per vertex
-  std::vector<std::vector<int>> boundary_loops; ///< closed vertex loops, in face orientation
-  std::vector<int> boundary_prev, boundary_next; ///< per vertex along its loop, -1 if interior
+  std::vector<char> is_boundary;                  ///< per vertex
+  std::vector<std::vector<int>> boundary_loops;   ///< closed vertex loops, in face orientation
+  std::vector<int> boundary_prev, boundary_next;  ///< per vertex along its loop, -1 if interior
 
   std::vector<int> component;  ///< per vertex: connected component id (isolated vertices too)
   int num_components = 0;

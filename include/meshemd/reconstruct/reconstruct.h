@@ -28,15 +28,13 @@
 ///   paper: d'_i = s'_i n_i                       (Eq. 16 as printed)
 ///   delta: d'_i = Delta(v_i) + (s'_i - s_i) n_i  (changes only what the edited signal changes;
 ///                                                 s' = s gives back the mesh to round-off)
-#include <cstdint>
-#include <string>
-#include <vector>
-
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Sparse>
-
+#include <cstdint>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "meshemd/decompose/decomposition.h"
 #include "meshemd/linalg/execution_policy.h"
@@ -54,8 +52,8 @@ ReconstructionTarget parse_reconstruction_target(const std::string& name);
 const char* target_name(ReconstructionTarget target);
 
 struct ReconstructionOptions {
-  double mu = 0.1;                  ///< μ: weight of interior vertex positions (Eq. 16)
-  double nu = 1.0;                  ///< ν: weight of boundary vertex positions (Eq. 18)
+  double mu = 0.1;                                         ///< μ: weight of interior vertex positions (Eq. 16)
+  double nu = 1.0;                                         ///< ν: weight of boundary vertex positions (Eq. 18)
   BoundaryRows boundary_rows = BoundaryRows::NormalPlane;  ///< boundary rows of L (§3)
   /// Relative residual of the normal equations at which a solve stops. A direct solve on a
   /// closed mesh reaches 1e-12 (armadillo Loop x1) and lands 2.6e-11 mean edge lengths from
@@ -84,8 +82,8 @@ struct ReconstructionOptions {
 };
 
 struct ReconstructionStats {
-  int cg_iterations = 0;          ///< preconditioned CG steps after the first direct solve
-  double relative_residual = 0;   ///< of the normal equations
+  int cg_iterations = 0;         ///< preconditioned CG steps after the first direct solve
+  double relative_residual = 0;  ///< of the normal equations
 };
 
 /// Precompute once per mesh (factorisation of M = L^T L + D), then reconstruct any number of
@@ -135,12 +133,12 @@ class SurfaceReconstructor {
   Eigen::MatrixXd laplacian_;  // Delta(v_i) of the original mesh (projected rows if enabled)
   Eigen::VectorXd signal_;
   Eigen::SparseMatrix<double> L_, Lt_;
-  Eigen::VectorXd D_;          // mu^2 / nu^2 per vertex
-  std::vector<int> boundary_;              // boundary vertices whose rows are projected
+  Eigen::VectorXd D_;                        // mu^2 / nu^2 per vertex
+  std::vector<int> boundary_;                // boundary vertices whose rows are projected
   std::vector<Eigen::Matrix3d> projectors_;  // P_i of those vertices
   void build_capacitance() const;
-  std::vector<int> dir_vertex_;              // Woodbury: vertex of each removed direction
-  Eigen::MatrixXd dir_;                      // ... and the direction (rows)
+  std::vector<int> dir_vertex_;                      // Woodbury: vertex of each removed direction
+  Eigen::MatrixXd dir_;                              // ... and the direction (rows)
   mutable Eigen::LLT<Eigen::MatrixXd> capacitance_;  // C = I - U^T M^{-1} U, built lazily
   mutable bool woodbury_ = false;
   mutable bool capacitance_tried_ = false;

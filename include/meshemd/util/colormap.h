@@ -1,10 +1,9 @@
 #pragma once
 /// \file colormap.h
 /// Colours for scalar fields, so that a viewer such as MeshLab shows a field at once.
+#include <Eigen/Core>
 #include <array>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace meshemd {
 
