@@ -2,7 +2,7 @@
 // The executables' only reader of the environment: MESHEMD_THREADS, MESHEMD_ORDERING,
 // MESHEMD_AMALGAMATION and MESHEMD_HUGE_PAGES mapped onto the execution policy and the process
 // runtime's options (README.md, "Environment").
-#include "meshemd/linalg/execution_policy.h"
+#include "meshemd/execution_policy.h"
 #include "meshemd/runtime/process_runtime.h"
 
 namespace meshemd::cli {

@@ -7,7 +7,7 @@
 
 #include "commands.h"
 #include "environment.h"
-#include "meshemd/linalg/execution_policy.h"
+#include "meshemd/execution_policy.h"
 #include "meshemd/runtime/process_runtime.h"
 
 int main(int argc, char** argv) {

@@ -2,13 +2,15 @@
 // reconstruction, total) and peak RSS for one mesh, median of --repeat runs.
 // Usage: meshemd_table1 MESH (emd|fpmd) [--t T] [--tau TAU] [--lambda L] [--mu MU] [--nu NU]
 //        [--repeat 3] [--mode optimised|serial|naive] [--own-analysis] [--no-reduced]
+//        [--policy owning|default|blas|openmp]
 // Modes: optimised (the library's defaults under the policy of an executable that owns its
 // process, with the process runtime: what the CLI runs), serial (envelopes one after the
 // other, one shared analysis), naive (every envelope system analysed and factorised from
 // scratch, one thread, BLAS, orderings and loops included, CHOLMOD's own supernodal
 // amalgamation). The program meshemd_table1_library is the same without the process runtime
 // and with the library's default ExecutionPolicy (mode "library": what a host that only links
-// the library gets). Also
+// the library gets); --policy sets the ExecutionPolicy's two switches (configure_blas_threads,
+// serial_solver_openmp: both, neither, or one) in either program. Also
 // measures the floor: one analysis + factorisation + solve of the decomposition's first
 // envelope system (the cost of a single direct solve of that matrix).
 // Prints one JSON object. scripts/table1.sh runs every row in its own process, so that the
@@ -83,6 +85,17 @@ double floor_seconds(const meshemd::Mesh& mesh, const meshemd::SurfaceOperators&
 
 }  // namespace
 
+// The two switches of ExecutionPolicy by name; false (with a message) for an unknown one.
+bool apply_policy(const std::string& name, meshemd::ExecutionPolicy& p) {
+  if (name != "owning" && name != "default" && name != "blas" && name != "openmp") {
+    std::fprintf(stderr, "meshemd_table1: --policy takes owning, default, blas or openmp, not %s\n", name.c_str());
+    return false;
+  }
+  p.configure_blas_threads = name == "owning" || name == "blas";
+  p.serial_solver_openmp = name == "owning" || name == "openmp";
+  return true;
+}
+
 int main(int argc, char** argv) {
   using namespace meshemd;
   if (argc < 3) {
@@ -101,6 +114,9 @@ int main(int argc, char** argv) {
   std::string mode = "library";
 #endif
   bool share_analysis = true;
+  // --policy owning|default|blas|openmp: the ExecutionPolicy's two switches (both, neither, one);
+  // default: owning with the process runtime, default without.
+  std::string policy_name;
   for (int a = 3; a < argc; ++a) {
     const std::string s = argv[a];
     if (s == "--own-analysis") {  // the reconstruction analyses M itself (for A/B runs)
@@ -114,6 +130,10 @@ int main(int argc, char** argv) {
     if (a + 1 >= argc) break;
     if (s == "--mode") {
       mode = argv[++a];
+      continue;
+    }
+    if (s == "--policy") {
+      policy_name = argv[++a];
       continue;
     }
     const double v = std::atof(argv[a + 1]);
@@ -158,6 +178,7 @@ int main(int argc, char** argv) {
   const runtime::ProcessRuntimeStatus status = runtime::install(setup.runtime);
   const std::size_t huge_heap = status.huge_page_bytes;
   const bool retained = status.retained_heap;
+  if (!policy_name.empty() && !apply_policy(policy_name, setup.policy)) return 2;
   const ScopedExecutionPolicy policy(setup.policy);
 #else
   if (mode != "library") {
@@ -166,6 +187,9 @@ int main(int argc, char** argv) {
   }
   const std::size_t huge_heap = 0;
   const bool retained = false;
+  ExecutionPolicy library_policy;
+  if (!policy_name.empty() && !apply_policy(policy_name, library_policy)) return 2;
+  const ScopedExecutionPolicy policy(library_policy);
 #endif
   try {
     const Mesh mesh = read_mesh(path).mesh;

@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
-# Denoising quality table (issue: FPMD and denoising): noisy input, ours (FPMD with and without
+# Denoising quality table (docs/denoise.md): noisy input, ours (FPMD with and without
 # features, the flat and scan presets, and without the vertex update), bilateral (σ_c = 0.4ρ, σ_s = 0.025ρ and 0.05ρ, 3 iterations), Laplacian with
-# features (weight 10), MeshDenoiser (meshsdfilter-tools, SPEC §10 options) and
+# features (weight 10), MeshDenoiser (meshsdfilter-tools, docs/method.md §10 options) and
 # OpenMesh-Smoothing 10, on CAD meshes at K = 0.05..0.3 and organic meshes at K = 0.1, 0.2,
 # seeds 1-3. Prints a Markdown table of means over seeds (Ea degrees, Ev x 1e3, max x 1e3,
-# flipped faces %, wall time s) and keeps every measurement in OUT/results.tsv.
+# flipped faces %, wall time s), writes the same means and rounding to OUT/denoise_quality.csv
+# (mesh,K,method,ea_degrees,ev_x1e3,max_x1e3,flipped_percent,seconds) and keeps every
+# measurement in OUT/results.tsv.
+# docs/data/denoise_quality.csv is OUT/denoise_quality.csv from the last full run.
 # Usage: scripts/quality_table.sh [--quick] OUT
 #   --quick: seed 1 and K = 0.1 only.
 set -euo pipefail
@@ -21,7 +24,7 @@ mkdir -p "$out/clean" "$out/work"
 cp "$data/fandisk.off" "$data/anchor_dense.off" "$data/bunny00.off" "$data/armadillo.off" "$out/clean/"
 "$bin" generate octahedron --subdivide 5 -o "$out/clean/octahedron.off"
 "$bin" subdivide "$data/cube.off" --scheme midpoint --times 5 -o "$out/clean/cube.off"
-cp "$root/scripts/meshdenoiser.txt" "$out/work/meshdenoiser.txt"  # SPEC §10 options
+cp "$root/scripts/meshdenoiser.txt" "$out/work/meshdenoiser.txt"  # docs/method.md §10 options
 cad="fandisk octahedron cube anchor_dense"
 organic="bunny00 armadillo"
 seeds="1 2 3"; cad_k="0.05 0.1 0.2 0.3"; org_k="0.1 0.2"
@@ -48,7 +51,7 @@ run_mesh() {  # run_mesh MESH "K..."
     t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/ours_nf.off" --features none -q; measure "$m" "$k" "$s" ours-no-features "$w/ours_nf.off" "$t0"
     t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/ours_scan.off" --preset scan -q; measure "$m" "$k" "$s" ours-scan "$w/ours_scan.off" "$t0"
     t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/ours_flat.off" --preset flat -q; measure "$m" "$k" "$s" ours-flat "$w/ours_flat.off" "$t0"
-    # The paper's pipeline alone (no vertex update), with the previous session's mu = 1.
+    # The paper's pipeline alone (no vertex update), with mu = 1.
     t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/ours_paper.off" --vertex-update 0 --mu 1 -q
     measure "$m" "$k" "$s" ours-no-vertex-update "$w/ours_paper.off" "$t0"
     t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/bil025.off" --method bilateral --sigma-c 0.4 --sigma-s 0.025 --iterations 3 -q
@@ -64,10 +67,16 @@ run_mesh() {  # run_mesh MESH "K..."
 }
 for m in $cad; do run_mesh "$m" "$cad_k"; done
 for m in $organic; do run_mesh "$m" "$org_k"; done
-# Means over seeds, one row per mesh, K and method.
-awk -F'\t' 'NR > 1 { key = $1 "\t" $2 "\t" $4; n[key]++; ea[key] += $5; ev[key] += $6; mx[key] += $7; fl[key] += $8; t[key] += $9;
+# Means over seeds, one row per mesh, K and method: a Markdown table on stdout and the same
+# values, rounded alike, in OUT/denoise_quality.csv.
+awk -F'\t' -v csv="$out/denoise_quality.csv" \
+  'NR > 1 { key = $1 "\t" $2 "\t" $4; n[key]++; ea[key] += $5; ev[key] += $6; mx[key] += $7; fl[key] += $8; t[key] += $9;
              if (!(key in seen)) { seen[key] = 1; order[++cnt] = key } }
   END { print "| mesh | K | method | Ea (deg) | Ev x1e3 | max x1e3 | flipped % | time (s) |";
         print "|---|---|---|---|---|---|---|---|";
+        print "mesh,K,method,ea_degrees,ev_x1e3,max_x1e3,flipped_percent,seconds" > csv;
         for (i = 1; i <= cnt; i++) { k = order[i]; split(k, p, "\t");
-          printf "| %s | %s | %s | %.2f | %.3f | %.2f | %.2f | %.2f |\n", p[1], p[2], p[3], ea[k]/n[k], 1e3*ev[k]/n[k], 1e3*mx[k]/n[k], 100*fl[k]/n[k], t[k]/n[k] } }' "$results"
+          a = ea[k]/n[k]; b = 1e3*ev[k]/n[k]; c = 1e3*mx[k]/n[k]; d = 100*fl[k]/n[k]; e = t[k]/n[k];
+          printf "| %s | %s | %s | %.2f | %.3f | %.2f | %.2f | %.2f |\n", p[1], p[2], p[3], a, b, c, d, e;
+          printf "%s,%s,%s,%.2f,%.3f,%.2f,%.2f,%.2f\n", p[1], p[2], p[3], a, b, c, d, e > csv }
+        close(csv) }' "$results"

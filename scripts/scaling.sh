@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Time against vertex count (issue: performance): EMD (3 IMFs, μ = 0.1) on bunny00 and its
+# Time against vertex count: EMD (3 IMFs, μ = 0.1) on bunny00 and its
 # Loop subdivisions (37,706 / 150,818 / 603,266 vertices) and FPMD (Fig. 14(a) parameters) on
 # armadillo and its subdivisions (26,002 / 104,002 / 416,002), per stage, median of 3 runs
 # each (bench/table1.cpp). Writes OUT/scaling.tsv and the plot OUT/scaling.png (gnuplot,

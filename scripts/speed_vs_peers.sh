@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Denoising speed against the peers (issue: performance, item 3): `meshemd denoise` (default
-# options) vs MeshDenoiser (meshsdfilter-tools, SPEC §10 options) vs `OpenMesh-Smoothing 10`,
+# Denoising speed against the peers: `meshemd denoise` (default
+# options) vs MeshDenoiser (meshsdfilter-tools, docs/method.md §10 options) vs `OpenMesh-Smoothing 10`,
 # on the same noisy meshes (K = 0.1, seed 1), each program in its own process, interleaved,
 # median of 3 wall times (read + write included for every program). Prints a Markdown table
 # (about 3 minutes).

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The paper's Table 1 reproduced on this machine (issue: performance). Prepares the meshes
+# The paper's Table 1 reproduced on this machine (docs/performance.md). Prepares the meshes
 # (CGAL's, subdivided to the paper's vertex counts), runs each row in its own process
 # (median of 3 runs, peak RSS of the row), prints a Markdown table with the paper's timings
 # (MATLAB 2012 on an i5-3230 laptop: another machine) beside ours.

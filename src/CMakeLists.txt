@@ -17,7 +17,7 @@ add_library(meshemd
   operators/edge_distance.cpp
   operators/surface_operators.cpp
   operators/signal.cpp
-  linalg/execution.cpp
+  util/execution.cpp
   linalg/process_hooks.cpp
   linalg/blas_threads.cpp
   linalg/ordering.cpp

@@ -68,3 +68,5 @@ add_test(NAME library_symbols
 
 # The checked-in .clang-format applied to every source file.
 add_test(NAME format_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${PROJECT_SOURCE_DIR})
+# The folders depend one way, in the order of the method.
+add_test(NAME layering_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.sh ${PROJECT_SOURCE_DIR})

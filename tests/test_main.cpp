@@ -3,7 +3,7 @@
 // alone, as a host process sees it, is tested by tests/host/.
 #include <gtest/gtest.h>
 
-#include "meshemd/linalg/execution_policy.h"
+#include "meshemd/execution_policy.h"
 #include "meshemd/runtime/process_runtime.h"
 
 int main(int argc, char** argv) {

@@ -4,9 +4,9 @@
 
 #include "decompose/context.h"
 #include "decompose/envelope.h"
-#include "linalg/execution.h"
 #include "meshemd/decompose/extrema.h"
 #include "meshemd/errors.h"
+#include "util/execution.h"
 
 namespace meshemd {
 

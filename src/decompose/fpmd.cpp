@@ -6,11 +6,11 @@
 
 #include "decompose/context.h"
 #include "decompose/envelope.h"
-#include "linalg/execution.h"
 #include "linalg/gram.h"
 #include "meshemd/decompose/extrema.h"
 #include "meshemd/errors.h"
 #include "meshemd/operators/kring.h"
+#include "util/execution.h"
 #include "util/parallel.h"
 
 namespace meshemd {

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "linalg/execution.h"
 #include "linalg/sparse_cholesky.h"
 #include "meshemd/errors.h"
 #include "meshemd/operators/signal.h"
 #include "meshemd/operators/surface_operators.h"
 #include "meshemd/operators/vertex_normals.h"
+#include "util/execution.h"
 
 namespace meshemd {
 

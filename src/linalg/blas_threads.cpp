@@ -1,8 +1,9 @@
 #include "linalg/blas_threads.h"
 
-#include "linalg/execution.h"
 #include "linalg/process_hooks.h"
 #include "linalg/symbols.h"
+#include "util/execution.h"
+#include "util/parallel.h"
 
 namespace meshemd {
 
@@ -83,5 +84,21 @@ ScopedBlasThreads::~ScopedBlasThreads() {
   if (previous_ <= 0) return;
   if (const SetFn set = set_fn(); set && blas_threads() != previous_) set(previous_);
 }
+
+namespace detail {
+
+bool concurrent_blas() {
+  if (default_threads() < 2) return false;
+  return execution().configure_blas_threads || blas_threads() <= 1;
+}
+
+bool concurrent_factorizations() {
+  if (!concurrent_blas()) return false;
+  if (execution().serial_solver_openmp) return true;
+  static const bool openmp = process_symbol<int (*)()>("omp_get_max_threads") != nullptr;
+  return !openmp;
+}
+
+}  // namespace detail
 
 }  // namespace meshemd

@@ -42,4 +42,16 @@ class ScopedNoOpenMP {
   bool active_ = false;
 };
 
+namespace detail {
+// Whether two threads may each make BLAS calls at once: two or more threads allowed, and the
+// BLAS set to one thread each (the policy lets the library do it, or the BLAS runs on one
+// thread already); else they would oversubscribe the cores.
+bool concurrent_blas();
+// Whether two CHOLMOD factorisations may run at once: concurrent_blas(), and CHOLMOD's OpenMP
+// regions kept to teams of one (the policy lets the library do it, or there is no OpenMP
+// runtime in the process).
+bool concurrent_factorizations();
+
+}  // namespace detail
+
 }  // namespace meshemd

@@ -1,7 +1,7 @@
 #include "meshemd/linalg/cholesky_solver.h"
 
-#include "linalg/execution.h"
 #include "linalg/sparse_cholesky.h"
+#include "util/execution.h"
 
 namespace meshemd {
 

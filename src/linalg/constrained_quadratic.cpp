@@ -3,8 +3,8 @@
 #include <string>
 
 #include "linalg/constrained_quadratic_solver.h"
-#include "linalg/execution.h"
 #include "meshemd/errors.h"
+#include "util/execution.h"
 
 namespace meshemd {
 

@@ -6,11 +6,11 @@
 #include <system_error>
 
 #include "linalg/blas_threads.h"
-#include "linalg/execution.h"
 #include "linalg/gram.h"
 #include "linalg/ordering.h"
 #include "linalg/process_hooks.h"
 #include "meshemd/errors.h"
+#include "util/execution.h"
 #include "util/parallel.h"
 
 namespace meshemd {

@@ -10,8 +10,8 @@
 
 #include "linalg/blas.h"
 #include "linalg/blas_threads.h"
-#include "linalg/execution.h"
 #include "linalg/supernodal_solve.h"
+#include "util/execution.h"
 #include "util/parallel.h"
 
 namespace meshemd::detail {

@@ -9,8 +9,8 @@
 #include <numeric>
 #include <system_error>
 
-#include "linalg/execution.h"
 #include "linalg/process_hooks.h"
+#include "util/execution.h"
 #include "util/parallel.h"
 
 #ifdef MESHEMD_WITH_METIS

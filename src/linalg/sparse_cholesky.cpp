@@ -8,9 +8,9 @@
 #include <utility>
 
 #include "linalg/blas_threads.h"
-#include "linalg/execution.h"
 #include "linalg/ordering.h"
 #include "meshemd/errors.h"
+#include "util/execution.h"
 #include "util/parallel.h"
 
 #ifdef MESHEMD_WITH_CHOLMOD

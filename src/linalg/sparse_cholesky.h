@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "meshemd/linalg/execution_policy.h"
+#include "meshemd/execution_policy.h"
 
 namespace meshemd {
 

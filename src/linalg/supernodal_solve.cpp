@@ -7,7 +7,7 @@
 
 #include "linalg/blas.h"
 #include "linalg/blas_threads.h"
-#include "linalg/execution.h"
+#include "util/execution.h"
 
 namespace meshemd::detail {
 

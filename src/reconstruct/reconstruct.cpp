@@ -6,12 +6,12 @@
 
 #include "decompose/context.h"
 #include "linalg/constrained_quadratic_solver.h"
-#include "linalg/execution.h"
 #include "linalg/gram.h"
 #include "linalg/ordering.h"
 #include "linalg/sparse_cholesky.h"
 #include "meshemd/errors.h"
 #include "meshemd/operators/signal.h"
+#include "util/execution.h"
 #include "util/parallel.h"
 
 namespace meshemd {

@@ -5,7 +5,7 @@
 #include <thread>
 #include <vector>
 
-#include "linalg/execution.h"
+#include "util/execution.h"
 
 namespace meshemd {
 

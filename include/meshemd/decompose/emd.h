@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "meshemd/decompose/decomposition.h"
-#include "meshemd/linalg/execution_policy.h"
+#include "meshemd/execution_policy.h"
 #include "meshemd/operators/surface_operators.h"
 
 namespace meshemd {

@@ -12,7 +12,7 @@
 #include <memory>
 #include <string>
 
-#include "meshemd/linalg/execution_policy.h"
+#include "meshemd/execution_policy.h"
 
 namespace meshemd {
 

@@ -14,7 +14,7 @@
 #include <memory>
 #include <vector>
 
-#include "meshemd/linalg/execution_policy.h"
+#include "meshemd/execution_policy.h"
 
 namespace meshemd {
 

@@ -47,7 +47,7 @@ enum class BoundaryRows {
   NormalLine,
 };
 
-/// "plain", "normal-plane", "normal-line". 	hrow InvalidInput for other names.
+/// "plain", "normal-plane", "normal-line". \throw InvalidInput for other names.
 BoundaryRows parse_boundary_rows(const std::string& name);
 const char* boundary_rows_name(BoundaryRows rows);
 

@@ -37,7 +37,7 @@
 #include <vector>
 
 #include "meshemd/decompose/decomposition.h"
-#include "meshemd/linalg/execution_policy.h"
+#include "meshemd/execution_policy.h"
 #include "meshemd/mesh.h"
 #include "meshemd/operators/surface_operators.h"
 

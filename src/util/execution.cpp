@@ -1,8 +1,4 @@
-#include "linalg/execution.h"
-
-#include "linalg/blas_threads.h"
-#include "linalg/symbols.h"
-#include "util/parallel.h"
+#include "util/execution.h"
 
 namespace meshemd::detail {
 
@@ -33,19 +29,3 @@ ScopedExecutionPolicy::ScopedExecutionPolicy(const ExecutionPolicy& policy)
 }
 ScopedExecutionPolicy::~ScopedExecutionPolicy() { detail::current_policy = previous_; }
 }  // namespace meshemd
-
-namespace meshemd::detail {
-
-bool concurrent_blas() {
-  if (default_threads() < 2) return false;
-  return execution().configure_blas_threads || blas_threads() <= 1;
-}
-
-bool concurrent_factorizations() {
-  if (!concurrent_blas()) return false;
-  if (execution().serial_solver_openmp) return true;
-  static const bool openmp = process_symbol<int (*)()>("omp_get_max_threads") != nullptr;
-  return !openmp;
-}
-
-}  // namespace meshemd::detail
