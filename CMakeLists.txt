@@ -15,6 +15,14 @@ option(MESHEMD_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(MESHEMD_BUILD_EXAMPLES "Build the examples" ON)
 option(MESHEMD_WITH_CHOLMOD "Use SuiteSparse CHOLMOD (else Eigen SimplicialLDLT)" ON)
 option(MESHEMD_WERROR "Treat warnings as errors" OFF)
+# The Python module (python/): on when pybind11's CMake package is found (Debian pybind11-dev),
+# for the interpreter that has NumPy (Debian's /usr/bin/python3; a pyenv python3 first on PATH
+# may lack it).
+set(MESHEMD_PYTHON_EXECUTABLE "/usr/bin/python3" CACHE FILEPATH "Python interpreter the module is built for")
+set(Python_EXECUTABLE ${MESHEMD_PYTHON_EXECUTABLE})
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+option(MESHEMD_BUILD_PYTHON "Build the Python module (pybind11, NumPy)" ${pybind11_FOUND})
 
 include(GNUInstallDirs)
 
@@ -55,6 +63,9 @@ target_compile_options(meshemd_warnings INTERFACE -Wall -Wextra -Wpedantic
 
 add_subdirectory(src)
 add_subdirectory(app)
+if(MESHEMD_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(MESHEMD_BUILD_TESTS)
   enable_testing()

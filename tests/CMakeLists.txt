@@ -47,7 +47,10 @@ add_test(NAME install_and_find_package
     '${CMAKE_COMMAND}' -S '${PROJECT_SOURCE_DIR}/tests/consumer' -B '${CMAKE_CURRENT_BINARY_DIR}/tmp/consumer' \
       -DCMAKE_PREFIX_PATH='${CMAKE_CURRENT_BINARY_DIR}/tmp/prefix' -DCMAKE_BUILD_TYPE=Release >/dev/null && \
     '${CMAKE_COMMAND}' --build '${CMAKE_CURRENT_BINARY_DIR}/tmp/consumer' >/dev/null && \
-    '${CMAKE_CURRENT_BINARY_DIR}/tmp/consumer/consumer'")
+    '${CMAKE_CURRENT_BINARY_DIR}/tmp/consumer/consumer' && \
+    if [ '${MESHEMD_BUILD_PYTHON}' = ON ]; then cd / && \
+      PYTHONPATH='${CMAKE_CURRENT_BINARY_DIR}/tmp/prefix/${MESHEMD_PYTHON_INSTALL_DIR}' '${MESHEMD_PYTHON_EXECUTABLE}' -c \
+      'import meshemd; assert meshemd.__file__.startswith(\"${CMAKE_CURRENT_BINARY_DIR}/tmp/prefix/\"), meshemd.__file__; print(\"installed module:\", meshemd.__file__)'; fi")
 
 # The library in a host process that links it alone (tests/host): the host's rand(), OpenMP,
 # BLAS settings untouched; loaded through dlopen; and its symbol table.
@@ -70,3 +73,11 @@ add_test(NAME library_symbols
 add_test(NAME format_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${PROJECT_SOURCE_DIR})
 # The folders depend one way, in the order of the method.
 add_test(NAME layering_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.sh ${PROJECT_SOURCE_DIR})
+
+# The Python module's tests (pytest, Debian's interpreter that has NumPy).
+if(MESHEMD_BUILD_PYTHON)
+  add_test(NAME python_tests
+    COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${PROJECT_BINARY_DIR}/python MESHEMD_CLI=$<TARGET_FILE:meshemd_cli>
+            MESHEMD_DATA_DIR=${PROJECT_SOURCE_DIR}/data/cgal/meshes
+            ${MESHEMD_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+endif()

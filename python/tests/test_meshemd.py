@@ -1,0 +1,186 @@
+"""The Python module against mathematical facts and the command-line tool (run by ctest)."""
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+import meshemd
+
+DATA = os.environ.get("MESHEMD_DATA_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "data", "cgal", "meshes"))
+CLI = os.environ.get("MESHEMD_CLI", "")
+
+
+def fandisk():
+    return meshemd.read_mesh(os.path.join(DATA, "fandisk.off"))
+
+
+def rotation(seed):
+    q, r = np.linalg.qr(np.random.default_rng(seed).normal(size=(3, 3)))
+    q = q * np.sign(np.diag(r))
+    if np.linalg.det(q) < 0:
+        q[:, 0] = -q[:, 0]
+    return q
+
+
+def test_imfs_and_residue_sum_to_the_signal():
+    V, F = fandisk()
+    for method in ("emd", "fpmd"):
+        d = meshemd.decompose(V, F, method=method)
+        assert d.imfs.shape == (d.levels, V.shape[0])
+        total = d.imfs.sum(axis=0) + d.residue
+        assert np.max(np.abs(total - d.signal)) <= 1e-10 * np.max(np.abs(d.signal))
+
+
+def test_a_rigid_motion_leaves_the_signal_and_the_imfs_unchanged():
+    V, F = meshemd.read_mesh(os.path.join(DATA, "lion.off"))
+    R = rotation(7)
+    W = V @ R.T + np.array([0.3, -1.0, 2.0])
+    a, b = meshemd.decompose(V, F), meshemd.decompose(W, F)
+    scale = np.max(np.abs(a.signal))
+    assert np.max(np.abs(a.signal - b.signal)) <= 1e-9 * scale
+    assert a.levels == b.levels
+    assert np.max(np.abs(a.imfs - b.imfs)) <= 1e-9 * scale
+
+
+def test_the_signal_of_a_sphere_is_minus_four_area_over_radius():
+    V, F = meshemd.generate("icosphere", 4)
+    s = meshemd.signal(2.0 * V, F)
+    # The sum of -4 A_i / r over a sphere of radius 2 is -4 * (4 pi r^2) / r = -32 pi.
+    assert abs(s.sum() / (-32.0 * np.pi) - 1.0) < 0.02
+
+
+@pytest.mark.skipif(not CLI, reason="MESHEMD_CLI (the command-line tool) not given")
+def test_results_equal_the_command_line_tools(tmp_path):
+    src = os.path.join(DATA, "fandisk.off")
+    out = str(tmp_path / "emd.ply")
+    subprocess.run([CLI, "decompose", src, "-o", out, "-q"], check=True)
+    V, F, fields = meshemd.read_mesh(out, fields=True)
+    V0, F0 = meshemd.read_mesh(src)
+    assert np.array_equal(F, F0) and np.max(np.abs(V - V0)) == 0.0
+    d = meshemd.decompose(V0, F0, execution=meshemd.ExecutionPolicy.owning_process())
+    scale = np.max(np.abs(d.signal))
+    assert np.max(np.abs(fields["signal"] - d.signal)) <= 1e-12 * scale
+    for k in range(d.levels):
+        assert np.max(np.abs(fields[f"imf{k + 1}"] - d.imfs[k])) <= 1e-12 * scale
+    assert np.max(np.abs(fields["residue"] - d.residue)) <= 1e-12 * scale
+    # The filter: the CLI's band enhancement against Decomposition.filter.
+    filtered = str(tmp_path / "f.off")
+    subprocess.run([CLI, "filter", src, "-o", filtered, "--gains", "1,2.5,1", "-q"], check=True)
+    Vf, _ = meshemd.read_mesh(filtered)
+    assert np.max(np.abs(Vf - d.filter([1, 2.5, 1]))) <= 1e-12 * np.ptp(V0)
+
+
+def test_the_default_policy_agrees_with_the_owning_one():
+    V, F = fandisk()
+    a = meshemd.decompose(V, F)
+    b = meshemd.decompose(V, F, execution=meshemd.ExecutionPolicy.owning_process())
+    assert np.max(np.abs(a.imfs - b.imfs)) <= 1e-9 * np.max(np.abs(a.signal))
+
+
+def test_filters_reuse_one_factorisation():
+    V, F = fandisk()
+    d = meshemd.decompose(V, F)
+    assert d.factorizations == 0
+    results = [d.filter([1.0, 1.0 + 0.25 * k, 1.0]) for k in range(10)]
+    assert d.factorizations == 1
+    # Gains of one give the mesh back (delta target), and the filters differ from each other.
+    assert np.max(np.abs(results[0] - V)) < 1e-9 * np.ptp(V)
+    assert np.max(np.abs(results[9] - V)) > 1e-4 * np.ptp(V)
+    region = d.filter_region([1, 2.5, 1], np.zeros(V.shape[0]))
+    assert np.max(np.abs(region - V)) < 1e-9 * np.ptp(V)  # weight 0 everywhere: the outside gains, 1
+    assert d.factorizations == 1
+
+
+def test_reconstruct_gives_the_mesh_back_for_its_own_signal():
+    V, F = meshemd.read_mesh(os.path.join(DATA, "lion.off"))
+    s = meshemd.signal(V, F)
+    W = meshemd.reconstruct(V, F, s, target="delta")
+    assert np.max(np.abs(W - V)) < 1e-9 * np.ptp(V)
+
+
+def test_transfer_of_a_mesh_onto_itself_adds_its_detail_once_more():
+    V, F = fandisk()
+    W = meshemd.transfer(V, V, F, levels=3)
+    assert W.shape == V.shape and np.all(np.isfinite(W))
+    assert np.max(np.abs(W - V)) > 0
+
+
+def test_denoise_lowers_the_error_of_a_noisy_cad_mesh():
+    V, F = fandisk()
+    N = meshemd.add_noise(V, F, 0.1, seed=1)
+    noisy = meshemd.compare(N, F, V, F)
+    ours = meshemd.compare(meshemd.denoise(N, F), F, V, F)
+    assert ours["Ea"] < 0.5 * noisy["Ea"] and ours["Ev"] < noisy["Ev"]
+    same = meshemd.compare(V, F, V, F)
+    assert same["Ea"] < 1e-5 and same["Ev"] == 0.0  # (acos of a unit dot product rounds)
+
+
+def test_features_of_a_cube_are_its_edges():
+    V, F = meshemd.generate("cube", 3)
+    idx = meshemd.features(V, F, method="dihedral")
+    on_edge = np.sum(np.isclose(np.abs(V), np.max(np.abs(V))), axis=1) >= 2
+    assert set(idx.tolist()) == set(np.nonzero(on_edge)[0].tolist())
+
+
+def test_other_dtypes_and_layouts_give_the_same_result():
+    V, F = fandisk()
+    s = meshemd.signal(V, F)
+    assert np.array_equal(meshemd.signal(np.asfortranarray(V), F.astype(np.int32)), s)
+    wide = np.zeros((V.shape[0], 6))
+    wide[:, ::2] = V
+    assert np.array_equal(meshemd.signal(wide[:, ::2], F), s)  # a strided view
+    s32 = meshemd.signal(V.astype(np.float32), F.astype(np.uint32))
+    assert np.max(np.abs(s32 - s)) < 1e-4 * np.max(np.abs(s))
+
+
+def test_bad_arrays_raise_the_documented_exceptions(tmp_path):
+    V, F = meshemd.generate("octahedron", 1)
+    with pytest.raises(ValueError, match="shape"):
+        meshemd.signal(V[:, :2], F)
+    bad = V.copy()
+    bad[0, 0] = np.nan
+    with pytest.raises(ValueError, match="NaN"):
+        meshemd.signal(bad, F)
+    out_of_range = F.copy()
+    out_of_range[0, 0] = V.shape[0]
+    with pytest.raises(ValueError, match="out of range"):
+        meshemd.signal(V, out_of_range)
+    with pytest.raises(ValueError, match="integer"):
+        meshemd.signal(V, F.astype(float))
+    with pytest.raises(ValueError, match="empty"):
+        meshemd.signal(np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64))
+    with pytest.raises(ValueError):
+        meshemd.decompose(V, F, method="nope")
+    with pytest.raises(ValueError):
+        meshemd.decompose(V, F, levels=0)
+    with pytest.raises(ValueError, match="weights"):
+        meshemd.decompose(V, F).filter_region([1, 1, 1], np.full(V.shape[0], 2.0))
+    with pytest.raises(OSError, match="nothing.off"):
+        meshemd.read_mesh(str(tmp_path / "nothing.off"))
+
+
+def test_write_and_read_back_fields(tmp_path):
+    V, F = meshemd.generate("icosphere", 2)
+    s = meshemd.signal(V, F)
+    path = str(tmp_path / "s.ply")
+    meshemd.write_mesh(path, V, F, fields={"signal": s})
+    V2, F2, fields = meshemd.read_mesh(path, fields=True)
+    assert np.array_equal(V2, V) and np.array_equal(F2, F) and np.array_equal(fields["signal"], s)
+
+
+def test_progress_is_reported_and_its_errors_propagate():
+    V, F = fandisk()
+    calls = []
+    meshemd.decompose(V, F, progress=lambda *a: calls.append(a))
+    assert calls and all(c[0] == "sift" for c in calls)
+    assert [c[1] for c in calls] == sorted(c[1] for c in calls)  # IMF 1 first
+    levels = []
+    meshemd.decompose(V, F, method="fpmd", progress=lambda *a: levels.append(a))
+    assert [c[1] for c in levels] == [1, 2, 3]
+
+    def stop(*_):
+        raise KeyboardInterrupt("stop")
+
+    with pytest.raises(KeyboardInterrupt):
+        meshemd.decompose(V, F, progress=stop)
