@@ -1,5 +1,10 @@
 #include "cli_common.h"
 
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -41,18 +46,89 @@ void add_timings(nlohmann::json& report, const StageTimer& timer) {
 
 void emit(const nlohmann::json& report) { std::cout << report.dump(2) << std::endl; }
 
-void check_output(const std::string& output, const std::vector<std::string>& inputs, bool require_ply) {
-  const MeshFormat f = format_from_path(output);
-  if (require_ply && f != MeshFormat::PLY)
-    throw IOError(output + ": this command writes per-vertex fields, so the output must be .ply");
-  namespace fs = std::filesystem;
+namespace {
+namespace fs = std::filesystem;
+
+// The prefix of staged files: ".meshemd-PID-" (StagedOutputs) and, for the library's own
+// temporaries, ".meshemd-PID-N.tmp" (write_file_atomically).
+constexpr const char* kStagedPrefix = ".meshemd-";
+
+bool same_file(const fs::path& a, const fs::path& b) {
   std::error_code ec;
-  for (const auto& in : inputs)
-    if (fs::exists(output, ec) && fs::equivalent(fs::path(in), fs::path(output), ec))
-      throw IOError(output + ": refusing to overwrite the input file");
-  const fs::path parent = fs::path(output).parent_path();
-  if (!parent.empty() && !fs::is_directory(parent, ec))
-    throw IOError(output + ": folder '" + parent.string() + "' does not exist");
+  if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
+  return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
+}
+
+// Removes ".meshemd-PID-..." files of processes that no longer run from `folder`.
+void remove_stale_staged_files(const fs::path& folder) {
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(folder.empty() ? fs::path(".") : folder, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(kStagedPrefix, 0) != 0 || !e.is_regular_file(ec)) continue;
+    const std::string rest = name.substr(std::string(kStagedPrefix).size());
+    const size_t dash = rest.find('-');
+    if (dash == std::string::npos || dash == 0) continue;
+    char* end = nullptr;
+    const long pid = std::strtol(rest.substr(0, dash).c_str(), &end, 10);
+    if (*end != '\0' || pid <= 0) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) fs::remove(e.path(), ec);
+  }
+}
+}  // namespace
+
+void check_output_paths(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs) {
+  std::error_code ec;
+  for (size_t i = 0; i < outputs.size(); ++i) {
+    const std::string& output = outputs[i];
+    if (fs::is_directory(output, ec)) throw IOError(output + ": is a folder, not a file to write");
+    for (const auto& in : inputs)
+      if (!in.empty() && same_file(in, output))
+        throw IOError(output + ": refusing to overwrite the input file" + (in == output ? "" : " " + in));
+    for (size_t j = 0; j < i; ++j)
+      if (same_file(outputs[j], output)) throw IOError(output + ": given twice as an output (" + outputs[j] + ")");
+    const fs::path parent = fs::path(output).parent_path();
+    if (!parent.empty() && !fs::is_directory(parent, ec)) {
+      if (fs::exists(parent, ec)) throw IOError(output + ": '" + parent.string() + "' is a file, not a folder");
+      throw IOError(output + ": folder '" + parent.string() + "' does not exist");
+    }
+    remove_stale_staged_files(parent);
+  }
+}
+
+void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs, bool require_ply) {
+  for (const std::string& output : outputs) {
+    const MeshFormat f = format_from_path(output);
+    if (require_ply && f != MeshFormat::PLY)
+      throw IOError(output + ": this command writes per-vertex fields, so the output must be .ply");
+  }
+  check_output_paths(outputs, inputs);
+}
+
+void check_output(const std::string& output, const std::vector<std::string>& inputs, bool require_ply) {
+  check_outputs({output}, inputs, require_ply);
+}
+
+StagedOutputs::~StagedOutputs() {
+  std::error_code ec;
+  for (const auto& [staged, final] : files_) fs::remove(staged, ec);
+}
+
+std::string StagedOutputs::stage(const std::string& final) {
+  const fs::path p(final);
+  const std::string name = std::string(kStagedPrefix) + std::to_string(::getpid()) + "-" +
+                           std::to_string(files_.size()) + p.extension().string();
+  const std::string staged = (p.parent_path() / name).string();
+  files_.emplace_back(staged, final);
+  return staged;
+}
+
+void StagedOutputs::commit() {
+  for (const auto& [staged, final] : files_) {
+    std::error_code ec;
+    fs::rename(staged, final, ec);
+    if (ec) throw IOError(final + ": cannot move the written file into place (" + ec.message() + ")");
+  }
+  files_.clear();
 }
 
 StageTimer make_timer(const CommonOptions& common) { return StageTimer(!common.quiet && stderr_is_terminal()); }

@@ -23,8 +23,36 @@ nlohmann::json read_report_json(const ReadReport& r);
 void add_timings(nlohmann::json& report, const StageTimer& timer);
 void emit(const nlohmann::json& report);  // pretty JSON on stdout
 
-// Refuses to write over an input file, and checks the output extension.
+// Checks every output before any work: none is one of the inputs (every path the command reads,
+// compared by file identity: device and inode, links resolved), no two are the same file, none
+// is a folder, each one's folder exists, and the extension names a mesh format (PLY only with
+// require_ply). Also removes the staged files that killed meshemd processes left in those
+// folders (StagedOutputs' names with a process id that is no longer running).
+void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs,
+                   bool require_ply = false);
 void check_output(const std::string& output, const std::vector<std::string>& inputs, bool require_ply = false);
+// The same checks without the format's (outputs that are not meshes: vertex lists).
+void check_output_paths(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs);
+
+// All-or-nothing outputs: every file is written to a staged name in its folder (short, so that a
+// legal output name never becomes too long, and keeping the extension that chooses the
+// format), and renamed into place only by commit(), after every one was written. Staged files
+// not committed are removed when the object goes (an error on the third output leaves the first
+// two as they were).
+class StagedOutputs {
+ public:
+  StagedOutputs() = default;
+  StagedOutputs(const StagedOutputs&) = delete;
+  StagedOutputs& operator=(const StagedOutputs&) = delete;
+  ~StagedOutputs();
+  // The staged path to write `final` to.
+  std::string stage(const std::string& final);
+  // Renames every staged file into place, in the order staged.
+  void commit();
+
+ private:
+  std::vector<std::pair<std::string, std::string>> files_;  // staged, final
+};
 
 StageTimer make_timer(const CommonOptions& common);
 

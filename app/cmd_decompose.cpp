@@ -43,9 +43,27 @@ Runner register_decompose(CLI::App& app) {
   add_reconstruction_options(cmd, o->rec);
   add_common_options(cmd, o->common, true);
   return [o]() {
-    check_output(o->output, {o->input}, true);
-    if (!o->meshes.empty() && !std::filesystem::is_directory(o->meshes))
-      throw IOError(o->meshes + ": folder does not exist");
+    if (const std::string why = o->emd.validate(); !why.empty()) throw InvalidInput(why);
+    // Every output before any work: the fields mesh and, with --meshes, one mesh per IMF (at
+    // most --levels) and the residue's, all written at the end or none.
+    const std::string stem = stem_of(o->input);
+    auto level_mesh = [&](const std::string& name) {
+      return (std::filesystem::path(o->meshes) / (stem + "_" + name + ".ply")).string();
+    };
+    const std::string prefix = o->method == "coords" ? "coords_" : "";
+    std::vector<std::string> outputs{o->output};
+    if (!o->meshes.empty()) {
+      std::error_code ec;
+      if (std::filesystem::exists(o->meshes, ec) && !std::filesystem::is_directory(o->meshes, ec))
+        throw IOError(o->meshes + ": is a file, not a folder (--meshes)");
+      std::filesystem::create_directories(o->meshes, ec);  // as mkdir -p
+      if (ec) throw IOError(o->meshes + ": cannot create the folder (" + ec.message() + ")");
+      for (int k = 1; k <= o->emd.levels; ++k) outputs.push_back(level_mesh(prefix + "imf" + std::to_string(k)));
+      outputs.push_back(level_mesh(prefix + "residue"));
+    }
+    check_outputs({o->output}, {o->input, o->features == "auto" || o->features == "none" ? "" : o->features}, true);
+    check_outputs(outputs, {o->input, o->features == "auto" || o->features == "none" ? "" : o->features});
+    StagedOutputs staged;
     if (const std::string why = o->emd.validate(); !why.empty()) throw InvalidInput(why);
     o->fpmd.levels = o->emd.levels;
     if (const std::string why = o->fpmd.validate(); !why.empty()) throw InvalidInput(why);
@@ -71,7 +89,6 @@ Runner register_decompose(CLI::App& app) {
     if (o->method == "fpmd")
       r["parameters"].update(
           {{"t", o->fpmd.t}, {"tau", o->fpmd.tau}, {"lambda", o->fpmd.lambda}, {"features", o->features}});
-    const std::string stem = stem_of(o->input);
     if (o->method == "emd" || o->method == "fpmd") {
       timer.start("signal");
       const Eigen::VectorXd s = mean_curvature_signal(ops, mesh.V, so);
@@ -112,7 +129,7 @@ Runner register_decompose(CLI::App& app) {
         wo.fields.push_back({"feature", mark});
       }
       wo.color_field = "signal";
-      write_mesh(o->output, mesh, wo);
+      write_mesh(staged.stage(o->output), mesh, wo);
       if (!o->meshes.empty()) {
         timer.start("reconstruct");
         const SurfaceReconstructor rec(mesh, ops, ro, &context);
@@ -120,7 +137,7 @@ Runner register_decompose(CLI::App& app) {
           WriteOptions mw = wo;
           mw.fields = {{"signal", sig}};
           mw.color_field = "signal";
-          write_mesh(o->meshes + "/" + stem + "_" + name + ".ply", Mesh{rec.reconstruct(sig, target), mesh.F}, mw);
+          write_mesh(staged.stage(level_mesh(name)), Mesh{rec.reconstruct(sig, target), mesh.F}, mw);
         };
         for (size_t k = 0; k < d.imfs.size(); ++k)
           write_signal_mesh(d.imfs[k] + d.residue, "imf" + std::to_string(k + 1));
@@ -139,7 +156,7 @@ Runner register_decompose(CLI::App& app) {
           wo.fields.push_back({std::string(1, axis[c]) + "_imf" + std::to_string(k + 1), a.imfs[k]});
         wo.fields.push_back({std::string(1, axis[c]) + "_residue", a.residue});
       }
-      write_mesh(o->output, mesh, wo);
+      write_mesh(staged.stage(o->output), mesh, wo);
       if (!o->meshes.empty()) {
         const int K = d.levels();
         WriteOptions mw;
@@ -148,14 +165,15 @@ Runner register_decompose(CLI::App& app) {
         for (int k = 1; k <= K; ++k) {
           Eigen::MatrixXd V = R;
           for (int c = 0; c < 3; ++c) V.col(c) += d.axis[static_cast<size_t>(c)].imfs[static_cast<size_t>(k - 1)];
-          write_mesh(o->meshes + "/" + stem + "_coords_imf" + std::to_string(k) + ".ply", Mesh{V, mesh.F}, mw);
+          write_mesh(staged.stage(level_mesh("coords_imf" + std::to_string(k))), Mesh{V, mesh.F}, mw);
         }
-        write_mesh(o->meshes + "/" + stem + "_coords_residue.ply", Mesh{R, mesh.F}, mw);
+        write_mesh(staged.stage(level_mesh("coords_residue")), Mesh{R, mesh.F}, mw);
       }
       r["decomposition"] = {{"x", decomposition_json(d.axis[0])},
                             {"y", decomposition_json(d.axis[1])},
                             {"z", decomposition_json(d.axis[2])}};
     }
+    staged.commit();  // every output written: now into place
     timer.stop();
     add_timings(r, timer);
     if (o->common.json) emit(r);

@@ -34,7 +34,10 @@ Runner register_features(CLI::App& app) {
   add_common_options(cmd, o->common, true);
   return [o]() {
     const bool ply = o->output.size() > 4 && o->output.substr(o->output.size() - 4) == ".ply";
-    if (ply) check_output(o->output, {o->input});
+    if (ply)
+      check_output(o->output, {o->input});
+    else
+      check_output_paths({o->output}, {o->input});
     o->f.method = parse_feature_method(o->method);
     if (const std::string why = o->f.validate(); !why.empty()) throw InvalidInput(why);
     StageTimer timer = make_timer(o->common);
@@ -231,7 +234,7 @@ Runner register_denoise(CLI::App& app) {
       ->capture_default_str();
   add_common_options(cmd, o->common, true);
   return [o]() {
-    check_output(o->output, {o->input});
+    check_output(o->output, {o->input, o->features == "auto" || o->features == "none" ? "" : o->features});
     o->d.update_normals = !o->no_normal_update;
     o->d.target = parse_reconstruction_target(o->target);
     if (const std::string why = o->d.validate(); !why.empty()) throw InvalidInput(why);

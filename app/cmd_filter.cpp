@@ -35,8 +35,11 @@ Runner register_filter(CLI::App& app) {
   cmd->add_option("--method", o->method, "emd: filter the signal; coords: filter x, y, z (ref. [34])")
       ->check(CLI::IsMember({"emd", "coords"}))
       ->capture_default_str();
-  cmd->add_option("--gains", o->gains, "Gains of IMF 1..K, e.g. 1,2.5,1 (repeatable)");
-  cmd->add_option("--preset", o->presets, "low-pass, high-enhancement, band-stop, band-enhancement (repeatable)");
+  CLI::Option* gains_option =
+      cmd->add_option("--gains", o->gains, "Gains of IMF 1..K, e.g. 1,2.5,1 (repeatable)")->allow_extra_args(false);
+  CLI::Option* preset_option =
+      cmd->add_option("--preset", o->presets, "low-pass, high-enhancement, band-stop, band-enhancement (repeatable)")
+          ->allow_extra_args(false);
   cmd->add_option("--region-vertices", o->region_vertices,
                   "File of vertex indices: the region filtered by --gains/--preset");
   cmd->add_option("--region-sphere", o->region_sphere, "Region: ball cx,cy,cz,r")->delimiter(',')->expected(4);
@@ -49,11 +52,21 @@ Runner register_filter(CLI::App& app) {
   add_emd_options(cmd, o->emd);
   add_reconstruction_options(cmd, o->rec);
   add_common_options(cmd, o->common, true);
-  return [o]() {
-    // Filters requested, validated before any work.
+  return [o, cmd, gains_option, preset_option]() {
+    // Filters requested, in the order given on the command line, validated before any work.
     std::vector<std::pair<std::string, std::vector<double>>> filters;
-    for (const auto& g : o->gains) filters.push_back({g, parse_gains(g)});
-    for (const auto& p : o->presets) filters.push_back({p, preset_gains(p, o->emd.levels)});
+    size_t next_gains = 0, next_preset = 0;
+    for (const CLI::Option* opt : cmd->parse_order()) {
+      if (opt == gains_option && next_gains < o->gains.size()) {
+        const std::string& g = o->gains[next_gains++];
+        filters.push_back({g, parse_gains(g)});
+      } else if (opt == preset_option && next_preset < o->presets.size()) {
+        const std::string& p = o->presets[next_preset++];
+        filters.push_back({p, preset_gains(p, o->emd.levels)});
+      }
+    }
+    if (next_gains != o->gains.size() || next_preset != o->presets.size())
+      throw InvalidInput("--gains and --preset take one value each time they are given");
     if (filters.empty()) throw InvalidInput("give at least one --gains or --preset");
     std::vector<double> outside(static_cast<size_t>(o->emd.levels), 1.0);
     if (!o->outside_gains.empty()) outside = parse_gains(o->outside_gains);
@@ -72,7 +85,10 @@ Runner register_filter(CLI::App& app) {
         outputs.push_back(
             (p.parent_path() / (p.stem().string() + "_" + std::to_string(i + 1) + p.extension().string())).string());
     }
-    for (const auto& out : outputs) check_output(out, {o->input});
+    const std::string region_field_file =
+        o->region_field.empty() ? std::string() : o->region_field.substr(0, o->region_field.rfind(':'));
+    check_outputs(outputs, {o->input, o->region_vertices, region_field_file});
+    StagedOutputs staged;
 
     StageTimer timer = make_timer(o->common);
     timer.start("read");
@@ -123,7 +139,7 @@ Runner register_filter(CLI::App& app) {
           wo.fields = {{"signal", s2}};
           wo.color_field = "signal";
         }
-        write_mesh(outputs[i], out, wo);
+        write_mesh(staged.stage(outputs[i]), out, wo);
         const DisplacementStats ds = displacement_stats(mesh.V, out.V, ops.boundary_vertices);
         results.push_back({{"filter", filters[i].first},
                            {"gains", filters[i].second},
@@ -139,7 +155,7 @@ Runner register_filter(CLI::App& app) {
         const Mesh out{regions ? apply_local_gains(d, blend_gains(weights, filters[i].second, outside))
                                : apply_gains(d, filters[i].second),
                        mesh.F};
-        write_mesh(outputs[i], out, wo);
+        write_mesh(staged.stage(outputs[i]), out, wo);
         const DisplacementStats ds = displacement_stats(mesh.V, out.V, ops.boundary_vertices);
         results.push_back({{"filter", filters[i].first},
                            {"gains", filters[i].second},
@@ -147,6 +163,7 @@ Runner register_filter(CLI::App& app) {
                            {"mean_displacement_edges", ds.mean / ops.mean_edge_length}});
       }
     }
+    staged.commit();  // every output written: now into place
     timer.stop();
     r["parameters"] = {
         {"method", o->method},

@@ -1,14 +1,35 @@
 // meshemd: multiscale analysis and processing of triangle meshes by Empirical Mode
 // Decomposition of the mean-curvature signal (Hu, Wang, Qin 2014).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "commands.h"
 #include "environment.h"
 #include "meshemd/execution_policy.h"
 #include "meshemd/runtime/process_runtime.h"
+
+namespace {
+// Levenshtein distance, for suggesting the command a typo meant.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   // The tool owns its process: the runtime's process-wide speed-ups (process_runtime.h) and a
@@ -42,9 +63,19 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    // One line, like every other error (CLI11's own message adds a second "Run with --help").
+    // One line, like every other error (CLI11's own message adds a second "Run with --help"),
+    // and exit status 1 like every other error.
+    if (argc > 1 && argv[1][0] != '-' && !runners.count(argv[1])) {
+      std::string nearest;
+      std::size_t best = 3;  // suggest only within two edits
+      for (const auto& [name, runner] : runners)
+        if (const std::size_t d = edit_distance(argv[1], name); d < best) best = d, nearest = name;
+      std::fprintf(stderr, "meshemd: error: unknown command '%s'%s (see meshemd --help)\n", argv[1],
+                   nearest.empty() ? "" : (" (did you mean '" + nearest + "'?)").c_str());
+      return 1;
+    }
     std::fprintf(stderr, "meshemd: error: %s (see --help)\n", e.what());
-    return e.get_exit_code();
+    return 1;
   }
   try {
     for (auto* sub : app.get_subcommands()) return runners.at(sub->get_name())();

@@ -49,10 +49,47 @@ check bad_vu_sigma_scale "sigma scale must be >= 0" -- "$MESHEMD" denoise "$out/
 check bad_preset "preset" -- "$MESHEMD" denoise "$out/ok.off" -o "$out/x18c.off" --preset round
 check bad_fpmd_features "out of range" -- "$MESHEMD" decompose "$out/ok.off" -o "$out/x18d.ply" --method fpmd --features "$out/region.txt"
 check compare_conn "connectivity differs" -- "$MESHEMD" compare "$out/ok.off" "$out/tri.off"
+# Every path a command reads is an input, compared by file identity; outputs all or none.
+cp "$out/ok.off" "$out/feat_in.off"; cp "$out/ok.off" "$out/feat_in_copy.off"
+check features_over_input "refusing to overwrite" -- "$MESHEMD" features "$out/feat_in.off" -o "$out/feat_in.off"
+ln -sf "$out/feat_in.off" "$out/link_to_input.txt"
+check features_over_input_link "refusing to overwrite" -- "$MESHEMD" features "$out/feat_in.off" -o "$out/link_to_input.txt"
+printf '0 1\n' > "$out/region_ok.txt"; cp "$out/region_ok.txt" "$out/region_ok_copy.txt"
+check region_over_input "unknown mesh format" -- "$MESHEMD" filter "$out/ok.off" -o "$out/region_ok.txt" --gains 1,2,1 --region-vertices "$out/region_ok.txt"
+cp "$out/ok_signal.ply" "$out/ok_signal_copy.ply"
+check region_field_over_input "refusing to overwrite" -- "$MESHEMD" filter "$out/ok.off" -o "$out/ok_signal.ply" --gains 1,2,1 --region-field "$out/ok_signal.ply:signal"
+printf 'stale first output\n' > "$out/multi_1.off"; cp "$out/multi_1.off" "$out/multi_1_copy.off"
+ln -sf "$out/ok.off" "$out/multi_2.off"
+check multi_output_is_input "refusing to overwrite" -- "$MESHEMD" filter "$out/ok.off" -o "$out/multi.off" --gains 1,1,1 --gains 1,2,1
+mkdir -p "$out/multi_dir_2.off"
+check multi_output_is_folder "is a folder" -- "$MESHEMD" filter "$out/ok.off" -o "$out/multi_dir.off" --gains 1,1,1 --gains 1,2,1
+check features_folder_as_file "is a file, not a folder" -- "$MESHEMD" signal "$out/ok.off" -o "$out/ok.off/x.ply"
+check typo_command "did you mean 'filter'" -- "$MESHEMD" fitler "$out/ok.off"
+"$MESHEMD" signal > /dev/null 2>&1
+rc=$?
+if [ $rc -eq 1 ]; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: a usage error exits with $rc, not 1"; fi
+for pair in "feat_in.off feat_in_copy.off" "region_ok.txt region_ok_copy.txt" "multi_1.off multi_1_copy.off" "ok_signal.ply ok_signal_copy.ply"; do
+  set -- $pair
+  if cmp -s "$out/$1" "$out/$2"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: $1 was changed"; fi
+done
+[ -e "$out/multi_dir_1.off" ] && { failed=$((failed + 1)); echo "FAIL: multi_dir_1.off written although output 2 was refused"; } || passed=$((passed + 1))
+# Filters in the order given, mixed --gains and --preset.
+js=$("$MESHEMD" filter "$out/ok.off" -o "$out/order.off" --gains 0,0,0 --preset band-enhancement --gains 1,4,1 -q --json)
+order=$(printf '%s' "$js" | tr -d ' \n' | grep -o '"filter":"[^"]*"' | tr '\n' ' ')
+if [ "$order" = '"filter":"0,0,0" "filter":"band-enhancement" "filter":"1,4,1" ' ] && [ -e "$out/order_3.off" ]; then
+  passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: filter order: $order"; fi
+# --meshes DIR is created as mkdir -p would.
+if "$MESHEMD" decompose "$out/ok.off" -o "$out/dec.ply" --meshes "$out/new/levels" -q && [ -e "$out/new/levels/ok_residue.ply" ]; then
+  passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: --meshes into a new folder"; fi
+# A legal 250-character name; a staged file of a killed process is cleaned up.
+long=$(printf 'n%.0s' $(seq 1 246)).off
+printf 'x\n' > "$out/.meshemd-999999-0.off"
+if "$MESHEMD" noise "$out/ok.off" -o "$out/$long" --sigma 0.1 -q && [ -e "$out/$long" ] && [ ! -e "$out/.meshemd-999999-0.off" ]; then
+  passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: long output name or stale staged file"; fi
 for x in x1.ply x2.ply x3.off x5.off x6.off x7.xyz x8.off x9.off x10.off x11.off x12.off x13.ply x14.off x15.off x16.off x17.off x18.off x18b.off x18c.off x18d.ply; do
   if [ -e "$out/$x" ]; then failed=$((failed + 1)); echo "FAIL: $x was written"; else passed=$((passed + 1)); fi
 done
-if ls "$out" | grep -q '\.tmp\.'; then failed=$((failed + 1)); echo "FAIL: temporary left"; else passed=$((passed + 1)); fi
+if ls -A "$out" "$out/new/levels" | grep -q '^\.meshemd-'; then failed=$((failed + 1)); echo "FAIL: staged or temporary file left: $(ls -A "$out" | grep '^\.meshemd-')"; else passed=$((passed + 1)); fi
 if cmp -s "$out/ok.off" "$out/ok_copy.off"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: input modified"; fi
 echo "cli_errors: $passed passed, $failed failed"
 [ $failed -eq 0 ]

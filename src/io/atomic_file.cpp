@@ -15,7 +15,11 @@ namespace meshemd {
 
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& writer) {
   static std::atomic<int> counter{0};
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  // A short name in the same folder (so that the rename stays on one file system and a legal
+  // output name never makes an overlong temporary one): .meshemd-PID-N.tmp.
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  const std::string tmp =
+      (parent / (".meshemd-" + std::to_string(::getpid()) + "-t" + std::to_string(counter++) + ".tmp")).string();
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw IOError(path + ": cannot create file (" + std::strerror(errno) + ")");

@@ -411,8 +411,8 @@ std::vector<int> nested_dissection(const Eigen::SparseMatrix<double>& A, const N
       std::iota(all.begin(), all.end(), idx_t{0});
       Guided c{g1, g, o};
       // The first (parallel) split's separator needs only g1: METIS computes it here while
-      // A's graph is built in a second thread (at 416k vertices 0.2 s and 0.08 s, both
-      // serial, formerly one after the other). The halves are ordered after the join.
+      // A's graph is built in a second thread (at 416k vertices 0.2 s and 0.08 s, each
+      // serial, overlapped). The halves are ordered after the join.
       Separation first;
       bool have_first = false, graph_ok = false, square = false;
       auto build = [&] {

@@ -65,9 +65,8 @@ struct ReconstructionOptions {
   /// capacitance is built (0: at once). A first solve that converges (a flat disk: the
   /// projection barely changes the system) never builds it. Measured (first reconstruction, one
   /// reconstructor per mesh): CG to convergence took 1.25 s on lion-30k (410 directions) and
-  /// 2.35 s on mannequin-52k (128) against 0.12-0.24 s with the capacitance. Until the blocked
-  /// capacitance (SparseCholesky::inverse_gram) this was 1 (lion-476k, 1,640 directions: the
-  /// first reconstruction 1.73-1.83 s with 1, 1.30-1.36 s with 0, AMD ordering).
+  /// 2.35 s on mannequin-52k (128) against 0.12-0.24 s with the capacitance; lion-476k (1,640
+  /// directions, AMD ordering): the first reconstruction 1.30-1.36 s with 0, 1.73-1.83 s with 1.
   int woodbury_after_cg_iterations = 0;
   int cg_max_iterations = 2000;
   /// Fill-reducing ordering of M. AMD: cheapest analysis, for one or a few solves. METIS:
