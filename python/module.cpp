@@ -526,12 +526,23 @@ PYBIND11_MODULE(meshemd, m) {
   m.def(
       "denoise",
       [](const py::handle& V, const py::handle& F, const std::string& method, const std::string& preset,
-         const py::object& features, const ExecutionPolicy& execution) {
+         const py::object& features, std::optional<int> levels, std::optional<double> t, std::optional<double> tau,
+         std::optional<double> lambda_, std::optional<double> mu, std::optional<int> passes,
+         std::optional<int> vertex_update, double sigma_c, double sigma_s, int iterations, double feature_weight,
+         const ExecutionPolicy& execution) {
         const Mesh mesh = mesh_of(V, F);
         Mesh out;
         if (method == "fpmd") {
           DenoiseOptions o = denoise_preset(parse_denoise_preset(preset));
           o.execution = execution;
+          if (levels) o.fpmd.levels = *levels;
+          if (t) o.fpmd.t = *t;
+          if (tau) o.fpmd.tau = *tau;
+          if (lambda_) o.fpmd.lambda = *lambda_;
+          if (mu) o.reconstruction.mu = *mu;
+          if (passes) o.passes = *passes;
+          if (vertex_update) o.vertex_update_iterations = *vertex_update;
+          if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
           const std::optional<std::vector<int>> given = features_argument(features, mesh.num_vertices());
           if (!given)
             o.features = FeatureSource::Auto;
@@ -542,21 +553,36 @@ PYBIND11_MODULE(meshemd, m) {
           py::gil_scoped_release release;
           out = denoise_fpmd(mesh, o, given ? *given : std::vector<int>{}).mesh;
         } else if (method == "bilateral") {
+          BilateralOptions b;
+          b.sigma_c = sigma_c;
+          b.sigma_s = sigma_s;
+          b.iterations = iterations;
+          if (!(sigma_c > 0) || !(sigma_s > 0) || iterations < 0 || iterations > 1000)
+            throw InvalidInput("bilateral: sigma_c and sigma_s must be > 0 and iterations from 0 to 1000");
           py::gil_scoped_release release;
-          out = denoise_bilateral(mesh);
+          out = denoise_bilateral(mesh, b);
         } else if (method == "laplacian-features") {
+          LaplacianFeatureOptions l;
+          l.feature_weight = feature_weight;
+          if (!(feature_weight > 0) || !std::isfinite(feature_weight))
+            throw InvalidInput("feature_weight must be a finite number > 0");
           py::gil_scoped_release release;
           const SurfaceOperators ops = build_surface_operators(mesh);
-          out = denoise_laplacian_features(mesh, detect_features(mesh, ops.topology));
+          out = denoise_laplacian_features(mesh, detect_features(mesh, ops.topology), l);
         } else {
           throw InvalidInput("method must be 'fpmd', 'bilateral' or 'laplacian-features', not '" + method + "'");
         }
         return out_positions(out.V);
       },
       py::arg("V"), py::arg("F"), py::arg("method") = "fpmd", py::arg("preset") = "cad", py::arg("features") = "auto",
-      py::arg("execution") = ExecutionPolicy{},
+      py::arg("levels") = py::none(), py::arg("t") = py::none(), py::arg("tau") = py::none(),
+      py::arg("lambda_") = py::none(), py::arg("mu") = py::none(), py::arg("passes") = py::none(),
+      py::arg("vertex_update") = py::none(), py::arg("sigma_c") = 0.4, py::arg("sigma_s") = 0.05,
+      py::arg("iterations") = 3, py::arg("feature_weight") = 10.0, py::arg("execution") = ExecutionPolicy{},
       "Denoised positions. 'fpmd': FPMD, reconstruction and vertex update with preset 'cad', 'flat' or "
-      "'scan' (docs/denoise.md); 'bilateral' (Fleishman et al. 2003); 'laplacian-features'.");
+      "'scan' (docs/denoise.md); levels, t, tau, lambda_, mu, passes and vertex_update (steps) override the "
+      "preset's. 'bilateral' (Fleishman et al. 2003): sigma_c, sigma_s in mean edge lengths, iterations. "
+      "'laplacian-features': feature_weight.");
 
   m.def(
       "add_noise",

@@ -184,3 +184,18 @@ def test_progress_is_reported_and_its_errors_propagate():
 
     with pytest.raises(KeyboardInterrupt):
         meshemd.decompose(V, F, progress=stop)
+
+
+def test_denoise_options_override_the_preset_and_are_checked():
+    V, F = meshemd.generate("octahedron", 3)
+    N = meshemd.add_noise(V, F, 0.1, seed=2)
+    plain = meshemd.denoise(N, F, vertex_update=0)
+    default = meshemd.denoise(N, F)
+    assert not np.array_equal(plain, default)  # the option reached the pipeline
+    assert meshemd.compare(default, F, V, F)["Ea"] < meshemd.compare(N, F, V, F)["Ea"]
+    with pytest.raises(ValueError):
+        meshemd.denoise(N, F, tau=0.0)
+    with pytest.raises(ValueError):
+        meshemd.denoise(N, F, method="bilateral", sigma_s=-1.0)
+    with pytest.raises(ValueError):
+        meshemd.denoise(N, F, method="nope")
