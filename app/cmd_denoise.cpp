@@ -1,5 +1,6 @@
 // meshemd features / noise / compare / denoise: sharp features, synthetic noise, quality
 // metrics and feature-preserving denoising (paper §4.2.1.1, §6.3; docs/method.md §6-§10).
+#include <cmath>
 #include <memory>
 
 #include "cli_common.h"
@@ -238,6 +239,9 @@ Runner register_denoise(CLI::App& app) {
     o->d.update_normals = !o->no_normal_update;
     o->d.target = parse_reconstruction_target(o->target);
     if (const std::string why = o->d.validate(); !why.empty()) throw InvalidInput(why);
+    if (o->b.iterations < 0 || o->b.iterations > 1000) throw InvalidInput("--iterations must be from 0 to 1000");
+    if (!(o->b.sigma_c > 0) || !(o->b.sigma_s > 0) || !std::isfinite(o->b.sigma_c) || !std::isfinite(o->b.sigma_s))
+      throw InvalidInput("--sigma-c and --sigma-s must be finite numbers > 0");
     StageTimer timer = make_timer(o->common);
     timer.start("read");
     const MeshFile file = read_mesh(o->input);

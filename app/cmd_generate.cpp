@@ -1,4 +1,5 @@
 // meshemd generate / subdivide: meshes made in code (test and benchmark models).
+#include <cmath>
 #include <memory>
 
 #include "cli_common.h"
@@ -7,6 +8,17 @@
 #include "meshemd/generators/generators.h"
 
 namespace meshemd::cli {
+
+namespace {
+// Each subdivision step makes four faces of one: refuses a result above kMaxFaces faces
+// (about 25M vertices, several GB) before any work.
+constexpr double kMaxFaces = 50e6;
+void check_subdivided_size(int faces, int times, const char* option) {
+  if (static_cast<double>(faces) * std::pow(4.0, times) > kMaxFaces)
+    throw InvalidInput(std::string(option) + " " + std::to_string(times) + " would make more than 50,000,000 faces (" +
+                       std::to_string(faces) + " faces now)");
+}
+}  // namespace
 
 Runner register_generate(CLI::App& app) {
   struct Opts {
@@ -30,6 +42,16 @@ Runner register_generate(CLI::App& app) {
   add_common_options(cmd, o->common, true);
   return [o]() {
     check_output(o->output, {});
+    if (o->subdivisions < 0 || o->subdivisions > 10) throw InvalidInput("--subdivide must be from 0 to 10");
+    if (o->rings < 3 || o->segments < 3 || o->rings > 4096 || o->segments > 4096)
+      throw InvalidInput("--rings and --segments must be from 3 to 4096");
+    if (!(o->radius > 0) || !std::isfinite(o->radius)) throw InvalidInput("--radius must be a finite number > 0");
+    const std::string& shape = o->shape;
+    const int base_faces = shape == "octahedron"  ? 8
+                           : shape == "cube"      ? 12
+                           : shape == "icosphere" ? 20
+                                                  : 2 * o->rings * o->segments;
+    check_subdivided_size(base_faces, o->subdivisions, "--subdivide");
     Mesh m;
     const std::string& s = o->shape;
     if (s == "octahedron")
@@ -79,6 +101,8 @@ Runner register_subdivide(CLI::App& app) {
     StageTimer timer = make_timer(o->common);
     timer.start("read");
     const MeshFile file = read_mesh(o->input);
+    if (o->times < 0) throw InvalidInput("--times must be >= 0");
+    check_subdivided_size(file.mesh.num_faces(), o->times, "--times");
     timer.start("subdivide");
     const Mesh m = o->scheme == "loop" ? loop_subdivide(file.mesh, o->times) : midpoint_subdivide(file.mesh, o->times);
     timer.start("write");

@@ -86,6 +86,25 @@ long=$(printf 'n%.0s' $(seq 1 246)).off
 printf 'x\n' > "$out/.meshemd-999999-0.off"
 if "$MESHEMD" noise "$out/ok.off" -o "$out/$long" --sigma 0.1 -q && [ -e "$out/$long" ] && [ ! -e "$out/.meshemd-999999-0.off" ]; then
   passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: long output name or stale staged file"; fi
+# Unbounded work refused up front with the documented maxima; non-regular files refused.
+check big_levels "levels must be from 1 to 20" -- "$MESHEMD" decompose "$out/ok.off" -o "$out/x19.ply" --levels 1000
+check big_fpmd_levels "levels must be from 1 to 10" -- "$MESHEMD" denoise "$out/ok.off" -o "$out/x20.off" --levels 1000
+check big_sift "max-sift must be from 1 to 1000" -- "$MESHEMD" decompose "$out/ok.off" -o "$out/x21.ply" --max-sift 100000
+check tiny_sd "sd threshold must be" -- "$MESHEMD" decompose "$out/ok.off" -o "$out/x22.ply" --sd 1e-300
+check big_iterations "--iterations must be from 0 to 1000" -- "$MESHEMD" denoise "$out/ok.off" -o "$out/x23.off" --method bilateral --iterations 100000
+check big_normal_iterations "normal iterations must be from 0 to 1000" -- "$MESHEMD" denoise "$out/ok.off" -o "$out/x24.off" --normal-iterations 100000
+check big_subdivide "would make more than 50,000,000 faces" -- "$MESHEMD" subdivide "$out/ok.off" -o "$out/x25.off" --times 30
+check big_generate "--subdivide must be from 0 to 10" -- "$MESHEMD" generate octahedron -o "$out/x26.off" --subdivide 20
+check big_generate_faces "would make more than 50,000,000 faces" -- "$MESHEMD" generate torus -o "$out/x27.off" --subdivide 9
+mkfifo "$out/fifo.off"
+check fifo "not a regular file" -- timeout 10 "$MESHEMD" info "$out/fifo.off"
+ln -sf /dev/zero "$out/zero.off"
+check device "not a regular file" -- timeout 10 "$MESHEMD" info "$out/zero.off"
+mkdir -p "$out/folder.off"
+check folder_input "is a folder" -- "$MESHEMD" info "$out/folder.off"
+for x in x19.ply x20.off x21.ply x22.ply x23.off x24.off x25.off x26.off x27.off; do
+  if [ -e "$out/$x" ]; then failed=$((failed + 1)); echo "FAIL: $x was written"; else passed=$((passed + 1)); fi
+done
 for x in x1.ply x2.ply x3.off x5.off x6.off x7.xyz x8.off x9.off x10.off x11.off x12.off x13.ply x14.off x15.off x16.off x17.off x18.off x18b.off x18c.off x18d.ply; do
   if [ -e "$out/$x" ]; then failed=$((failed + 1)); echo "FAIL: $x was written"; else passed=$((passed + 1)); fi
 done

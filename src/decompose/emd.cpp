@@ -1,6 +1,7 @@
 #include "meshemd/decompose/emd.h"
 
 #include <cmath>
+#include <string>
 
 #include "decompose/context.h"
 #include "decompose/envelope.h"
@@ -11,10 +12,10 @@
 namespace meshemd {
 
 std::string EmdOptions::validate() const {
-  if (levels < 1) return "levels must be at least 1";
-  if (!(sd_threshold > 0) || !std::isfinite(sd_threshold)) return "sd threshold must be positive";
+  if (levels < 1 || levels > kMaxLevels) return "levels must be from 1 to " + std::to_string(kMaxLevels);
+  if (!(sd_threshold >= 1e-15) || !std::isfinite(sd_threshold)) return "sd threshold must be a number >= 1e-15";
   if (!(tie_tolerance >= 0) || !std::isfinite(tie_tolerance)) return "tie tolerance must be >= 0";
-  if (max_sift < 1) return "max-sift must be at least 1";
+  if (max_sift < 1 || max_sift > kMaxSift) return "max-sift must be from 1 to " + std::to_string(kMaxSift);
   return {};
 }
 

@@ -16,7 +16,7 @@
 namespace meshemd {
 
 std::string FpmdOptions::validate() const {
-  if (levels < 1) return "levels must be at least 1";
+  if (levels < 1 || levels > kMaxLevels) return "levels must be from 1 to " + std::to_string(kMaxLevels);
   if (!(t > 0 && t <= 1)) return "t must be in (0, 1]";
   if (!(tau > 0) || !std::isfinite(tau)) return "tau must be positive";
   if (!(lambda >= 0) || !std::isfinite(lambda)) return "lambda must be >= 0";

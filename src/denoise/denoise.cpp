@@ -16,9 +16,10 @@ std::string DenoiseOptions::validate() const {
   if (std::string w = fpmd.validate(); !w.empty()) return w;
   if (std::string w = reconstruction.validate(); !w.empty()) return w;
   if (std::string w = feature_options.validate(); !w.empty()) return w;
-  if (passes < 1) return "passes must be at least 1";
-  if (vertex_update_iterations < 0 || vertex_update_normal_iterations < 0)
-    return "vertex update iterations must be >= 0";
+  if (passes < 1 || passes > 10) return "passes must be from 1 to 10";
+  if (vertex_update_iterations < 0 || vertex_update_normal_iterations < 0 || vertex_update_iterations > 1000 ||
+      vertex_update_normal_iterations > 1000)
+    return "vertex update iterations must be from 0 to 1000";
   if (!(vertex_update_normal_sigma > 0) || !std::isfinite(vertex_update_normal_sigma))
     return "vertex update normal sigma must be positive";
   if (!(vertex_update_sigma_scale >= 0) || !std::isfinite(vertex_update_sigma_scale))

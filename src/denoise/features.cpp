@@ -24,7 +24,7 @@ FeatureMethod parse_feature_method(const std::string& name) {
 
 std::string FeatureOptions::validate() const {
   if (!(dihedral_degrees > 0 && dihedral_degrees < 180)) return "dihedral angle must be in (0, 180) degrees";
-  if (normal_iterations < 0) return "normal iterations must be >= 0";
+  if (normal_iterations < 0 || normal_iterations > 1000) return "normal iterations must be from 0 to 1000";
   if (!(normal_sigma > 0)) return "normal sigma must be positive";
   if (min_support < 0) return "min support must be >= 0";
   return {};

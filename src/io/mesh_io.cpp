@@ -4,6 +4,7 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -199,6 +200,16 @@ MeshFile finalize(PolygonSoup&& soup, const std::string& path, MeshFormat format
 }  // namespace
 
 MeshFile read_mesh(const std::string& path) {
+  // Only regular files (links resolved): a folder, a FIFO (which would block) or a device such
+  // as /dev/zero (which never ends) is refused before it is opened.
+  {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::file_status st = fs::status(path, ec);
+    if (!fs::exists(st)) throw IOError(path + ": no such file");
+    if (fs::is_directory(st)) throw IOError(path + ": is a folder, not a mesh file");
+    if (!fs::is_regular_file(st)) throw IOError(path + ": is not a regular file (a FIFO, socket or device)");
+  }
   const MeshFormat format = format_from_path(path);
   PolygonSoup soup;
   switch (format) {

@@ -38,6 +38,9 @@ struct EmdOptions {
   double tie_tolerance = 1e-9;
   /// Threads and process-wide settings the call may use (not the method's parameters).
   ExecutionPolicy execution;
+  /// Documented maxima, so that no setting asks for unbounded work: 20 IMFs (each IMF's scale
+  /// is about twice its predecessor's; no mesh has 2^20 scales), 1000 sifting iterations.
+  static constexpr int kMaxLevels = 20, kMaxSift = 1000;
   /// Empty if valid, else what is wrong.
   std::string validate() const;
 };

@@ -42,6 +42,8 @@ struct FpmdOptions {
   bool reuse_analysis = true;      ///< see EmdOptions::reuse_analysis
   bool reduced_systems = true;     ///< see EmdOptions::reduced_systems
   ExecutionPolicy execution;       ///< see EmdOptions::execution
+  /// Level k works on the k-ring: 10 rings already span a large share of any mesh's vertices.
+  static constexpr int kMaxLevels = 10;
   std::string validate() const;
 };
 
