@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -44,7 +45,26 @@ void add_timings(nlohmann::json& report, const StageTimer& timer) {
   report["timings_s"] = t;
 }
 
-void emit(const nlohmann::json& report) { std::cout << report.dump(2) << std::endl; }
+namespace {
+// The path of the first number in j that is NaN or infinite ("" if none): JSON has no such
+// numbers (nlohmann writes them as null), and a report never carries one.
+std::string non_finite_number(const nlohmann::json& j, const std::string& at) {
+  if (j.is_number_float()) return std::isfinite(j.get<double>()) ? "" : at;
+  if (j.is_object())
+    for (const auto& [k, v] : j.items())
+      if (std::string p = non_finite_number(v, at + "." + k); !p.empty()) return p;
+  if (j.is_array())
+    for (size_t i = 0; i < j.size(); ++i)
+      if (std::string p = non_finite_number(j[i], at + "[" + std::to_string(i) + "]"); !p.empty()) return p;
+  return "";
+}
+}  // namespace
+
+void emit(const nlohmann::json& report) {
+  if (const std::string at = non_finite_number(report, "report"); !at.empty())
+    throw SolverError(at + " is not a finite number (the input's scale is out of range?)");
+  std::cout << report.dump(2) << std::endl;
+}
 
 namespace {
 namespace fs = std::filesystem;

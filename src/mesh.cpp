@@ -13,6 +13,10 @@ void validate_mesh(const Mesh& mesh) {
   if (mesh.V.cols() != 3) throw InvalidInput("vertex matrix must have 3 columns");
   if (mesh.F.rows() > 0 && mesh.F.cols() != 3) throw InvalidInput("face matrix must have 3 columns");
   if (!mesh.V.allFinite()) throw InvalidInput("vertex coordinates contain NaN or Inf");
+  if (mesh.V.size() > 0 && mesh.V.cwiseAbs().maxCoeff() > kMaxCoordinate)
+    throw InvalidInput("vertex coordinates beyond 1e50 (squared lengths would overflow): rescale the mesh");
+  if (mesh.V.rows() > 1 && bounding_box_diagonal(mesh.V) < kMinDiagonal)
+    throw InvalidInput("the mesh's bounding-box diagonal is below 1e-50 (areas would underflow): rescale the mesh");
   const int n = mesh.num_vertices();
   for (int f = 0; f < mesh.num_faces(); ++f) {
     for (int k = 0; k < 3; ++k) {

@@ -102,6 +102,11 @@ ln -sf /dev/zero "$out/zero.off"
 check device "not a regular file" -- timeout 10 "$MESHEMD" info "$out/zero.off"
 mkdir -p "$out/folder.off"
 check folder_input "is a folder" -- "$MESHEMD" info "$out/folder.off"
+# Scales whose squared lengths overflow or underflow are refused, naming the file.
+printf 'OFF\n3 1 0\n0 0 0\n1e99 0 0\n0 1e99 0\n3 0 1 2\n' > "$out/huge.off"
+printf 'OFF\n3 1 0\n0 0 0\n1e-150 0 0\n0 1e-150 0\n3 0 1 2\n' > "$out/tiny.off"
+check huge_scale "huge.off: vertex 1 has a coordinate beyond 1e50" -- "$MESHEMD" compare "$out/huge.off" "$out/huge.off"
+check tiny_scale "tiny.off: the bounding-box diagonal is below 1e-50" -- "$MESHEMD" info "$out/tiny.off"
 for x in x19.ply x20.off x21.ply x22.ply x23.off x24.off x25.off x26.off x27.off; do
   if [ -e "$out/$x" ]; then failed=$((failed + 1)); echo "FAIL: $x was written"; else passed=$((passed + 1)); fi
 done

@@ -16,7 +16,13 @@ struct Mesh {
   int num_faces() const { return static_cast<int>(F.rows()); }
 };
 
-/// Checks shapes, index ranges and finiteness.
+/// The scales accepted: |coordinates| at most kMaxCoordinate and a bounding-box diagonal of at
+/// least kMinDiagonal, so that squared lengths, areas and their products (cotangent weights, Gram
+/// products, squared distances) neither overflow nor underflow. Every physical unit fits.
+constexpr double kMaxCoordinate = 1e50;
+constexpr double kMinDiagonal = 1e-50;
+
+/// Checks shapes, index ranges, finiteness and the scale (kMaxCoordinate, kMinDiagonal).
 /// \throw InvalidInput with a message that names the first problem found.
 void validate_mesh(const Mesh& mesh);
 

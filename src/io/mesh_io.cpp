@@ -128,8 +128,14 @@ MeshFile finalize(PolygonSoup&& soup, const std::string& path, MeshFormat format
     for (int k = 0; k < 3; ++k) {
       const double x = soup.xyz[static_cast<size_t>(3 * i + k)];
       if (!std::isfinite(x)) throw IOError(path + ": vertex " + std::to_string(i) + " has a non-finite coordinate");
+      if (std::abs(x) > kMaxCoordinate)
+        throw IOError(path + ": vertex " + std::to_string(i) + " has a coordinate beyond 1e50 (squared lengths " +
+                      "would overflow): rescale the mesh");
       out.mesh.V(i, k) = x;
     }
+
+  if (n > 1 && bounding_box_diagonal(out.mesh.V) < kMinDiagonal)
+    throw IOError(path + ": the bounding-box diagonal is below 1e-50 (areas would underflow): rescale the mesh");
 
   std::vector<std::array<int, 3>> tris;
   tris.reserve(soup.face_offsets.size());
