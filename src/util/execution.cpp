@@ -4,8 +4,8 @@ namespace meshemd::detail {
 
 namespace {
 const ExecutionPolicy kDefault{};
+thread_local const ExecutionPolicy* current_policy = nullptr;  // the installed policy, or null
 }  // namespace
-thread_local const ExecutionPolicy* current_policy = nullptr;
 
 const ExecutionPolicy& execution() { return current_policy ? *current_policy : kDefault; }
 
