@@ -145,6 +145,43 @@ TEST(Topology, BoundaryLoopsComponentsGenus) {
 // The edge classification and the 1-ring against an independent count (an ordered map of
 // undirected edges to their faces' directions), on meshes with boundaries, a flipped face, a
 // fin of three faces on one edge and an isolated vertex.
+// A Moebius strip: one boundary curve, which its faces' orientation runs along one way on one
+// half and the other way on the other (the surface is not orientable). One loop of all 2N
+// boundary vertices, each once; every edge along it joins neighbours of the loop.
+TEST(Topology, MoebiusStripHasOneBoundaryLoop) {
+  constexpr int N = 24;
+  Mesh m;
+  m.V.resize(2 * N, 3);
+  for (int i = 0; i < N; ++i) {
+    const double a = 2 * M_PI * i / N, h = 0.3;
+    for (int side = 0; side < 2; ++side) {
+      const double w = side == 0 ? -h : h;  // across the strip, turned by a / 2
+      m.V.row(2 * i + side) << (1 + w * std::cos(a / 2)) * std::cos(a), (1 + w * std::cos(a / 2)) * std::sin(a),
+          w * std::sin(a / 2);
+    }
+  }
+  m.F.resize(2 * N, 3);
+  for (int i = 0; i < N; ++i) {
+    const int a0 = 2 * i, a1 = 2 * i + 1;
+    // The last quad closes onto the first with its sides swapped: the half twist.
+    const int b0 = i + 1 < N ? 2 * (i + 1) : 1, b1 = i + 1 < N ? 2 * (i + 1) + 1 : 0;
+    m.F.row(2 * i) << a0, b0, a1;
+    m.F.row(2 * i + 1) << a1, b0, b1;
+  }
+  const MeshTopology t = build_topology(m);
+  EXPECT_EQ(t.num_boundary_edges, 2 * N);
+  ASSERT_EQ(t.boundary_loops.size(), 1u);
+  std::vector<int> loop = t.boundary_loops[0];
+  ASSERT_EQ(loop.size(), static_cast<size_t>(2 * N));
+  for (size_t k = 0; k < loop.size(); ++k) {  // consecutive loop vertices share a boundary edge
+    const int a = loop[k], b = loop[(k + 1) % loop.size()];
+    const auto nb = t.neighbors(a);
+    EXPECT_NE(std::find(nb.begin(), nb.end(), b), nb.end()) << a << " " << b;
+  }
+  std::sort(loop.begin(), loop.end());
+  EXPECT_EQ(std::unique(loop.begin(), loop.end()), loop.end());
+}
+
 TEST(Topology, EdgeCountsAndRingsMatchAnIndependentCount) {
   Mesh fin = test::load("lion.off");
   {

@@ -115,32 +115,48 @@ MeshTopology build_topology(const Mesh& mesh) {
     if (t.vf_offsets[static_cast<size_t>(i) + 1] == t.vf_offsets[static_cast<size_t>(i)]) ++t.num_isolated_vertices;
 
   // Boundary loops: follow boundary half-edges from -> to. At a vertex where several loops
-  // touch (non-manifold boundary vertex) any unused outgoing boundary half-edge is taken.
+  // touch (non-manifold boundary vertex) any unused outgoing boundary half-edge is taken. Where
+  // none is left but an unused incoming one is (the boundary of a non-orientable surface, such
+  // as a Moebius strip's single boundary curve, reverses its direction), that one is walked
+  // backwards, so that one curve is one loop.
   {
     std::sort(boundary_he.begin(), boundary_he.end());
     std::vector<char> used(boundary_he.size(), 0);
-    auto first_out = [&](int v) {
-      return std::lower_bound(boundary_he.begin(), boundary_he.end(), std::make_pair(v, -1)) - boundary_he.begin();
+    std::vector<std::pair<int, size_t>> by_to(boundary_he.size());  // (to, index), sorted
+    for (size_t k = 0; k < boundary_he.size(); ++k) by_to[k] = {boundary_he[k].second, k};
+    std::sort(by_to.begin(), by_to.end());
+    // An unused boundary half-edge at v and the vertex it leads to from v, or -1.
+    auto next_edge = [&](int v, int& w) -> long {
+      for (auto k =
+               std::lower_bound(boundary_he.begin(), boundary_he.end(), std::make_pair(v, -1)) - boundary_he.begin();
+           k < static_cast<long>(boundary_he.size()) && boundary_he[static_cast<size_t>(k)].first == v; ++k)
+        if (!used[static_cast<size_t>(k)]) {
+          w = boundary_he[static_cast<size_t>(k)].second;
+          return k;
+        }
+      for (auto k = std::lower_bound(by_to.begin(), by_to.end(), std::make_pair(v, size_t{0})) - by_to.begin();
+           k < static_cast<long>(by_to.size()) && by_to[static_cast<size_t>(k)].first == v; ++k)
+        if (const size_t e = by_to[static_cast<size_t>(k)].second; !used[e]) {
+          w = boundary_he[e].first;
+          return static_cast<long>(e);
+        }
+      return -1;
     };
     for (size_t s = 0; s < boundary_he.size(); ++s) {
       if (used[s]) continue;
       std::vector<int> loop;
-      size_t cur = s;
+      used[s] = 1;
+      int from = boundary_he[s].first, to = boundary_he[s].second;
       while (true) {
-        used[cur] = 1;
-        const auto [a, b] = boundary_he[cur];
-        loop.push_back(a);
-        if (t.boundary_next[static_cast<size_t>(a)] < 0) t.boundary_next[static_cast<size_t>(a)] = b;
-        if (t.boundary_prev[static_cast<size_t>(b)] < 0) t.boundary_prev[static_cast<size_t>(b)] = a;
-        long nxt = -1;
-        for (auto k = first_out(b);
-             k < static_cast<long>(boundary_he.size()) && boundary_he[static_cast<size_t>(k)].first == b; ++k)
-          if (!used[static_cast<size_t>(k)]) {
-            nxt = k;
-            break;
-          }
+        loop.push_back(from);
+        if (t.boundary_next[static_cast<size_t>(from)] < 0) t.boundary_next[static_cast<size_t>(from)] = to;
+        if (t.boundary_prev[static_cast<size_t>(to)] < 0) t.boundary_prev[static_cast<size_t>(to)] = from;
+        int w = -1;
+        const long nxt = next_edge(to, w);
         if (nxt < 0) break;
-        cur = static_cast<size_t>(nxt);
+        used[static_cast<size_t>(nxt)] = 1;
+        from = to;
+        to = w;
       }
       t.boundary_loops.push_back(std::move(loop));
     }
