@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -111,17 +112,33 @@ void check_output_paths(const std::vector<std::string>& outputs, const std::vect
       if (fs::exists(parent, ec)) throw IOError(output + ": '" + parent.string() + "' is a file, not a folder");
       throw IOError(output + ": folder '" + parent.string() + "' does not exist");
     }
-    remove_stale_staged_files(parent);
   }
+  std::vector<fs::path> folders;  // each output folder once
+  for (const std::string& output : outputs) {
+    const fs::path parent = fs::path(output).parent_path();
+    if (std::none_of(folders.begin(), folders.end(), [&](const fs::path& f) { return same_file(f, parent); }))
+      folders.push_back(parent);
+  }
+  for (const fs::path& f : folders) remove_stale_staged_files(f);
 }
 
 void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs, bool require_ply) {
   for (const std::string& output : outputs) {
-    const MeshFormat f = format_from_path(output);
-    if (require_ply && f != MeshFormat::PLY)
-      throw IOError(output + ": this command writes per-vertex fields, so the output must be .ply");
+    if (require_ply)
+      require_ply_output(output);
+    else
+      format_from_path(output);  // throws for an extension that names no mesh format
   }
   check_output_paths(outputs, inputs);
+}
+
+void require_ply_output(const std::string& output) {
+  if (format_from_path(output) != MeshFormat::PLY)
+    throw IOError(output + ": this command writes per-vertex fields, so the output must be .ply");
+}
+
+std::string features_file(const std::string& features) {
+  return features == "auto" || features == "none" ? std::string() : features;
 }
 
 void check_output(const std::string& output, const std::vector<std::string>& inputs, bool require_ply) {

@@ -31,6 +31,10 @@ void emit(const nlohmann::json& report);  // pretty JSON on stdout
 void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs,
                    bool require_ply = false);
 void check_output(const std::string& output, const std::vector<std::string>& inputs, bool require_ply = false);
+// Throws unless the output is a PLY file (commands that write per-vertex fields).
+void require_ply_output(const std::string& output);
+// The file a --features value names, or "" for the keywords auto and none (an input path).
+std::string features_file(const std::string& features);
 // The same checks without the format's (outputs that are not meshes: vertex lists).
 void check_output_paths(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs);
 

@@ -61,8 +61,8 @@ Runner register_decompose(CLI::App& app) {
       for (int k = 1; k <= o->emd.levels; ++k) outputs.push_back(level_mesh(prefix + "imf" + std::to_string(k)));
       outputs.push_back(level_mesh(prefix + "residue"));
     }
-    check_outputs({o->output}, {o->input, o->features == "auto" || o->features == "none" ? "" : o->features}, true);
-    check_outputs(outputs, {o->input, o->features == "auto" || o->features == "none" ? "" : o->features});
+    require_ply_output(o->output);  // (the level meshes are PLY by name)
+    check_outputs(outputs, {o->input, features_file(o->features)});
     StagedOutputs staged;
     if (const std::string why = o->emd.validate(); !why.empty()) throw InvalidInput(why);
     o->fpmd.levels = o->emd.levels;

@@ -235,7 +235,7 @@ Runner register_denoise(CLI::App& app) {
       ->capture_default_str();
   add_common_options(cmd, o->common, true);
   return [o]() {
-    check_output(o->output, {o->input, o->features == "auto" || o->features == "none" ? "" : o->features});
+    check_output(o->output, {o->input, features_file(o->features)});
     o->d.update_normals = !o->no_normal_update;
     o->d.target = parse_reconstruction_target(o->target);
     if (const std::string why = o->d.validate(); !why.empty()) throw InvalidInput(why);

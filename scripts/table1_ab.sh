@@ -14,32 +14,12 @@ names=() progs=()
 for a in "$@"; do names+=("${a%%=*}"); progs+=("${a#*=}"); done
 bin="$root/build/app/meshemd" data="$root/data/cgal/meshes"
 mkdir -p "$out"
-prep() { [ -f "$out/$1.ply" ] || "$bin" "${@:2}" -o "$out/$1.ply" -q; }
-prep lion_30k subdivide "$data/lion.off" --times 1
-prep octahedron_4k generate octahedron --subdivide 5
-cp -n "$data/fandisk.off" "$out/fandisk.off"
-prep nefertiti_4k subdivide "$data/nefertiti.off" --times 2
-cp -n "$data/mannequin-devil.off" "$out/mannequin-devil.off"
-prep bunny_150k subdivide "$data/bunny00.off" --times 1
-prep cube_6k subdivide "$data/cube.off" --scheme midpoint --times 5
-prep armadillo_416k subdivide "$data/armadillo.off" --times 2
-prep mannequin_52k subdivide "$data/mannequin-devil.off" --times 1
-rows=(
-  "lion_30k.ply|emd|--mu 0.1"
-  "octahedron_4k.ply|fpmd|--t 0.8 --lambda 0.1 --tau 0.3 --mu 0.1"
-  "fandisk.off|fpmd|--t 0.8 --lambda 0.1 --tau 0.3 --mu 0.1"
-  "nefertiti_4k.ply|emd|--mu 0.1 --nu 1.0"
-  "mannequin-devil.off|emd|--mu 0.1"
-  "bunny_150k.ply|emd|--mu 0.1"
-  "cube_6k.ply|fpmd|--t 0.8 --lambda 0.1 --tau 0.3 --mu 0.1"
-  "armadillo_416k.ply|fpmd|--t 0.6 --tau 0.6 --mu 0.1"
-  "mannequin_52k.ply|fpmd|--t 0.6 --tau 0.6 --mu 0.1 --nu 1.0"
-)
+source "$root/scripts/table1_rows.sh"  # prepares the meshes; rows: fig|mesh|method|options|paper...
 log="$out/ab.jsonl"
 : > "$log"
 for ((r = 1; r <= rounds; ++r)); do
   for row in "${rows[@]}"; do
-    IFS='|' read -r mesh method opts <<< "$row"
+    IFS='|' read -r _ mesh method opts _ <<< "$row"
     for k in "${!progs[@]}"; do
       # shellcheck disable=SC2086
       js=$("${progs[$k]}" "$out/$mesh" "$method" $opts --repeat 3)

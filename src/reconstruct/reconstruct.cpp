@@ -38,12 +38,10 @@ std::string ReconstructionOptions::validate() const {
 
 SurfaceReconstructor::SurfaceReconstructor(const Mesh& mesh, const SurfaceOperators& ops,
                                            const ReconstructionOptions& options, const DecompositionContext* context)
-    : options_(options), V_(mesh.V), N_(ops.normals), L_(ops.L), solver_([&] {
-        const detail::ExecutionScope execution(options.execution);
-        return std::make_unique<SparseCholesky>(SparseCholesky::ordering_for(options.ordering));
-      }()) {
+    : options_(options), V_(mesh.V), N_(ops.normals), L_(ops.L) {
   if (const std::string why = options.validate(); !why.empty()) throw InvalidInput(why);
   const detail::ExecutionScope execution(options.execution);
+  solver_ = std::make_unique<SparseCholesky>(SparseCholesky::ordering_for(options.ordering));
   if (mesh.V.rows() != ops.L.rows()) throw InvalidInput("operators do not belong to this mesh");
   const Eigen::Index n = mesh.V.rows();
   Lt_ = L_.transpose();
