@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -21,6 +22,82 @@ void add_common_options(CLI::App* cmd, CommonOptions& common, bool writes_mesh) 
   if (writes_mesh) cmd->add_flag("--ascii", common.ascii, "Write ASCII instead of binary PLY/STL");
 }
 
+RunContext& run_context() {
+  static RunContext context;
+  return context;
+}
+
+std::size_t parse_memory_size(const std::string& option, const std::string& text) {
+  if (text == "none" || text == "0") return 0;
+  size_t used = 0;
+  double v = -1;
+  try {
+    v = std::stod(text, &used);
+  } catch (...) {
+    used = 0;
+  }
+  double unit = 1;
+  const std::string suffix = text.substr(used);
+  if (suffix == "k" || suffix == "K")
+    unit = 1e3;
+  else if (suffix == "m" || suffix == "M")
+    unit = 1e6;
+  else if (suffix == "g" || suffix == "G")
+    unit = 1e9;
+  else if (suffix == "t" || suffix == "T")
+    unit = 1e12;
+  else if (!suffix.empty())
+    used = 0;
+  if (used == 0 || !(v > 0) || !(v * unit < 1e18))
+    throw InvalidInput(option + " " + text + ": expected a size such as 8G, 500M or 2000000 (bytes), or none");
+  return static_cast<std::size_t>(v * unit);
+}
+
+std::string default_max_memory() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+  if (pages <= 0 || page <= 0) return "none";
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.1fG", 0.8 * static_cast<double>(pages) * static_cast<double>(page) / 1e9);
+  return buf;
+}
+
+void check_valid(const std::string& why) {
+  if (why.empty()) return;
+  static const std::pair<const char*, const char*> kFlags[] = {
+      {"levels", "--levels"},
+      {"sd_threshold", "--sd"},
+      {"max_sift", "--max-sift"},
+      {"mu", "--mu"},
+      {"nu", "--nu"},
+      {"t", "--t"},
+      {"tau", "--tau"},
+      {"lambda", "--lambda"},
+      {"passes", "--passes"},
+      {"vertex_update_iterations", "--vertex-update"},
+      {"vertex_update_normal_iterations", "--vertex-update-normals"},
+      {"vertex_update_normal_sigma", "--vertex-update-sigma"},
+      {"vertex_update_sigma_scale", "--vertex-update-sigma-scale"},
+      {"vertex_update_sigma_floor", "--vertex-update-sigma-floor"},
+      {"dihedral_degrees", "--angle"},
+      {"normal_iterations", "--normal-iterations"},
+      {"normal_sigma", "--normal-sigma"},
+      {"min_support", "--min-support"}};
+  const std::string field = why.substr(0, why.find(' '));
+  for (const auto& [name, flag] : kFlags)
+    if (field == name) throw InvalidInput(flag + why.substr(field.size()));
+  throw InvalidInput(why);
+}
+
+MeshFile read_input(const std::string& path, const CommonOptions&, bool needs_faces) {
+  if (run_context().input.empty()) run_context().input = path;
+  MeshFile file = read_mesh(path);
+  for (const std::string& w : file.report.warnings)
+    std::fprintf(stderr, "meshemd: warning: %s: %s\n", path.c_str(), w.c_str());
+  if (needs_faces && file.mesh.num_faces() == 0)
+    throw IOError(path + ": the file has no faces (a point cloud); this command needs a triangle mesh");
+  return file;
+}
+
 nlohmann::json read_report_json(const ReadReport& r) {
   return {{"format", r.format},
           {"binary", r.binary},
@@ -28,7 +105,8 @@ nlohmann::json read_report_json(const ReadReport& r) {
           {"degenerate_faces_removed", r.degenerate_faces_removed},
           {"duplicate_faces_removed", r.duplicate_faces_removed},
           {"unreferenced_vertices", r.unreferenced_vertices},
-          {"welded_vertices", r.welded_vertices}};
+          {"welded_vertices", r.welded_vertices},
+          {"warnings", r.warnings}};
 }
 
 nlohmann::json start_report(const std::string& command, const std::string& input, const MeshFile& file) {
@@ -61,7 +139,8 @@ std::string non_finite_number(const nlohmann::json& j, const std::string& at) {
 }
 }  // namespace
 
-void emit(const nlohmann::json& report) {
+void emit(nlohmann::json report) {
+  report["warnings"] = run_context().diagnostics.warnings();
   if (const std::string at = non_finite_number(report, "report"); !at.empty())
     throw SolverError(at + " is not a finite number (the input's scale is out of range?)");
   std::cout << report.dump(2) << std::endl;
@@ -159,6 +238,18 @@ std::string StagedOutputs::stage(const std::string& final) {
   return staged;
 }
 
+void StagedOutputs::write_mesh(const std::string& final, const Mesh& mesh, const WriteOptions& options) {
+  const std::string staged = stage(final);
+  try {
+    meshemd::write_mesh(staged, mesh, options);
+  } catch (const IOError& e) {
+    std::string what = e.what();
+    for (size_t at = what.find(staged); at != std::string::npos; at = what.find(staged, at + final.size()))
+      what.replace(at, staged.size(), final);
+    throw IOError(what);
+  }
+}
+
 void StagedOutputs::commit() {
   for (const auto& [staged, final] : files_) {
     std::error_code ec;
@@ -168,7 +259,11 @@ void StagedOutputs::commit() {
   files_.clear();
 }
 
-StageTimer make_timer(const CommonOptions& common) { return StageTimer(!common.quiet && stderr_is_terminal()); }
+StageTimer make_timer(const CommonOptions& common) {
+  StageTimer timer(!common.quiet && stderr_is_terminal());
+  timer.on_start([](const std::string& stage) { run_context().step = stage; });
+  return timer;
+}
 
 }  // namespace meshemd::cli
 
@@ -185,7 +280,7 @@ ReconstructionTarget ReconstructionFlags::parsed_target() const { return parse_r
 ReconstructionOptions ReconstructionFlags::parsed_options() const {
   ReconstructionOptions o = options;
   o.boundary_rows = parse_boundary_rows(boundary_rows);
-  if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
+  check_valid(o.validate());
   return o;
 }
 

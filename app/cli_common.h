@@ -5,6 +5,7 @@
 #include <string>
 
 #include "meshemd/io/mesh_io.h"
+#include "meshemd/util/diagnostics.h"
 #include "meshemd/util/progress.h"
 
 namespace meshemd::cli {
@@ -17,11 +18,36 @@ struct CommonOptions {
 
 void add_common_options(CLI::App* cmd, CommonOptions& common, bool writes_mesh);
 
+// What the running command works on, for errors that arise inside a computation (out of
+// memory, a failed factorisation): the first input read and the stage the timer is in.
+struct RunContext {
+  std::string input;
+  std::string step;
+  Diagnostics diagnostics;  // the library's numerical fallbacks (the policy points here)
+};
+RunContext& run_context();
+
+// "8G", "500M", "1.5g", "123456" (bytes) -> bytes; 0 (no limit) for "0" or "none".
+// \throw InvalidInput naming `option` for anything else.
+std::size_t parse_memory_size(const std::string& option, const std::string& text);
+// 80 % of the physical memory, as parse_memory_size() reads it ("19.2G"), or "none" if unknown.
+std::string default_max_memory();
+
+// Throws InvalidInput(why) unless why is empty, with a library options field that leads the
+// message (validate()'s "mu must be ...") replaced by the command-line option that sets it
+// ("--mu must be ...").
+void check_valid(const std::string& why);
+
+// read_mesh, with the reader's warnings on stderr ("meshemd: warning: PATH: ...", --quiet or
+// not: they are no progress; also in the report's "read" object), and a mesh without faces refused when
+// the command processes a surface.
+MeshFile read_input(const std::string& path, const CommonOptions& common, bool needs_faces = true);
+
 // A report that every command fills in: command, input, sizes, parameters, timings.
 nlohmann::json start_report(const std::string& command, const std::string& input, const MeshFile& file);
 nlohmann::json read_report_json(const ReadReport& r);
 void add_timings(nlohmann::json& report, const StageTimer& timer);
-void emit(const nlohmann::json& report);  // pretty JSON on stdout
+void emit(nlohmann::json report);  // pretty JSON on stdout, with the run's "warnings"
 
 // Checks every output before any work: none is one of the inputs (every path the command reads,
 // compared by file identity: device and inode, links resolved), no two are the same file, none
@@ -49,12 +75,13 @@ class StagedOutputs {
   StagedOutputs(const StagedOutputs&) = delete;
   StagedOutputs& operator=(const StagedOutputs&) = delete;
   ~StagedOutputs();
-  // The staged path to write `final` to.
-  std::string stage(const std::string& final);
+  // Writes the mesh to a staged file for `final`; errors name `final`, not the staged file.
+  void write_mesh(const std::string& final, const Mesh& mesh, const WriteOptions& options);
   // Renames every staged file into place, in the order staged.
   void commit();
 
  private:
+  std::string stage(const std::string& final);              // the staged path to write `final` to
   std::vector<std::pair<std::string, std::string>> files_;  // staged, final
 };
 

@@ -43,7 +43,7 @@ Runner register_decompose(CLI::App& app) {
   add_reconstruction_options(cmd, o->rec);
   add_common_options(cmd, o->common, true);
   return [o]() {
-    if (const std::string why = o->emd.validate(); !why.empty()) throw InvalidInput(why);
+    check_valid(o->emd.validate());
     // Every output before any work: the fields mesh and, with --meshes, one mesh per IMF (at
     // most --levels) and the residue's, all written at the end or none.
     const std::string stem = stem_of(o->input);
@@ -64,14 +64,14 @@ Runner register_decompose(CLI::App& app) {
     require_ply_output(o->output);  // (the level meshes are PLY by name)
     check_outputs(outputs, {o->input, features_file(o->features)});
     StagedOutputs staged;
-    if (const std::string why = o->emd.validate(); !why.empty()) throw InvalidInput(why);
+    check_valid(o->emd.validate());
     o->fpmd.levels = o->emd.levels;
-    if (const std::string why = o->fpmd.validate(); !why.empty()) throw InvalidInput(why);
+    check_valid(o->fpmd.validate());
     const ReconstructionOptions ro = o->rec.parsed_options();
     const ReconstructionTarget target = o->rec.parsed_target();
     StageTimer timer = make_timer(o->common);
     timer.start("read");
-    const MeshFile file = read_mesh(o->input);
+    const MeshFile file = read_input(o->input, o->common);
     const Mesh& mesh = file.mesh;
     timer.start("operators");
     const SurfaceOperators ops = build_surface_operators(mesh);
@@ -129,7 +129,7 @@ Runner register_decompose(CLI::App& app) {
         wo.fields.push_back({"feature", mark});
       }
       wo.color_field = "signal";
-      write_mesh(staged.stage(o->output), mesh, wo);
+      staged.write_mesh(o->output, mesh, wo);
       if (!o->meshes.empty()) {
         timer.start("reconstruct");
         const SurfaceReconstructor rec(mesh, ops, ro, &context);
@@ -137,7 +137,7 @@ Runner register_decompose(CLI::App& app) {
           WriteOptions mw = wo;
           mw.fields = {{"signal", sig}};
           mw.color_field = "signal";
-          write_mesh(staged.stage(level_mesh(name)), Mesh{rec.reconstruct(sig, target), mesh.F}, mw);
+          staged.write_mesh(level_mesh(name), Mesh{rec.reconstruct(sig, target), mesh.F}, mw);
         };
         for (size_t k = 0; k < d.imfs.size(); ++k)
           write_signal_mesh(d.imfs[k] + d.residue, "imf" + std::to_string(k + 1));
@@ -156,7 +156,7 @@ Runner register_decompose(CLI::App& app) {
           wo.fields.push_back({std::string(1, axis[c]) + "_imf" + std::to_string(k + 1), a.imfs[k]});
         wo.fields.push_back({std::string(1, axis[c]) + "_residue", a.residue});
       }
-      write_mesh(staged.stage(o->output), mesh, wo);
+      staged.write_mesh(o->output, mesh, wo);
       if (!o->meshes.empty()) {
         const int K = d.levels();
         WriteOptions mw;
@@ -165,9 +165,9 @@ Runner register_decompose(CLI::App& app) {
         for (int k = 1; k <= K; ++k) {
           Eigen::MatrixXd V = R;
           for (int c = 0; c < 3; ++c) V.col(c) += d.axis[static_cast<size_t>(c)].imfs[static_cast<size_t>(k - 1)];
-          write_mesh(staged.stage(level_mesh("coords_imf" + std::to_string(k))), Mesh{V, mesh.F}, mw);
+          staged.write_mesh(level_mesh("coords_imf" + std::to_string(k)), Mesh{V, mesh.F}, mw);
         }
-        write_mesh(staged.stage(level_mesh("coords_residue")), Mesh{R, mesh.F}, mw);
+        staged.write_mesh(level_mesh("coords_residue"), Mesh{R, mesh.F}, mw);
       }
       r["decomposition"] = {{"x", decomposition_json(d.axis[0])},
                             {"y", decomposition_json(d.axis[1])},

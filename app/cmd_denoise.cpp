@@ -40,10 +40,10 @@ Runner register_features(CLI::App& app) {
     else
       check_output_paths({o->output}, {o->input});
     o->f.method = parse_feature_method(o->method);
-    if (const std::string why = o->f.validate(); !why.empty()) throw InvalidInput(why);
+    check_valid(o->f.validate());
     StageTimer timer = make_timer(o->common);
     timer.start("read");
-    const MeshFile file = read_mesh(o->input);
+    const MeshFile file = read_input(o->input, o->common);
     timer.start("features");
     const MeshTopology t = build_topology(file.mesh);
     const std::vector<int> feat = detect_features(file.mesh, t, o->f);
@@ -84,14 +84,14 @@ Runner register_noise(CLI::App& app) {
   cmd->add_option("input", o->input, "Input mesh")->required();
   cmd->add_option("-o,--output", o->output, "Output mesh")->required();
   cmd->add_option("--sigma", o->n.sigma, "K: noise standard deviation in mean edge lengths")->required();
-  cmd->add_option("--seed", o->n.seed, "Random seed")->capture_default_str();
+  cmd->add_option("--seed", o->n.seed, "Random seed")->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_flag("--along-normal", o->n.along_normal, "Displace along vertex normals instead of isotropically");
   add_common_options(cmd, o->common, true);
   return [o]() {
     check_output(o->output, {o->input});
     StageTimer timer = make_timer(o->common);
     timer.start("read");
-    const MeshFile file = read_mesh(o->input);
+    const MeshFile file = read_input(o->input, o->common);
     timer.start("noise");
     const Mesh noisy = add_gaussian_noise(file.mesh, o->n);
     timer.start("write");
@@ -126,8 +126,8 @@ Runner register_compare(CLI::App& app) {
   return [o]() {
     StageTimer timer = make_timer(o->common);
     timer.start("read");
-    const MeshFile a = read_mesh(o->result);
-    const MeshFile b = read_mesh(o->reference);
+    const MeshFile a = read_input(o->result, o->common);
+    const MeshFile b = read_input(o->reference, o->common);
     if (a.mesh.num_vertices() != b.mesh.num_vertices() || a.mesh.F != b.mesh.F)
       throw InvalidInput(o->result + ": connectivity differs from " + o->reference);
     timer.start("compare");
@@ -238,13 +238,13 @@ Runner register_denoise(CLI::App& app) {
     check_output(o->output, {o->input, features_file(o->features)});
     o->d.update_normals = !o->no_normal_update;
     o->d.target = parse_reconstruction_target(o->target);
-    if (const std::string why = o->d.validate(); !why.empty()) throw InvalidInput(why);
+    check_valid(o->d.validate());
     if (o->b.iterations < 0 || o->b.iterations > 1000) throw InvalidInput("--iterations must be from 0 to 1000");
     if (!(o->b.sigma_c > 0) || !(o->b.sigma_s > 0) || !std::isfinite(o->b.sigma_c) || !std::isfinite(o->b.sigma_s))
       throw InvalidInput("--sigma-c and --sigma-s must be finite numbers > 0");
     StageTimer timer = make_timer(o->common);
     timer.start("read");
-    const MeshFile file = read_mesh(o->input);
+    const MeshFile file = read_input(o->input, o->common);
     std::vector<int> given;
     if (o->features == "auto")
       o->d.features = FeatureSource::Auto;

@@ -1,5 +1,7 @@
 // meshemd filter IN -o OUT --gains 1,2.5,1 | --preset NAME: filter design (Eq. 19), globally or
 // in a region (Fig. 10). One decomposition and one factorisation serve all requested filters.
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -54,12 +56,27 @@ Runner register_filter(CLI::App& app) {
   add_common_options(cmd, o->common, true);
   return [o, cmd, gains_option, preset_option]() {
     // Filters requested, in the order given on the command line, validated before any work.
+    check_valid(o->emd.validate());
+    // One gain per IMF: a tuple of another length is a mistake (the paper's tuples have N).
+    auto check_count = [&](const std::string& flag, const std::string& value, const std::vector<double>& g) {
+      if (g.size() != static_cast<size_t>(o->emd.levels))
+        throw InvalidInput(flag + " " + value + ": " + std::to_string(g.size()) + " gains for --levels " +
+                           std::to_string(o->emd.levels) + " (give one gain per IMF)");
+    };
+    auto gains_of = [](const std::string& flag, const std::string& text) {
+      try {
+        return parse_gains(text);
+      } catch (const InvalidInput& e) {
+        throw InvalidInput(flag + ": " + e.what());
+      }
+    };
     std::vector<std::pair<std::string, std::vector<double>>> filters;
     size_t next_gains = 0, next_preset = 0;
     for (const CLI::Option* opt : cmd->parse_order()) {
       if (opt == gains_option && next_gains < o->gains.size()) {
         const std::string& g = o->gains[next_gains++];
-        filters.push_back({g, parse_gains(g)});
+        filters.push_back({g, gains_of("--gains", g)});
+        check_count("--gains", g, filters.back().second);
       } else if (opt == preset_option && next_preset < o->presets.size()) {
         const std::string& p = o->presets[next_preset++];
         filters.push_back({p, preset_gains(p, o->emd.levels)});
@@ -69,11 +86,19 @@ Runner register_filter(CLI::App& app) {
       throw InvalidInput("--gains and --preset take one value each time they are given");
     if (filters.empty()) throw InvalidInput("give at least one --gains or --preset");
     std::vector<double> outside(static_cast<size_t>(o->emd.levels), 1.0);
-    if (!o->outside_gains.empty()) outside = parse_gains(o->outside_gains);
+    if (!o->outside_gains.empty()) {
+      outside = gains_of("--outside-gains", o->outside_gains);
+      check_count("--outside-gains", o->outside_gains, outside);
+    }
     if (!o->outside_preset.empty()) outside = preset_gains(o->outside_preset, o->emd.levels);
     const int regions = (!o->region_vertices.empty()) + (!o->region_sphere.empty()) + (!o->region_field.empty());
     if (regions > 1) throw InvalidInput("give at most one of --region-vertices, --region-sphere, --region-field");
-    if (const std::string why = o->emd.validate(); !why.empty()) throw InvalidInput(why);
+    if (!o->region_sphere.empty() && (!std::all_of(o->region_sphere.begin(), o->region_sphere.end(), [](double x) {
+          return std::isfinite(x);
+        }) || !(o->region_sphere[3] > 0)))
+      throw InvalidInput("--region-sphere takes cx,cy,cz,r: finite numbers with a radius r > 0");
+    if (!(o->blend_width >= 0) || !std::isfinite(o->blend_width))
+      throw InvalidInput("--blend-width must be a finite number >= 0 (mean edge lengths)");
     const ReconstructionOptions ro = o->rec.parsed_options();
     const ReconstructionTarget target = o->rec.parsed_target();
     std::vector<std::string> outputs;
@@ -92,7 +117,7 @@ Runner register_filter(CLI::App& app) {
 
     StageTimer timer = make_timer(o->common);
     timer.start("read");
-    const MeshFile file = read_mesh(o->input);
+    const MeshFile file = read_input(o->input, o->common);
     const Mesh& mesh = file.mesh;
     timer.start("operators");
     const SurfaceOperators ops = build_surface_operators(mesh);
@@ -108,11 +133,23 @@ Runner register_filter(CLI::App& app) {
       } else {
         const size_t colon = o->region_field.rfind(':');
         if (colon == std::string::npos) throw InvalidInput("--region-field expects FILE.ply:NAME");
-        const MeshFile wf = read_mesh(o->region_field.substr(0, colon));
+        const MeshFile wf = read_input(o->region_field.substr(0, colon), o->common, false);
         if (wf.mesh.num_vertices() != mesh.num_vertices())
           throw InvalidInput(o->region_field.substr(0, colon) + ": vertex count differs from " + o->input);
         weights = wf.field(o->region_field.substr(colon + 1)).values.cwiseMax(0.0).cwiseMin(1.0);
       }
+      // A region without a vertex would return the outside filter everywhere: surely a mistake
+      // (the blend zone alone does not count: it fades out from the region).
+      bool empty = !(weights.maxCoeff() > 0);
+      if (!o->region_sphere.empty()) {
+        const Eigen::RowVector3d c(o->region_sphere[0], o->region_sphere[1], o->region_sphere[2]);
+        empty = !((mesh.V.rowwise() - c).rowwise().norm().array() <= o->region_sphere[3]).any();
+      }
+      if (empty)
+        throw InvalidInput(std::string(!o->region_vertices.empty() ? "--region-vertices"
+                                       : !o->region_sphere.empty() ? "--region-sphere"
+                                                                   : "--region-field") +
+                           ": the region holds no vertex of " + o->input);
     }
     WriteOptions wo;
     wo.binary = !o->common.ascii;
@@ -139,7 +176,7 @@ Runner register_filter(CLI::App& app) {
           wo.fields = {{"signal", s2}};
           wo.color_field = "signal";
         }
-        write_mesh(staged.stage(outputs[i]), out, wo);
+        staged.write_mesh(outputs[i], out, wo);
         const DisplacementStats ds = displacement_stats(mesh.V, out.V, ops.boundary_vertices);
         results.push_back({{"filter", filters[i].first},
                            {"gains", filters[i].second},
@@ -155,7 +192,7 @@ Runner register_filter(CLI::App& app) {
         const Mesh out{regions ? apply_local_gains(d, blend_gains(weights, filters[i].second, outside))
                                : apply_gains(d, filters[i].second),
                        mesh.F};
-        write_mesh(staged.stage(outputs[i]), out, wo);
+        staged.write_mesh(outputs[i], out, wo);
         const DisplacementStats ds = displacement_stats(mesh.V, out.V, ops.boundary_vertices);
         results.push_back({{"filter", filters[i].first},
                            {"gains", filters[i].second},

@@ -21,7 +21,7 @@ Runner register_info(CLI::App& app) {
   return [o]() {
     StageTimer timer = make_timer(o->common);
     timer.start("read");
-    const MeshFile file = read_mesh(o->input);
+    const MeshFile file = read_input(o->input, o->common, false);
     timer.start("topology");
     const SurfaceOperators ops = build_surface_operators(file.mesh);
     timer.stop();
@@ -47,6 +47,7 @@ Runner register_info(CLI::App& app) {
                                {"polygons_triangulated", file.report.polygons_triangulated},
                                {"zero_area_triangles", ops.degenerate_triangles},
                                {"nonmanifold_edges", t.num_nonmanifold_edges},
+                               {"nonmanifold_vertices", t.num_nonmanifold_vertices},
                                {"inconsistently_oriented_edges", t.num_inconsistent_edges}};
     r["problems"] = problems;
     add_timings(r, timer);

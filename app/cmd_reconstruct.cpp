@@ -36,12 +36,12 @@ Runner register_reconstruct(CLI::App& app) {
   return [o]() {
     check_output(o->output, {o->input, o->fields});
     o->rec.boundary_rows = parse_boundary_rows(o->boundary_rows);
-    if (const std::string why = o->rec.validate(); !why.empty()) throw InvalidInput(why);
+    check_valid(o->rec.validate());
     const ReconstructionTarget target = parse_reconstruction_target(o->target);
     StageTimer timer = make_timer(o->common);
     timer.start("read");
-    const MeshFile file = read_mesh(o->input);
-    const MeshFile fields = read_mesh(o->fields);
+    const MeshFile file = read_input(o->input, o->common);
+    const MeshFile fields = read_input(o->fields, o->common, false);
     if (fields.mesh.num_vertices() != file.mesh.num_vertices())
       throw InvalidInput(o->fields + ": has " + std::to_string(fields.mesh.num_vertices()) + " vertices but " +
                          o->input + " has " + std::to_string(file.mesh.num_vertices()));

@@ -27,13 +27,13 @@ Runner register_transfer(CLI::App& app) {
   add_common_options(cmd, o->common, true);
   return [o]() {
     check_output(o->output, {o->source, o->target});
-    if (const std::string why = o->emd.validate(); !why.empty()) throw InvalidInput(why);
+    check_valid(o->emd.validate());
     const ReconstructionOptions ro = o->rec.parsed_options();
     const ReconstructionTarget target = o->rec.parsed_target();
     StageTimer timer = make_timer(o->common);
     timer.start("read");
-    const MeshFile src = read_mesh(o->source);
-    const MeshFile dst = read_mesh(o->target);
+    const MeshFile src = read_input(o->source, o->common);
+    const MeshFile dst = read_input(o->target, o->common);
     if (src.mesh.num_vertices() != dst.mesh.num_vertices())
       throw InvalidInput(o->target + ": has " + std::to_string(dst.mesh.num_vertices()) + " vertices, " + o->source +
                          " has " + std::to_string(src.mesh.num_vertices()) +

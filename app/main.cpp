@@ -5,11 +5,14 @@
 #include <cstdio>
 #include <exception>
 #include <map>
+#include <new>
 #include <string>
 #include <vector>
 
+#include "cli_common.h"
 #include "commands.h"
 #include "environment.h"
+#include "meshemd/errors.h"
 #include "meshemd/execution_policy.h"
 #include "meshemd/runtime/process_runtime.h"
 
@@ -42,9 +45,14 @@ int main(int argc, char** argv) {
     return 1;
   }
   meshemd::runtime::install(setup.runtime);
-  const meshemd::ScopedExecutionPolicy policy(setup.policy);
   CLI::App app{"meshemd: Empirical Mode Decomposition of triangle meshes (Hu, Wang, Qin 2014)"};
   app.require_subcommand(1);
+  app.fallthrough();  // --max-memory also after the command's name
+  std::string max_memory = meshemd::cli::default_max_memory();
+  app.add_option("--max-memory", max_memory,
+                 "Largest memory one factorisation may take (e.g. 8G, 500M; default 80% of the physical memory): "
+                 "larger problems are refused before they are allocated")
+      ->capture_default_str();
   app.set_version_flag("--version", "meshemd 0.1.0");
   std::map<std::string, meshemd::cli::Runner> runners;
   runners["info"] = meshemd::cli::register_info(app);
@@ -78,7 +86,41 @@ int main(int argc, char** argv) {
     return 1;
   }
   try {
+    setup.policy.max_factor_bytes = meshemd::cli::parse_memory_size("--max-memory", max_memory);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "meshemd: error: %s\n", e.what());
+    return 1;
+  }
+  meshemd::cli::RunContext& run = meshemd::cli::run_context();
+  setup.policy.diagnostics = &run.diagnostics;
+  const meshemd::ScopedExecutionPolicy policy(setup.policy);
+  // The library's numerical fallbacks, on stderr once the command is done (in --json reports too).
+  struct PrintWarnings {
+    const meshemd::Diagnostics& d;
+    ~PrintWarnings() {
+      for (const std::string& w : d.warnings()) std::fprintf(stderr, "meshemd: warning: %s\n", w.c_str());
+    }
+  } print_warnings{run.diagnostics};
+  // Where the input and the step are known, errors that arise inside a computation say which.
+  auto where = [&run]() {
+    std::string w = run.input.empty() ? std::string() : run.input + ": ";
+    if (!run.step.empty()) w += "during '" + run.step + "': ";
+    return w;
+  };
+  try {
     for (auto* sub : app.get_subcommands()) return runners.at(sub->get_name())();
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr,
+                 "meshemd: error: %sout of memory (the mesh is too large for this machine; a smaller mesh, fewer "
+                 "levels, or a lower --max-memory to fail earlier)\n",
+                 where().c_str());
+    return 1;
+  } catch (const meshemd::SolverError& e) {
+    std::fprintf(stderr, "meshemd: error: %s%s\n", where().c_str(), e.what());
+    return 1;
+  } catch (const meshemd::ResourceError& e) {
+    std::fprintf(stderr, "meshemd: error: %s%s\n", where().c_str(), e.what());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "meshemd: error: %s\n", e.what());
     return 1;

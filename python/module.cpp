@@ -322,6 +322,8 @@ PYBIND11_MODULE(meshemd, m) {
       if (p) std::rethrow_exception(p);
     } catch (const meshemd::IOError& e) {
       PyErr_SetString(PyExc_OSError, e.what());
+    } catch (const meshemd::ResourceError& e) {
+      PyErr_SetString(PyExc_MemoryError, e.what());
     }
   });
 
@@ -336,6 +338,8 @@ PYBIND11_MODULE(meshemd, m) {
       .def_readwrite("parallel_ordering", &ExecutionPolicy::parallel_ordering)
       .def_readwrite("background_analysis", &ExecutionPolicy::background_analysis)
       .def_readwrite("wide_supernodes", &ExecutionPolicy::wide_supernodes)
+      .def_readwrite("max_factor_bytes", &ExecutionPolicy::max_factor_bytes,
+                     "Bytes one Cholesky factor may take (0: no limit); beyond it MemoryError before allocating")
       .def_static("owning_process", &ExecutionPolicy::owning_process);
 
   m.def(

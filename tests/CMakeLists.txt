@@ -81,3 +81,10 @@ if(MESHEMD_BUILD_PYTHON)
             MESHEMD_DATA_DIR=${PROJECT_SOURCE_DIR}/data/cgal/meshes
             ${MESHEMD_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
 endif()
+
+# The generated bad-input corpus (tests/bad_inputs/corpus.py): truncations, header lies, bad values
+# and indices, odd topology, special files, outputs and option ranges, one line per entry.
+add_test(NAME bad_input_corpus
+  COMMAND ${CMAKE_COMMAND} -E env MESHEMD=$<TARGET_FILE:meshemd_cli>
+          /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/bad_inputs/corpus.py)
+set_tests_properties(bad_input_corpus PROPERTIES TIMEOUT 300)

@@ -2,8 +2,11 @@
 // problem reports and clear errors.
 #include <gtest/gtest.h>
 
+#include <cctype>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "test_helpers.h"
 
@@ -205,4 +208,116 @@ TEST(IO, FailedWriteLeavesNothingBehind) {
   EXPECT_FALSE(std::filesystem::exists(p));
   for (const auto& e : std::filesystem::directory_iterator(MESHEMD_TMP_DIR))
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+namespace {
+std::string read_error(const std::string& path) {
+  try {
+    read_mesh(path);
+  } catch (const IOError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+std::string ascii_stl(const std::vector<std::string>& facets, bool end = true) {
+  std::string s = "solid t\n";
+  for (const std::string& f : facets) s += "facet normal 0 0 1\nouter loop\n" + f + "endloop\nendfacet\n";
+  return end ? s + "endsolid t\n" : s;
+}
+}  // namespace
+
+TEST(IO, AsciiStlIsStrictAndWeldsCorners) {
+  const std::string tri = "vertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n",
+                    tri2 = "vertex 1 0 0\nvertex 1 1 0\nvertex 0 1 0\n";
+  const std::string ok = tmp_path("ok_ascii.stl");
+  write_text(ok, ascii_stl({tri, tri2}));
+  const MeshFile f = read_mesh(ok);
+  EXPECT_EQ(f.mesh.num_vertices(), 4);  // 6 corners, 2 shared
+  EXPECT_EQ(f.mesh.num_faces(), 2);
+  EXPECT_EQ(f.report.welded_vertices, 2);
+  // Upper-case keywords are the same file.
+  std::string upper = ascii_stl({tri, tri2});
+  for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  write_text(tmp_path("upper.stl"), upper);
+  EXPECT_EQ(read_mesh(tmp_path("upper.stl")).mesh.num_faces(), 2);
+
+  const std::pair<std::string, std::string> bad[] = {
+      {ascii_stl({"vertex 0 0 0\nvertex 1 0 nan\nvertex 0 1 0\n"}), ":5: bad vertex value 'nan'"},
+      {ascii_stl({"vertex 0 0 0\nvertex 1 0 x\nvertex 0 1 0\n"}), ":5: bad vertex value 'x'"},
+      {ascii_stl({"vertex 0 0 0\nvertex 1 0 1e400\nvertex 0 1 0\n"}), ":5: bad vertex value"},
+      {ascii_stl({tri + "vertex 1 1 0\n"}), "more than 3 vertices"},
+      {ascii_stl({"vertex 0 0 0\nvertex 1 0 0\n"}), ":6: expected 'vertex'"},
+      {ascii_stl({tri}, false), "without 'endsolid'"},
+  };
+  for (const auto& [text, expected] : bad) {
+    const std::string p = tmp_path("bad_ascii.stl");
+    write_text(p, text);
+    const std::string m = read_error(p);
+    EXPECT_NE(m.find("bad_ascii.stl"), std::string::npos) << m;
+    EXPECT_NE(m.find(expected), std::string::npos) << m << " / expected " << expected;
+  }
+}
+
+TEST(IO, BinaryStlWithANonFiniteCornerIsRefused) {
+  // The last facet's corner NaN: OpenMesh's welding alone would merge it onto another vertex.
+  const std::string p = tmp_path("nan_bin.stl");
+  write_mesh(p, icosphere(1));
+  std::string bytes;
+  {
+    std::ifstream in(p, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(bytes.data() + bytes.size() - 2 - 4, &nan, 4);
+  write_text(p, bytes);
+  EXPECT_NE(read_error(p).find("non-finite"), std::string::npos);
+}
+
+TEST(IO, OffWithMoreFacesThanItsHeaderIsRefused) {
+  const std::string p = tmp_path("more_faces.off");
+  write_text(p, "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 1 3 2\n");
+  const std::string m = read_error(p);
+  EXPECT_NE(m.find("more_faces.off:8:"), std::string::npos) << m;
+  EXPECT_NE(m.find("header's counts are wrong"), std::string::npos) << m;
+  write_text(p, "OFF\n3 1 0\n0 0 0\n1 0 inf\n0 1 0\n3 0 1 2\n");
+  EXPECT_NE(read_error(p).find(":4: bad vertex coordinate 'inf'"), std::string::npos);
+}
+
+TEST(IO, PlyHeaderEndsAtItsOwnLineAndFaceListsAreFoundOrRefused) {
+  const std::string head = "ply\nformat ascii 1.0\n";
+  const std::string body = "0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 1 3 2\n";
+  const std::string verts = "element vertex 4\nproperty double x\nproperty double y\nproperty double z\n";
+  const std::string p = tmp_path("struct.ply");
+  // 'end_header' inside a comment is no end of the header.
+  write_text(p, head + "comment the end_header line follows\n" + verts +
+                    "element face 2\nproperty list uchar int vertex_indices\nend_header\n" + body);
+  EXPECT_EQ(read_mesh(p).mesh.num_faces(), 2);
+  // One integer list under another name: read, with a warning.
+  write_text(p, head + verts + "element face 2\nproperty list uchar int vertex_ids\nend_header\n" + body);
+  const MeshFile f = read_mesh(p);
+  EXPECT_EQ(f.mesh.num_faces(), 2);
+  ASSERT_EQ(f.report.warnings.size(), 1u);
+  EXPECT_NE(f.report.warnings[0].find("vertex_ids"), std::string::npos);
+  // No list at all: no faces can be read, which is an error and no point cloud.
+  write_text(p, head + verts + "element face 2\nproperty int a\nend_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n5\n6\n");
+  EXPECT_NE(read_error(p).find("no 'vertex_indices' list"), std::string::npos);
+  // ASCII records are lines: a value missing from a line, or one too many, is an error.
+  write_text(p, head + verts + "element face 2\nproperty list uchar int vertex_indices\nend_header\n" +
+                    "0 0\n0 1 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 1 3 2\n");
+  EXPECT_NE(read_error(p).find("too few values on the line"), std::string::npos) << read_error(p);
+  write_text(p, head + verts + "element face 2\nproperty list uchar int vertex_indices\nend_header\n" +
+                    "0 0 0 7\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 1 3 2\n");
+  EXPECT_NE(read_error(p).find("more values on the line"), std::string::npos);
+  // Data after the last element: the header's counts are wrong.
+  write_text(p, head + verts + "element face 1\nproperty list uchar int vertex_indices\nend_header\n" + body);
+  EXPECT_NE(read_error(p).find("after the last element"), std::string::npos);
+  // A small file whose header declares 4000 properties x 400,000 records is refused before
+  // anything is allocated for them.
+  std::string bomb =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 400000\nproperty float x\nproperty float y\n"
+      "property float z\n";
+  for (int k = 0; k < 4000; ++k) bomb += "property uchar p" + std::to_string(k) + "\n";
+  write_text(p, bomb + "end_header\n" + std::string(400000, '\0'));
+  EXPECT_NE(read_error(p).find("more than the file can hold"), std::string::npos);
 }

@@ -391,3 +391,32 @@ TEST(SpatialOrder, MortonOrderVisitsAlignedBlocksContiguously) {
   EXPECT_EQ(morton_order(same), (std::vector<int>{0, 1, 2, 3, 4}));
   EXPECT_TRUE(morton_order(Eigen::MatrixXd(0, 3)).empty());
 }
+
+TEST(Topology, PinchedVerticesAreNonManifoldVertices) {
+  // A bow-tie: two triangles sharing vertex 0 only.
+  Mesh bowtie;
+  bowtie.V.resize(5, 3);
+  bowtie.V << 0, 0, 0, 1, 0, 0, 1, 1, 0, -1, 0, 0, -1, -1, 0;
+  bowtie.F.resize(2, 3);
+  bowtie.F << 0, 1, 2, 0, 3, 4;
+  EXPECT_EQ(build_topology(bowtie).num_nonmanifold_vertices, 1);
+  EXPECT_EQ(build_topology(bowtie).num_nonmanifold_edges, 0);
+  // Two closed octahedra sharing one vertex: every edge has two faces, one vertex is pinched.
+  const Mesh a = octahedron();
+  Mesh two;
+  two.V.resize(2 * a.num_vertices() - 1, 3);
+  two.V.topRows(a.num_vertices()) = a.V;
+  two.V.bottomRows(a.num_vertices() - 1) = a.V.bottomRows(a.num_vertices() - 1).rowwise() + Eigen::RowVector3d(0, 0, 2);
+  two.F.resize(2 * a.num_faces(), 3);
+  two.F.topRows(a.num_faces()) = a.F;
+  for (int f = 0; f < a.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k)  // vertex 0 shared, the others shifted
+      two.F(a.num_faces() + f, k) = a.F(f, k) == 0 ? 0 : a.F(f, k) + a.num_vertices() - 1;
+  const MeshTopology t = build_topology(two);
+  EXPECT_EQ(t.num_nonmanifold_vertices, 1);
+  EXPECT_EQ(t.num_nonmanifold_edges, 0);
+  EXPECT_EQ(t.num_boundary_edges, 0);
+  // Manifold meshes, closed and open, have none.
+  for (const Mesh& m : {icosphere(3), disk(4, 16), test::load("fandisk.off")})
+    EXPECT_EQ(build_topology(m).num_nonmanifold_vertices, 0);
+}

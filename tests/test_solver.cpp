@@ -20,6 +20,7 @@
 #include "meshemd/linalg/constrained_quadratic.h"
 #include "meshemd/operators/surface_operators.h"
 #include "meshemd/runtime/process_runtime.h"
+#include "meshemd/util/diagnostics.h"
 #include "util/parallel.h"
 
 #ifdef MESHEMD_TEST_OPENMP
@@ -467,4 +468,60 @@ TEST(PublicLinalg, ConstrainedQuadraticEqualsADenseElimination) {
   EXPECT_EQ(q.analyses(), 1);
   EXPECT_EQ(q.factorizations(), 3);
   EXPECT_THROW(q.solve(b, std::vector<char>(3, 0), values), InvalidInput);
+}
+
+TEST(Cholesky, NotPositiveDefiniteByRoundingIsRegularisedAndNoted) {
+  // A 2x2 block [[1, 1], [1, 1 - 1e-12]] (one eigenvalue -5e-13) beside a well-conditioned
+  // diagonal: not positive definite, but well within 1e-10 of the largest diagonal entry.
+  const int n = 6;
+  std::vector<Eigen::Triplet<double>> t{{0, 0, 1.0}, {1, 0, 1.0}, {0, 1, 1.0}, {1, 1, 1.0 - 1e-12}};
+  for (int i = 2; i < n; ++i) t.emplace_back(i, i, 2.0);
+  Eigen::SparseMatrix<double> A(n, n);
+  A.setFromTriplets(t.begin(), t.end());
+  Diagnostics diagnostics;
+  ExecutionPolicy policy;
+  policy.diagnostics = &diagnostics;
+  const ScopedExecutionPolicy scope(policy);
+  SparseCholesky solver;
+  solver.compute(A);
+  EXPECT_TRUE(solver.factorized());
+  EXPECT_DOUBLE_EQ(solver.regularization(), SparseCholesky::kRegularization * 2.0);
+  ASSERT_EQ(diagnostics.warnings().size(), 1u);
+  EXPECT_NE(diagnostics.warnings()[0].find("not positive definite"), std::string::npos);
+  // The factor is the regularised matrix's: it solves (A + δI) x = b.
+  Eigen::SparseMatrix<double> R = A;
+  for (int i = 0; i < n; ++i) R.coeffRef(i, i) += solver.regularization();
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, 1.0, 2.0);
+  const Eigen::VectorXd x = solver.solve(b);
+  // Backward stable: the residual is rounding times |R| |x|, and |x| ~ |b| / δ here.
+  EXPECT_LT((R * x - b).norm(), 1e-4 * b.norm());
+  // A positive definite matrix again: no regularisation.
+  solver.factorize(A + Eigen::SparseMatrix<double>(Eigen::VectorXd::Ones(n).asDiagonal()));
+  EXPECT_EQ(solver.regularization(), 0.0);
+  // Clearly indefinite: an error, not a regularised answer.
+  Eigen::SparseMatrix<double> B = A;
+  B.coeffRef(3, 3) = -1.0;
+  EXPECT_THROW(solver.factorize(B), SolverError);
+  EXPECT_FALSE(solver.factorized());
+}
+
+TEST(Cholesky, AFactorBeyondTheMemoryLimitIsRefusedBeforeItIsAllocated) {
+  const Eigen::SparseMatrix<double> A = two_ring_system(1.0);
+  ExecutionPolicy policy;
+  policy.max_factor_bytes = 1000;  // far below any factor of this system
+  {
+    const ScopedExecutionPolicy scope(policy);
+    SparseCholesky solver;
+    try {
+      solver.analyze(A);
+      FAIL() << "no ResourceError";
+    } catch (const ResourceError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::to_string(A.rows()) + " rows"), std::string::npos) << e.what();
+    }
+  }
+  policy.max_factor_bytes = std::size_t{1} << 40;
+  const ScopedExecutionPolicy scope(policy);
+  SparseCholesky solver;
+  solver.compute(A);
+  EXPECT_TRUE(solver.factorized());
 }

@@ -24,4 +24,11 @@ class SolverError : public std::runtime_error {
   explicit SolverError(const std::string& what) : std::runtime_error(what) {}
 };
 
+/// A computation would need more memory than the execution policy allows
+/// (ExecutionPolicy::max_factor_bytes); refused before the memory is allocated.
+class ResourceError : public std::runtime_error {
+ public:
+  explicit ResourceError(const std::string& what) : std::runtime_error(what) {}
+};
+
 }  // namespace meshemd

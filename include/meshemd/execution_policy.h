@@ -12,9 +12,12 @@
 /// speed-ups beyond these (thread-local random numbers for parallel orderings, inline OpenMP
 /// regions, a retained heap on huge pages) are in the separate target meshemd::runtime
 /// (meshemd/runtime/process_runtime.h), which an executable opts into.
+#include <cstddef>
 #include <optional>
 
 namespace meshemd {
+
+class Diagnostics;
 
 /// Fill-reducing ordering of a symbolic analysis (CHOLMOD only; Eigen's fallback uses AMD).
 enum class Ordering {
@@ -58,6 +61,16 @@ struct ExecutionPolicy {
   /// (fewer, larger BLAS calls: EMD of mannequin-devil 27 % faster, FPMD of mannequin-52k 9 %;
   /// docs/performance.md). false: CHOLMOD's own amalgamation everywhere.
   bool wide_supernodes = true;
+  /// Bytes a single Cholesky factor may take (0: no limit). The symbolic analysis knows the
+  /// factor's size before its numeric values are allocated: beyond the limit the factorisation
+  /// is refused with a ResourceError naming the system's size, instead of running the machine
+  /// out of memory. The factors are the largest allocations of every method (a few coexist:
+  /// the envelope pair, the reconstruction), so this bounds the peak without measuring it. The
+  /// command-line tool sets it from --max-memory (default 80 % of the physical memory).
+  std::size_t max_factor_bytes = 0;
+  /// Where the numerical fallbacks taken are noted (meshemd/util/diagnostics.h; null: not
+  /// noted, the results are the same). Not owned; must outlive the calls made under the policy.
+  Diagnostics* diagnostics = nullptr;
 
   /// The policy of an executable that owns its process (the command-line tool, the
   /// benchmarks): every switch above on.

@@ -13,9 +13,9 @@ namespace meshemd {
 
 std::string EmdOptions::validate() const {
   if (levels < 1 || levels > kMaxLevels) return "levels must be from 1 to " + std::to_string(kMaxLevels);
-  if (!(sd_threshold >= 1e-15) || !std::isfinite(sd_threshold)) return "sd threshold must be a number >= 1e-15";
-  if (!(tie_tolerance >= 0) || !std::isfinite(tie_tolerance)) return "tie tolerance must be >= 0";
-  if (max_sift < 1 || max_sift > kMaxSift) return "max-sift must be from 1 to " + std::to_string(kMaxSift);
+  if (!(sd_threshold >= 1e-15) || !std::isfinite(sd_threshold)) return "sd_threshold must be a number >= 1e-15";
+  if (!(tie_tolerance >= 0) || !std::isfinite(tie_tolerance)) return "tie_tolerance must be a finite number >= 0";
+  if (max_sift < 1 || max_sift > kMaxSift) return "max_sift must be from 1 to " + std::to_string(kMaxSift);
   return {};
 }
 

@@ -18,10 +18,10 @@ namespace meshemd {
 std::string FpmdOptions::validate() const {
   if (levels < 1 || levels > kMaxLevels) return "levels must be from 1 to " + std::to_string(kMaxLevels);
   if (!(t > 0 && t <= 1)) return "t must be in (0, 1]";
-  if (!(tau > 0) || !std::isfinite(tau)) return "tau must be positive";
-  if (!(lambda >= 0) || !std::isfinite(lambda)) return "lambda must be >= 0";
-  if (!(weight_floor > 0 && weight_floor <= 1)) return "weight floor must be in (0, 1]";
-  if (!(tie_tolerance >= 0)) return "tie tolerance must be >= 0";
+  if (!(tau > 0) || !std::isfinite(tau)) return "tau must be a finite number > 0";
+  if (!(lambda >= 0) || !(lambda <= 1e12)) return "lambda must be a number >= 0 and <= 1e12";
+  if (!(weight_floor > 0 && weight_floor <= 1)) return "weight_floor must be in (0, 1]";
+  if (!(tie_tolerance >= 0)) return "tie_tolerance must be >= 0";
   return {};
 }
 

@@ -19,13 +19,15 @@ std::string DenoiseOptions::validate() const {
   if (passes < 1 || passes > 10) return "passes must be from 1 to 10";
   if (vertex_update_iterations < 0 || vertex_update_normal_iterations < 0 || vertex_update_iterations > 1000 ||
       vertex_update_normal_iterations > 1000)
-    return "vertex update iterations must be from 0 to 1000";
+    return vertex_update_iterations < 0 || vertex_update_iterations > 1000
+               ? "vertex_update_iterations must be from 0 to 1000"
+               : "vertex_update_normal_iterations must be from 0 to 1000";
   if (!(vertex_update_normal_sigma > 0) || !std::isfinite(vertex_update_normal_sigma))
-    return "vertex update normal sigma must be positive";
+    return "vertex_update_normal_sigma must be a finite number > 0";
   if (!(vertex_update_sigma_scale >= 0) || !std::isfinite(vertex_update_sigma_scale))
-    return "vertex update sigma scale must be >= 0";
+    return "vertex_update_sigma_scale must be a finite number >= 0";
   if (!(vertex_update_sigma_floor > 0) || !std::isfinite(vertex_update_sigma_floor))
-    return "vertex update sigma floor must be positive";
+    return "vertex_update_sigma_floor must be a finite number > 0";
   return {};
 }
 

@@ -9,6 +9,7 @@
 
 #include "meshemd/errors.h"
 #include "meshemd/io/atomic_file.h"
+#include "meshemd/io/mesh_io.h"
 #include "meshemd/operators/vertex_normals.h"
 #include "util/parallel.h"
 #include "util/spatial_order.h"
@@ -23,10 +24,10 @@ FeatureMethod parse_feature_method(const std::string& name) {
 }
 
 std::string FeatureOptions::validate() const {
-  if (!(dihedral_degrees > 0 && dihedral_degrees < 180)) return "dihedral angle must be in (0, 180) degrees";
-  if (normal_iterations < 0 || normal_iterations > 1000) return "normal iterations must be from 0 to 1000";
-  if (!(normal_sigma > 0)) return "normal sigma must be positive";
-  if (min_support < 0) return "min support must be >= 0";
+  if (!(dihedral_degrees > 0 && dihedral_degrees < 180)) return "dihedral_degrees must be in (0, 180) degrees";
+  if (normal_iterations < 0 || normal_iterations > 1000) return "normal_iterations must be from 0 to 1000";
+  if (!(normal_sigma > 0) || !std::isfinite(normal_sigma)) return "normal_sigma must be a finite number > 0";
+  if (min_support < 0) return "min_support must be >= 0";
   return {};
 }
 
@@ -309,6 +310,7 @@ std::vector<int> voting_features(const Mesh& mesh, const MeshTopology& t, const 
 }
 
 std::vector<int> read_vertex_list(const std::string& path) {
+  require_regular_file(path);
   std::ifstream in(path);
   if (!in) throw IOError(path + ": cannot open vertex list");
   std::vector<int> v;

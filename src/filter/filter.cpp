@@ -52,6 +52,8 @@ std::vector<double> parse_gains(const std::string& text) {
     g.push_back(v);
   }
   if (g.empty()) throw InvalidInput("no gains given");
+  if (text.find_last_not_of(" \t") != std::string::npos && text[text.find_last_not_of(" \t")] == ',')
+    throw InvalidInput("bad gains '" + text + "': a comma ends the list (expected numbers like 1,2.5,1)");
   return g;
 }
 

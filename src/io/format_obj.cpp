@@ -1,5 +1,7 @@
 // Wavefront OBJ: "v x y z [w]" and "f a b c ..." with a, a/t, a//n, a/t/n and negative
 // (relative) indices. Everything else (vt, vn, g, o, s, usemtl, mtllib, l) is ignored.
+#include <cmath>
+
 #include "formats.h"
 #include "meshemd/errors.h"
 
@@ -15,7 +17,8 @@ PolygonSoup read_obj(const std::string& path) {
     if (tag == "v") {
       double p[3];
       for (double& c : p)
-        if (!parse_double(next_token(line), c)) sc.fail("bad vertex coordinate");
+        if (const std::string_view t = next_token(line); !parse_double(t, c) || !std::isfinite(c))
+          sc.fail("bad vertex coordinate '" + std::string(t.substr(0, 32)) + "'");
       soup.add_vertex(p[0], p[1], p[2]);
     } else if (tag == "f") {
       const long long nv = static_cast<long long>(soup.num_vertices());

@@ -1,5 +1,7 @@
 // OFF (Object File Format): "OFF" (or COFF/NOFF/CNOFF/STOFF...), counts, vertex lines, face
 // lines "k i1 ... ik [colour]". Comments start with '#'. Extra per-vertex columns are ignored.
+#include <cmath>
+
 #include "formats.h"
 #include "meshemd/errors.h"
 
@@ -32,7 +34,8 @@ PolygonSoup read_off(const std::string& path) {
       sc.fail("file ends after " + std::to_string(i) + " of " + std::to_string(nv) + " vertices");
     double p[3];
     for (double& c : p)
-      if (!parse_double(next_token(line), c)) sc.fail("bad vertex coordinate");
+      if (const std::string_view t = next_token(line); !parse_double(t, c) || !std::isfinite(c))
+        sc.fail("bad vertex coordinate '" + std::string(t.substr(0, 32)) + "'");
     soup.add_vertex(p[0], p[1], p[2]);
   }
   for (long long f = 0; f < nf; ++f) {
@@ -46,6 +49,11 @@ PolygonSoup read_off(const std::string& path) {
     }
     soup.end_face();
   }
+  // More records than the header counts: the counts are wrong, and which lines are faces is
+  // unknown.
+  if (sc.next_line(line))
+    sc.fail("more lines than the header's " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+            " faces (the header's counts are wrong)");
   return soup;
 }
 

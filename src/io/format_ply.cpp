@@ -4,6 +4,7 @@
 // (except red/green/blue/alpha, which are colours); the face list property 'vertex_indices'
 // (or 'vertex_index'); all other elements and properties are parsed and skipped.
 // Writing: x,y,z and the fields as doubles, optional uchar colours, faces as uchar/int lists.
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <cstdint>
@@ -133,6 +134,24 @@ class BodyReader {
     return 0;
   }
   size_t remaining() const { return data_.size() - pos_; }
+  // ASCII: a record starts on a new line (blank lines skipped) and ends with its line.
+  void begin_record() {
+    if (enc_ != Encoding::Ascii) return;
+    while (pos_ < data_.size() && std::isspace(static_cast<unsigned char>(data_[pos_]))) ++pos_;
+  }
+  void end_record() {
+    if (enc_ != Encoding::Ascii) return;
+    while (pos_ < data_.size() && is_blank(data_[pos_])) ++pos_;
+    if (pos_ < data_.size() && data_[pos_] != '\n') fail("more values on the line than the element's properties");
+  }
+  // After the last element only white space may follow (binary: nothing but a line end or so):
+  // more data means the header's counts are wrong.
+  void expect_end() const {
+    for (size_t p = pos_; p < data_.size(); ++p)
+      if (!std::isspace(static_cast<unsigned char>(data_[p])))
+        throw IOError(path_ + ": " + std::to_string(data_.size() - pos_) +
+                      " bytes of data after the last element (the header's counts are wrong?)");
+  }
   void set_context(const std::string& element, long long record) {
     element_ = element;
     record_ = record;
@@ -142,17 +161,20 @@ class BodyReader {
   }
 
  private:
+  // ASCII values of one record are on one line: blanks between them, no line end.
   double read_ascii() {
-    while (pos_ < data_.size() && std::isspace(static_cast<unsigned char>(data_[pos_]))) ++pos_;
+    while (pos_ < data_.size() && is_blank(data_[pos_])) ++pos_;
+    if (pos_ >= data_.size()) truncated();
+    if (data_[pos_] == '\n') fail("too few values on the line");
     size_t end = pos_;
     while (end < data_.size() && !std::isspace(static_cast<unsigned char>(data_[end]))) ++end;
-    if (end == pos_) truncated();
     double v = 0;
     if (!parse_double(std::string_view(data_).substr(pos_, end - pos_), v))
       fail("bad number '" + data_.substr(pos_, std::min<size_t>(end - pos_, 32)) + "'");
     pos_ = end;
     return v;
   }
+  static bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
   [[noreturn]] void truncated() const { fail("file ends early"); }
 
   const std::string& data_;
@@ -169,52 +191,59 @@ bool is_colour(const std::string& n) { return n == "red" || n == "green" || n ==
 
 PolygonSoup read_ply(const std::string& path) {
   const std::string data = read_whole_file(path);
-  // ---- header
-  const size_t hend = data.find("end_header");
-  if (data.rfind("ply", 0) != 0 || hend == std::string::npos)
+  // ---- header: line by line up to the line that is 'end_header' (the word may also appear
+  // inside a comment, which is no end of the header).
+  if (data.rfind("ply", 0) != 0 || data.find("end_header") == std::string::npos)
     throw IOError(path + ": not a PLY file (missing 'ply' magic or 'end_header')");
-  size_t body = data.find('\n', hend);
-  body = body == std::string::npos ? data.size() : body + 1;
-  TextScanner sc(std::string_view(data).substr(0, hend), path);
-  std::string_view line;
+  size_t body = std::string::npos;
   Encoding enc = Encoding::Ascii;
   bool have_format = false;
   std::vector<Element> elements;
-  sc.next_line(line, false);  // "ply"
-  while (sc.next_line(line, false)) {
-    std::string_view kw = next_token(line);
-    if (kw == "comment" || kw == "obj_info") continue;
-    if (kw == "format") {
-      std::string_view f = next_token(line);
-      if (f == "ascii")
-        enc = Encoding::Ascii;
-      else if (f == "binary_little_endian")
-        enc = Encoding::BinaryLE;
-      else if (f == "binary_big_endian")
-        enc = Encoding::BinaryBE;
-      else
-        sc.fail("unknown PLY format '" + std::string(f) + "'");
-      have_format = true;
-    } else if (kw == "element") {
-      Element e;
-      e.name = std::string(next_token(line));
-      if (!parse_int(next_token(line), e.count) || e.count < 0) sc.fail("bad element count");
-      elements.push_back(e);
-    } else if (kw == "property") {
-      if (elements.empty()) sc.fail("property before any element");
-      Property p;
-      std::string_view t = next_token(line);
-      if (t == "list") {
-        p.is_list = true;
-        if (!type_from_name(next_token(line), p.count_type)) sc.fail("bad list count type");
-        t = next_token(line);
+  {
+    TextScanner sc(data, path);
+    std::string_view line;
+    sc.next_line(line, false);  // "ply"
+    if (next_token(line) != "ply" || !line.empty()) sc.fail("the first line must be 'ply'");
+    while (sc.next_line(line, false)) {
+      std::string_view kw = next_token(line);
+      if (kw == "end_header") {
+        body = sc.position();
+        break;
       }
-      if (!type_from_name(t, p.type)) sc.fail("unknown property type '" + std::string(t) + "'");
-      p.name = std::string(next_token(line));
-      elements.back().props.push_back(p);
-    } else {
-      sc.fail("unknown header keyword '" + std::string(kw) + "'");
+      if (kw == "comment" || kw == "obj_info") continue;
+      if (kw == "format") {
+        std::string_view f = next_token(line);
+        if (f == "ascii")
+          enc = Encoding::Ascii;
+        else if (f == "binary_little_endian")
+          enc = Encoding::BinaryLE;
+        else if (f == "binary_big_endian")
+          enc = Encoding::BinaryBE;
+        else
+          sc.fail("unknown PLY format '" + std::string(f) + "'");
+        have_format = true;
+      } else if (kw == "element") {
+        Element e;
+        e.name = std::string(next_token(line));
+        if (!parse_int(next_token(line), e.count) || e.count < 0) sc.fail("bad element count");
+        elements.push_back(e);
+      } else if (kw == "property") {
+        if (elements.empty()) sc.fail("property before any element");
+        Property p;
+        std::string_view t = next_token(line);
+        if (t == "list") {
+          p.is_list = true;
+          if (!type_from_name(next_token(line), p.count_type)) sc.fail("bad list count type");
+          t = next_token(line);
+        }
+        if (!type_from_name(t, p.type)) sc.fail("unknown property type '" + std::string(t) + "'");
+        p.name = std::string(next_token(line));
+        elements.back().props.push_back(p);
+      } else {
+        sc.fail("unknown header keyword '" + std::string(kw.substr(0, 32)) + "'");
+      }
     }
+    if (body == std::string::npos) sc.fail("the header has no 'end_header' line");
   }
   if (!have_format) throw IOError(path + ": PLY header has no 'format' line");
 
@@ -223,10 +252,16 @@ PolygonSoup read_ply(const std::string& path) {
   BodyReader rd(data, body, enc, path);
   bool seen_vertex = false;
   for (const Element& e : elements) {
-    // Every record takes at least one byte: a count beyond the file is a corrupt header.
-    if (static_cast<unsigned long long>(e.count) > rd.remaining() + 1)
-      throw IOError(path + ": element '" + e.name + "' claims " + std::to_string(e.count) +
-                    " records, more than the file can hold");
+    // Every record takes at least its properties' bytes (binary: their sizes, a list's count
+    // included; ASCII: one character each), and at least one: a count beyond what the rest of
+    // the file can hold is a corrupt header, refused before anything is allocated for it.
+    unsigned long long record_bytes = 0;
+    for (const Property& p : e.props)
+      record_bytes += enc == Encoding::Ascii ? 1 : type_size(p.is_list ? p.count_type : p.type);
+    record_bytes = std::max<unsigned long long>(record_bytes, 1);
+    if (static_cast<unsigned long long>(e.count) > (rd.remaining() + 1) / record_bytes)
+      throw IOError(path + ": element '" + e.name + "' claims " + std::to_string(e.count) + " records of " +
+                    std::to_string(e.props.size()) + " properties, more than the file can hold");
     const bool is_vertex = e.name == "vertex";
     const bool is_face = e.name == "face";
     int ix = -1, iy = -1, iz = -1, iface = -1;
@@ -251,13 +286,35 @@ PolygonSoup read_ply(const std::string& path) {
       if (ix < 0 || iy < 0 || iz < 0) throw IOError(path + ": vertex element lacks x, y or z");
       soup.xyz.reserve(static_cast<size_t>(3 * e.count));
     }
-    if (is_face)
-      for (size_t k = 0; k < e.props.size(); ++k)
-        if (e.props[k].is_list && (e.props[k].name == "vertex_indices" || e.props[k].name == "vertex_index"))
-          iface = static_cast<int>(k);
+    if (is_face) {
+      std::vector<int> integer_lists;
+      for (size_t k = 0; k < e.props.size(); ++k) {
+        const Property& p = e.props[k];
+        if (p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index")) iface = static_cast<int>(k);
+        if (p.is_list && p.type != Type::Float32 && p.type != Type::Float64)
+          integer_lists.push_back(static_cast<int>(k));
+      }
+      // Another name for the one integer list (some exporters write 'vertex_ids' or
+      // 'indices'): taken as the vertex indices, with a warning. Without a list there are no
+      // faces to read, which is an error rather than a point cloud.
+      if (iface < 0 && integer_lists.size() == 1) {
+        iface = integer_lists.front();
+        soup.warnings.push_back("face list property '" + e.props[static_cast<size_t>(iface)].name +
+                                "' read as the vertex indices (the standard name is 'vertex_indices')");
+      }
+      if (iface < 0 && e.count > 0) {
+        std::string lists;
+        for (const Property& p : e.props)
+          if (p.is_list) lists += (lists.empty() ? "" : ", ") + p.name;
+        throw IOError(path + ": the face element has no 'vertex_indices' list" +
+                      (lists.empty() ? std::string(" (no list property at all)")
+                                     : " (its lists: " + lists + "; which one holds the indices is unclear)"));
+      }
+    }
     double xyz[3] = {0, 0, 0};
     for (long long r = 0; r < e.count; ++r) {
       rd.set_context(e.name, r);
+      rd.begin_record();
       for (size_t k = 0; k < e.props.size(); ++k) {
         const Property& p = e.props[k];
         if (p.is_list) {
@@ -288,9 +345,11 @@ PolygonSoup read_ply(const std::string& path) {
           }
         }
       }
+      rd.end_record();
       if (is_vertex) soup.add_vertex(xyz[0], xyz[1], xyz[2]);
     }
   }
+  rd.expect_end();
   if (!seen_vertex) throw IOError(path + ": PLY file has no 'vertex' element");
   return soup;
 }

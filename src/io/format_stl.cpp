@@ -1,13 +1,20 @@
-// STL (ASCII and binary). Reading goes through OpenMesh's STL reader, which tells the two
-// encodings apart and welds the triangle soup into shared vertices; we receive its raw vertex
-// and face calls through a minimal importer, so non-manifold input is not rejected. STL holds
-// 32-bit floats, so nothing is lost by OpenMesh's float interface here.
+// STL (ASCII and binary). Binary files go through OpenMesh's STL reader, which welds the
+// triangle soup into shared vertices; we receive its raw vertex and face calls through a
+// minimal importer, so non-manifold input is not rejected. STL holds 32-bit floats, so nothing
+// is lost by OpenMesh's float interface there. ASCII files are parsed here, strictly (OpenMesh's
+// ASCII reader takes 'nan' or a non-number as a value, a facet of 4 vertices, and a file cut
+// off before 'endsolid'): every error names the line; corners are welded by exact position.
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
 #include <OpenMesh/Core/System/omstream.hh>
+#include <array>
+#include <cctype>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <string_view>
+#include <unordered_map>
 
 #include "formats.h"
 #include "meshemd/errors.h"
@@ -88,6 +95,83 @@ void put_float(std::string& buf, float v) {
   buf.append(b, 4);
 }
 
+// Keywords compare case-insensitively (some exporters write FACET NORMAL).
+bool keyword(std::string_view token, std::string_view word) {
+  if (token.size() != word.size()) return false;
+  for (size_t i = 0; i < word.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(token[i])) != word[i]) return false;
+  return true;
+}
+
+struct PositionHash {
+  size_t operator()(const std::array<double, 3>& p) const {
+    size_t h = 0;
+    for (double x : p) h = h * 1000003u ^ std::hash<double>()(x == 0.0 ? 0.0 : x);  // -0 welds with +0
+    return h;
+  }
+};
+
+// solid NAME / { facet normal n n n / outer loop / vertex x y z (3x) / endloop / endfacet }* /
+// endsolid [NAME], one or more solids.
+PolygonSoup read_ascii_stl(const std::string& path) {
+  const std::string text = read_whole_file(path);
+  TextScanner sc(text, path);
+  PolygonSoup soup;
+  std::unordered_map<std::array<double, 3>, int, PositionHash> index;
+  std::string_view line;
+  auto expect = [&](std::string_view a, std::string_view b, const char* what) {
+    if (!sc.next_line(line, false)) sc.fail(std::string("file ends where '") + what + "' was expected (truncated?)");
+    std::string_view l = line;
+    if (!keyword(next_token(l), a) || (!b.empty() && !keyword(next_token(l), b)))
+      sc.fail(std::string("expected '") + what + "', found '" + std::string(line.substr(0, 40)) + "'");
+    return l;
+  };
+  auto finite_values = [&](std::string_view l, double* v, const char* what) {
+    for (int k = 0; k < 3; ++k) {
+      const std::string_view tok = next_token(l);
+      if (!parse_double(tok, v[k]) || !std::isfinite(v[k]))
+        sc.fail(std::string("bad ") + what + " value '" + std::string(tok.substr(0, 32)) + "'");
+    }
+    if (!next_token(l).empty()) sc.fail(std::string("more than three ") + what + " values");
+  };
+  if (!sc.next_line(line, false) || !keyword(next_token(line), "solid")) sc.fail("expected 'solid'");
+  while (true) {
+    // Inside a solid: a facet or its end.
+    if (!sc.next_line(line, false)) sc.fail("file ends without 'endsolid' (truncated?)");
+    std::string_view l = line;
+    const std::string_view kw = next_token(l);
+    if (keyword(kw, "endsolid")) {
+      if (!sc.next_line(line, false)) break;  // end of file
+      l = line;
+      if (!keyword(next_token(l), "solid")) sc.fail("expected 'solid' or the end of the file after 'endsolid'");
+      continue;
+    }
+    if (!keyword(kw, "facet") || !keyword(next_token(l), "normal"))
+      sc.fail("expected 'facet normal' or 'endsolid', found '" + std::string(line.substr(0, 40)) + "'");
+    double n[3];
+    finite_values(l, n, "normal");
+    expect("outer", "loop", "outer loop");
+    for (int c = 0; c < 3; ++c) {
+      double p[3];
+      finite_values(expect("vertex", "", "vertex"), p, "vertex");
+      const std::array<double, 3> key{p[0], p[1], p[2]};
+      auto [it, added] = index.try_emplace(key, static_cast<int>(soup.num_vertices()));
+      if (added) soup.add_vertex(p[0], p[1], p[2]);
+      soup.face_indices.push_back(it->second);
+    }
+    if (!sc.next_line(line, false)) sc.fail("file ends where 'endloop' was expected (truncated?)");
+    l = line;
+    const std::string_view after = next_token(l);
+    if (keyword(after, "vertex")) sc.fail("a facet with more than 3 vertices (STL facets are triangles)");
+    if (!keyword(after, "endloop")) sc.fail("expected 'endloop', found '" + std::string(line.substr(0, 40)) + "'");
+    expect("endfacet", "", "endfacet");
+    soup.end_face();
+  }
+  if (soup.face_offsets.size() <= 1) throw IOError(path + ": STL file without triangles");
+  soup.welded_vertices = static_cast<int>(3 * (soup.face_offsets.size() - 1) - soup.num_vertices());
+  return soup;
+}
+
 }  // namespace
 
 PolygonSoup read_stl(const std::string& path) {
@@ -106,8 +190,23 @@ PolygonSoup read_stl(const std::string& path) {
     std::uint32_t count = 0;
     if (size >= 84) std::memcpy(&count, head.data() + 80, 4);
     soup.binary = size >= 84 && size == 84 + 50LL * count;
-    if (!soup.binary && head.rfind("solid", 0) != 0)
+    size_t start = 0;  // ASCII STL: "solid", in any case, after optional white space
+    while (start < head.size() && std::isspace(static_cast<unsigned char>(head[start]))) ++start;
+    if (!soup.binary && !keyword(std::string_view(head).substr(start, 5), "solid"))
       throw IOError(path + ": not an STL file (neither 'solid' header nor binary size)");
+  }
+  if (!soup.binary) return read_ascii_stl(path);
+  {
+    // OpenMesh welds corners through an ordered map, where a NaN coordinate matches an
+    // arbitrary vertex: non-finite coordinates are refused here first.
+    const std::string data = read_whole_file(path);
+    for (size_t f = 0; 84 + 50 * (f + 1) <= data.size(); ++f)
+      for (int k = 3; k < 12; ++k) {
+        float x;
+        std::memcpy(&x, data.data() + 84 + 50 * f + 4 * static_cast<size_t>(k), 4);
+        if (!std::isfinite(x))
+          throw IOError(path + ": facet " + std::to_string(f) + " has a non-finite vertex coordinate");
+      }
   }
   omerr().disable();
   omlog().disable();

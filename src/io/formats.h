@@ -1,5 +1,6 @@
 #pragma once
 // Internal: the per-format readers produce a polygon soup; mesh_io.cpp turns it into a Mesh.
+#include <algorithm>
 #include <charconv>
 #include <ostream>
 #include <string>
@@ -17,6 +18,7 @@ struct PolygonSoup {
   std::vector<ScalarField> fields;
   bool binary = false;
   int welded_vertices = 0;
+  std::vector<std::string> warnings;  // repairs the reader made
 
   size_t num_vertices() const { return xyz.size() / 3; }
   void add_vertex(double x, double y, double z) {
@@ -60,6 +62,8 @@ class TextScanner {
   // Next line with comments ('#' to end of line) removed; false at end of file.
   bool next_line(std::string_view& line, bool strip_comments = true);
   int line_number() const { return line_; }
+  // Offset just past the last line returned.
+  size_t position() const { return std::min(pos_, text_.size()); }
   [[noreturn]] void fail(const std::string& what) const;
   const std::string& path() const { return path_; }
 

@@ -121,6 +121,7 @@ MeshFile finalize(PolygonSoup&& soup, const std::string& path, MeshFormat format
   out.report.format = format_name(format);
   out.report.binary = soup.binary;
   out.report.welded_vertices = soup.welded_vertices;
+  out.report.warnings = std::move(soup.warnings);
   const long long n = static_cast<long long>(soup.num_vertices());
   if (n == 0) throw IOError(path + ": the file has no vertices");
   out.mesh.V.resize(n, 3);
@@ -193,6 +194,7 @@ MeshFile finalize(PolygonSoup&& soup, const std::string& path, MeshFormat format
     ++r;
   }
   for (char u : used) out.report.unreferenced_vertices += u ? 0 : 1;
+  if (kept == 0) out.report.warnings.push_back("the file has no faces (a point cloud)");
   for (auto& field : soup.fields) {
     if (field.values.size() != n) continue;
     for (Eigen::Index i = 0; i < field.values.size(); ++i)
@@ -205,17 +207,19 @@ MeshFile finalize(PolygonSoup&& soup, const std::string& path, MeshFormat format
 
 }  // namespace
 
+void require_regular_file(const std::string& path) {
+  // Links resolved: a folder, a FIFO (which would block) or a device such as /dev/zero (which
+  // never ends) is refused before it is opened.
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (!fs::exists(st)) throw IOError(path + ": no such file");
+  if (fs::is_directory(st)) throw IOError(path + ": is a folder, not a file to read");
+  if (!fs::is_regular_file(st)) throw IOError(path + ": is not a regular file (a FIFO, socket or device)");
+}
+
 MeshFile read_mesh(const std::string& path) {
-  // Only regular files (links resolved): a folder, a FIFO (which would block) or a device such
-  // as /dev/zero (which never ends) is refused before it is opened.
-  {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const fs::file_status st = fs::status(path, ec);
-    if (!fs::exists(st)) throw IOError(path + ": no such file");
-    if (fs::is_directory(st)) throw IOError(path + ": is a folder, not a mesh file");
-    if (!fs::is_regular_file(st)) throw IOError(path + ": is not a regular file (a FIFO, socket or device)");
-  }
+  require_regular_file(path);
   const MeshFormat format = format_from_path(path);
   PolygonSoup soup;
   switch (format) {

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
+#include <new>
 #include <string>
 #include <thread>
 #include <utility>
@@ -108,6 +110,18 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
     return true;
   }
   bool supernodal() const { return m_cholmodFactor != nullptr && m_cholmodFactor->is_super; }
+  // A simplicial LDL^T factorisation (CHOLMOD's choice for small systems) succeeds on an
+  // indefinite matrix, with negative entries of D: every pivot must be positive for the matrix
+  // to be positive definite (LL^T factorisations stop at the first that is not).
+  bool positive_pivots() const {
+    const cholmod_factor* L = m_cholmodFactor;
+    if (!L || L->is_super || L->is_ll || L->xtype != CHOLMOD_REAL) return true;
+    const auto* p = static_cast<const int*>(L->p);
+    const auto* x = static_cast<const double*>(L->x);
+    for (size_t j = 0; j < L->n; ++j)
+      if (!(x[p[j]] > 0)) return false;  // D(j) is the first entry of column j
+    return true;
+  }
   const cholmod_factor* factor() const { return m_cholmodFactor; }
   // cholmod_super_numeric on S = tril(P A P^T), as cholmod_factorize does after its
   // transposes; the same bookkeeping as Eigen's factorize().
@@ -133,6 +147,7 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
   bool solve_private(const double* B, double* X, Eigen::Index rows, Eigen::Index cols) const {
     cholmod_common c;
     cholmod_start(&c);
+    c.print = 0;  // the library never prints: failures are reported by status
     cholmod_dense b;
     b.nrow = static_cast<size_t>(rows);
     b.ncol = static_cast<size_t>(cols);
@@ -164,6 +179,7 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
 #endif
     cholmod_common c;
     cholmod_start(&c);
+    c.print = 0;  // the library never prints: failures are reported by status
     cholmod_factor* L = cholmod_copy_factor(m_cholmodFactor, &c);
     bool ok = L != nullptr && cholmod_change_factor(CHOLMOD_REAL, true, false, false, false, L, &c) != 0 &&
               c.status == CHOLMOD_OK;
@@ -180,6 +196,7 @@ class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, 
           [&](std::int64_t k0, std::int64_t k1) {
             cholmod_common cc;
             cholmod_start(&cc);
+            cc.print = 0;
             cholmod_dense* b = cholmod_zeros(static_cast<size_t>(n), 1, CHOLMOD_REAL, &cc);
             cholmod_sparse* bset = cholmod_allocate_sparse(static_cast<size_t>(n), 1, static_cast<size_t>(n), 0, 1, 0,
                                                            CHOLMOD_PATTERN, &cc);
@@ -324,6 +341,7 @@ int blas_threads_for(double flops) { return flops < kThreadedBlasFlops ? 1 : 0; 
 SparseCholesky::SparseCholesky(Ordering ordering) : impl_(std::make_unique<Impl>()), ordering_(ordering) {
 #ifdef MESHEMD_WITH_CHOLMOD
   cholmod_common& c = impl_->solver.cholmod();
+  c.print = 0;  // the library never prints (CHOLMOD's default prints errors on stdout/stderr)
   if (ordering == Ordering::Amd) {
     c.nmethods = 1;
     c.method[0].ordering = CHOLMOD_AMD;
@@ -430,12 +448,32 @@ void SparseCholesky::analyze_permuted(const PermutedLower& order) {
   record_analysis(n);
 }
 
+void SparseCholesky::check_factor_size(Eigen::Index rows) const {
+  const std::size_t limit = detail::execution().max_factor_bytes;
+  if (limit == 0 || impl_->lnz < 0) return;
+  // Values and row indices of the factor: a supernodal factor holds xsize values (its
+  // supernodes' dense blocks, amalgamation zeros included) and ssize indices; a simplicial one
+  // a value and an index per nonzero.
+  double bytes = impl_->lnz * 12.0;
+#ifdef MESHEMD_WITH_CHOLMOD
+  if (const cholmod_factor* L = impl_->solver.factor(); L && L->is_super)
+    bytes = 8.0 * static_cast<double>(L->xsize) + 4.0 * static_cast<double>(L->ssize);
+#endif
+  if (bytes > static_cast<double>(limit))
+    throw ResourceError("a Cholesky factorisation of " + std::to_string(rows) + " rows needs about " +
+                        std::to_string(static_cast<long long>(bytes / 1e6)) + " MB (" +
+                        std::to_string(static_cast<long long>(impl_->lnz)) + " nonzeros), above the " +
+                        std::to_string(static_cast<long long>(static_cast<double>(limit) / 1e6)) +
+                        " MB allowed: the mesh is too large for the memory limit (fewer levels or a smaller mesh)");
+}
+
 void SparseCholesky::record_analysis(Eigen::Index rows) {
   if (impl_->solver.info() != Eigen::Success) throw SolverError("Cholesky: symbolic analysis failed");
 #ifdef MESHEMD_WITH_CHOLMOD
   impl_->lnz = impl_->solver.cholmod().lnz;
   impl_->flops = impl_->solver.cholmod().fl;
 #endif
+  check_factor_size(rows);
   impl_->analyzed = true;
   impl_->factorized = false;
   impl_->n = static_cast<int>(rows);
@@ -464,23 +502,72 @@ void SparseCholesky::keep_analysis_only() {
   impl_->factorized = false;
 }
 
-void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
-  if (!impl_->analyzed || A.rows() != impl_->n) throw SolverError("Cholesky: factorize() without a matching analyze()");
-  {
-    const ScopedBlasThreads blas(blas_threads_for(impl_->flops));
-    const ScopedNoOpenMP serial_openmp;
-    impl_->solver.factorize(A);
+namespace {
+// The largest |diagonal entry| of M and whether every diagonal entry is stored.
+std::pair<double, bool> largest_diagonal(const Eigen::SparseMatrix<double>& M) {
+  double largest = 0;
+  bool all = true;
+  for (Eigen::Index j = 0; j < M.outerSize(); ++j) {
+    bool found = false;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(M, j); it; ++it)
+      if (it.row() == it.col()) largest = std::max(largest, std::abs(it.value())), found = true;
+    all = all && found;
   }
-  record_factorization();
+  return {largest, all};
+}
+}  // namespace
+
+template <class Run>
+void SparseCholesky::factorize_or_regularize(const Eigen::SparseMatrix<double>& M, Run&& run) {
+  auto attempt = [&](const Eigen::SparseMatrix<double>& X) {
+    {
+      const ScopedBlasThreads blas(blas_threads_for(impl_->flops));
+      const ScopedNoOpenMP serial_openmp;
+      run(X);
+    }
+    ++factorizations_;
+#ifdef MESHEMD_WITH_CHOLMOD
+    if (impl_->solver.cholmod().status == CHOLMOD_OUT_OF_MEMORY ||
+        impl_->solver.cholmod().status == CHOLMOD_TOO_LARGE) {
+      impl_->factorized = false;
+      throw std::bad_alloc();
+    }
+#endif
+#ifdef MESHEMD_WITH_CHOLMOD
+    return impl_->solver.info() == Eigen::Success && impl_->solver.positive_pivots();
+#else
+    return impl_->solver.info() == Eigen::Success;
+#endif
+  };
+  regularization_ = 0;
+  impl_->factorized = attempt(M);
+  if (impl_->factorized) return;
+  // Not positive definite: rounding on a nearly singular system (a degenerate triangle, a
+  // component held by nothing) rather than a wrong system, most often. Once more, regularised.
+  const auto [largest, all_stored] = largest_diagonal(M);
+  const double delta = kRegularization * largest;
+  if (all_stored && delta > 0 && std::isfinite(delta)) {
+    Eigen::SparseMatrix<double> R = M;
+    for (Eigen::Index j = 0; j < R.outerSize(); ++j)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(R, j); it; ++it)
+        if (it.row() == it.col()) it.valueRef() += delta;
+    impl_->factorized = attempt(R);
+    if (impl_->factorized) {
+      regularization_ = delta;
+      detail::warn("a linear system of " + std::to_string(M.rows()) +
+                   " rows was not positive definite; factorised with 1e-10 of its largest diagonal entry added to "
+                   "the diagonal (a nearly degenerate mesh?)");
+      return;
+    }
+  }
+  throw SolverError("Cholesky: a linear system of " + std::to_string(M.rows()) +
+                    " rows is not positive definite, even regularised (a degenerate mesh: zero-area triangles, "
+                    "coincident vertices, or option values far out of scale?)");
 }
 
-void SparseCholesky::record_factorization() {
-  ++factorizations_;
-  if (impl_->solver.info() != Eigen::Success) {
-    impl_->factorized = false;
-    throw SolverError("Cholesky: the matrix is not positive definite (numerical factorisation failed)");
-  }
-  impl_->factorized = true;
+void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
+  if (!impl_->analyzed || A.rows() != impl_->n) throw SolverError("Cholesky: factorize() without a matching analyze()");
+  factorize_or_regularize(A, [this](const Eigen::SparseMatrix<double>& X) { impl_->solver.factorize(X); });
 }
 
 bool SparseCholesky::accepts_permuted() const {
@@ -505,12 +592,9 @@ void SparseCholesky::factorize_permuted_lower(const Eigen::SparseMatrix<double>&
   if (!accepts_permuted() || S.rows() != impl_->n || S.cols() != impl_->n || !S.isCompressed())
     throw SolverError("Cholesky: factorize_permuted_lower() without a matching supernodal analysis");
 #ifdef MESHEMD_WITH_CHOLMOD
-  {
-    const ScopedBlasThreads blas(blas_threads_for(impl_->flops));
-    const ScopedNoOpenMP serial_openmp;
-    impl_->solver.factorize_permuted_lower(S);
-  }
-  record_factorization();
+  // S's diagonal is P A P^T's: δ added to it is δ added to A's.
+  factorize_or_regularize(S,
+                          [this](const Eigen::SparseMatrix<double>& X) { impl_->solver.factorize_permuted_lower(X); });
 #endif
 }
 

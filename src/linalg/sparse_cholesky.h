@@ -142,6 +142,11 @@ class SparseCholesky {
   Ordering ordering() const { return ordering_; }
   std::int64_t analyses() const { return analyses_; }
   std::int64_t factorizations() const { return factorizations_; }
+  /// The relative regularisation of the numeric factorisation after a matrix that was not
+  /// positive definite: δ / (largest diagonal entry) added to the diagonal.
+  static constexpr double kRegularization = 1e-10;
+  /// δ added to the diagonal of the current factor (0: the matrix as given).
+  double regularization() const { return regularization_; }
   std::int64_t solves() const { return solves_; }
   /// Solves solve_parallel() did on two threads (also counted in solves()).
   std::int64_t parallel_solves() const { return parallel_solves_; }
@@ -152,14 +157,22 @@ class SparseCholesky {
   struct Impl;
   /// After a symbolic analysis of a rows x rows matrix: its figures, and a throw if it failed.
   void record_analysis(Eigen::Index rows);
+  // \throw ResourceError if the analysed factor would pass ExecutionPolicy::max_factor_bytes.
+  void check_factor_size(Eigen::Index rows) const;
   /// After a numeric factorisation: counts it, and throws if it failed.
-  void record_factorization();
+  // Runs `run` on M (a factorisation of the analysed pattern); if M is not positive definite,
+  // once more on M + δI with δ = kRegularization × M's largest diagonal entry, noted in the
+  // execution policy's diagnostics. \throw std::bad_alloc if CHOLMOD ran out of memory,
+  // SolverError if even the regularised matrix fails.
+  template <class Run>
+  void factorize_or_regularize(const Eigen::SparseMatrix<double>& M, Run&& run);
   std::unique_ptr<Impl> impl_;
   /// Sets the amalgamation parameters for an analysis of this many rows.
   void prepare_analysis(Eigen::Index rows);
   Ordering ordering_ = Ordering::Default;
   Amalgamation amalgamation_ = Amalgamation::Auto;
   std::int64_t analyses_ = 0, factorizations_ = 0;
+  double regularization_ = 0;
   mutable std::int64_t solves_ = 0, parallel_solves_ = 0;
 };
 

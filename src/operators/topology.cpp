@@ -11,15 +11,17 @@
 namespace meshemd {
 namespace {
 
-// The half-edges at vertex i, as (other vertex, 1 if the face runs i -> other, else 0),
-// sorted by the other vertex: one group per undirected edge {i, other}.
+// The half-edges at vertex i, as (other vertex, 2 p + d) with p the face's place in
+// faces_of(i) and d = 1 if the face runs i -> other, else 0, sorted by the other vertex: one
+// group per undirected edge {i, other}.
 void half_edges_at(const Mesh& mesh, const MeshTopology& t, int i, std::vector<std::pair<int, int>>& out) {
   out.clear();
-  for (int f : t.faces_of(i))
+  const std::span<const int> faces = t.faces_of(i);
+  for (size_t p = 0; p < faces.size(); ++p)
     for (int k = 0; k < 3; ++k)
-      if (mesh.F(f, k) == i) {
-        out.emplace_back(mesh.F(f, (k + 1) % 3), 1);  // i -> next
-        out.emplace_back(mesh.F(f, (k + 2) % 3), 0);  // prev -> i
+      if (const int f = faces[p]; mesh.F(f, k) == i) {
+        out.emplace_back(mesh.F(f, (k + 1) % 3), static_cast<int>(2 * p + 1));  // i -> next
+        out.emplace_back(mesh.F(f, (k + 2) % 3), static_cast<int>(2 * p));      // prev -> i
       }
   std::sort(out.begin(), out.end());
 }
@@ -78,14 +80,29 @@ MeshTopology build_topology(const Mesh& mesh) {
   std::mutex merge;
   parallel_chunks(n, [&](std::int64_t i0, std::int64_t i1) {
     std::vector<std::pair<int, int>> h, boundary;
-    int edges = 0, on_boundary = 0, inconsistent = 0, nonmanifold = 0;
+    std::vector<int> parent;  // union-find over the faces at i: the fans they form
+    int edges = 0, on_boundary = 0, inconsistent = 0, nonmanifold = 0, pinched = 0;
     for (auto i = static_cast<int>(i0); i < static_cast<int>(i1); ++i) {
       half_edges_at(mesh, t, i, h);
       int* ring = t.vv.data() + t.vv_offsets[static_cast<size_t>(i)];
+      int fans = static_cast<int>(t.faces_of(i).size());
+      parent.resize(static_cast<size_t>(fans));
+      std::iota(parent.begin(), parent.end(), 0);
+      auto root = [&parent](int p) {
+        while (parent[static_cast<size_t>(p)] != p)
+          p = parent[static_cast<size_t>(p)] = parent[static_cast<size_t>(parent[static_cast<size_t>(p)])];
+        return p;
+      };
       for (size_t a = 0; a < h.size();) {
         size_t b = a;
         int out = 0;
-        for (; b < h.size() && h[b].first == h[a].first; ++b) out += h[b].second;
+        for (; b < h.size() && h[b].first == h[a].first; ++b) {
+          out += h[b].second & 1;
+          // The faces on the edge {i, j} belong to one fan.
+          if (b > a)
+            if (const int x = root(h[b].second >> 1), y = root(h[a].second >> 1); x != y)
+              parent[static_cast<size_t>(x)] = y, --fans;
+        }
         const int j = h[a].first;
         const auto m = b - a;  // faces on the edge {i, j}
         *ring++ = j;
@@ -103,12 +120,14 @@ MeshTopology build_topology(const Mesh& mesh) {
         }
         a = b;
       }
+      if (fans > 1) ++pinched;
     }
     const std::lock_guard<std::mutex> lock(merge);
     t.num_edges += edges;
     t.num_boundary_edges += on_boundary;
     t.num_inconsistent_edges += inconsistent;
     t.num_nonmanifold_edges += nonmanifold;
+    t.num_nonmanifold_vertices += pinched;
     boundary_he.insert(boundary_he.end(), boundary.begin(), boundary.end());
   });
   for (int i = 0; i < n; ++i)

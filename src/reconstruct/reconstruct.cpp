@@ -27,8 +27,10 @@ const char* target_name(ReconstructionTarget target) {
 }
 
 std::string ReconstructionOptions::validate() const {
-  if (!(mu > 0) || !std::isfinite(mu)) return "mu must be a positive number";
-  if (!(nu > 0) || !std::isfinite(nu)) return "nu must be a positive number";
+  // Up to 1e12: the system's diagonal holds μ² and ν², and beyond that the positions swamp
+  // the Laplacian rows in double precision (the reconstruction returns the input unchanged).
+  if (!(mu > 0) || !(mu <= kMaxPositionWeight)) return "mu must be a number > 0 and <= 1e12";
+  if (!(nu > 0) || !(nu <= kMaxPositionWeight)) return "nu must be a number > 0 and <= 1e12";
   if (!(cg_tolerance > 0)) return "cg_tolerance must be positive";
   if (cg_max_iterations < 1) return "cg_max_iterations must be at least 1";
   if (woodbury_after_cg_iterations < 0 || max_woodbury_directions < 0)

@@ -1,5 +1,7 @@
 #include "util/execution.h"
 
+#include "meshemd/util/diagnostics.h"
+
 namespace meshemd::detail {
 
 namespace {
@@ -8,6 +10,10 @@ thread_local const ExecutionPolicy* current_policy = nullptr;  // the installed 
 }  // namespace
 
 const ExecutionPolicy& execution() { return current_policy ? *current_policy : kDefault; }
+
+void warn(const std::string& message) {
+  if (Diagnostics* d = execution().diagnostics) d->warn(message);
+}
 
 ExecutionScope::ExecutionScope(const ExecutionPolicy& policy, bool inherit) : previous_(current_policy) {
   if (current_policy && !inherit) return;
@@ -23,6 +29,16 @@ ExecutionScope::~ExecutionScope() {
 }  // namespace meshemd::detail
 
 namespace meshemd {
+void Diagnostics::warn(const std::string& message) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  warnings_.push_back(message);
+}
+
+std::vector<std::string> Diagnostics::warnings() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return warnings_;
+}
+
 ScopedExecutionPolicy::ScopedExecutionPolicy(const ExecutionPolicy& policy)
     : previous_(detail::current_policy), policy_(policy) {
   detail::current_policy = &policy_;

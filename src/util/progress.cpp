@@ -13,6 +13,7 @@ StageTimer::StageTimer(bool show_progress) : show_(show_progress) {}
 void StageTimer::start(const std::string& name) {
   stop();
   current_ = name;
+  if (on_start_) on_start_(name);
   t0_ = std::chrono::steady_clock::now();
   if (show_) std::fprintf(stderr, "meshemd: %s ...\n", name.c_str());
 }

@@ -33,13 +33,14 @@ struct ScalarField {
 
 /// What the reader found and changed.
 struct ReadReport {
-  std::string format;                ///< "off", "obj", "ply", "stl"
-  bool binary = false;               ///< binary PLY / STL
-  int polygons_triangulated = 0;     ///< faces with more than 3 vertices, split into fans
-  int degenerate_faces_removed = 0;  ///< faces that repeat a vertex index (or have < 3)
-  int duplicate_faces_removed = 0;   ///< faces with the same vertex set as an earlier face
-  int unreferenced_vertices = 0;     ///< vertices used by no face (kept, not renumbered)
-  int welded_vertices = 0;           ///< STL: corners merged into shared vertices
+  std::string format;                 ///< "off", "obj", "ply", "stl"
+  bool binary = false;                ///< binary PLY / STL
+  int polygons_triangulated = 0;      ///< faces with more than 3 vertices, split into fans
+  int degenerate_faces_removed = 0;   ///< faces that repeat a vertex index (or have < 3)
+  int duplicate_faces_removed = 0;    ///< faces with the same vertex set as an earlier face
+  int unreferenced_vertices = 0;      ///< vertices used by no face (kept, not renumbered)
+  int welded_vertices = 0;            ///< STL: corners merged into shared vertices
+  std::vector<std::string> warnings;  ///< repairs that changed what the file says, and a file without faces
 };
 
 struct MeshFile {
@@ -50,6 +51,10 @@ struct MeshFile {
   /// \throw InvalidInput if no field has this name (the message lists the fields present).
   const ScalarField& field(const std::string& name) const;
 };
+
+/// \throw IOError unless `path` is a regular file (links resolved): missing, a folder, a FIFO
+/// (which would block a reader) or a device (/dev/zero never ends) are refused.
+void require_regular_file(const std::string& path);
 
 /// Reads a mesh. \throw IOError naming the file and the problem (missing, truncated, bad
 /// index, unknown format, ...).

@@ -22,6 +22,9 @@ struct MeshTopology {
   int num_nonmanifold_edges = 0;   ///< edges with more than two incident faces
   int num_inconsistent_edges = 0;  ///< interior edges whose two faces disagree in orientation
   int num_isolated_vertices = 0;   ///< vertices used by no face
+  /// Vertices whose faces form more than one fan, joined through shared edges: bow-ties, two
+  /// surfaces sharing a vertex (a non-manifold vertex that no non-manifold edge shows).
+  int num_nonmanifold_vertices = 0;
 
   std::vector<char> is_boundary;                  ///< per vertex
   std::vector<std::vector<int>> boundary_loops;   ///< closed vertex loops, in face orientation

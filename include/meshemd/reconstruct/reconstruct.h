@@ -51,6 +51,10 @@ enum class ReconstructionTarget { Paper, Delta };
 ReconstructionTarget parse_reconstruction_target(const std::string& name);
 const char* target_name(ReconstructionTarget target);
 
+/// Largest μ and ν accepted: the system's diagonal holds their squares, and beyond this the
+/// position rows swamp the Laplacian rows in double precision.
+inline constexpr double kMaxPositionWeight = 1e12;
+
 struct ReconstructionOptions {
   double mu = 0.1;                                         ///< μ: weight of interior vertex positions (Eq. 16)
   double nu = 1.0;                                         ///< ν: weight of boundary vertex positions (Eq. 18)
