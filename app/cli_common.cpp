@@ -168,8 +168,9 @@ void remove_stale_staged_files(const fs::path& folder) {
     const std::string rest = name.substr(std::string(kStagedPrefix).size());
     const size_t dash = rest.find('-');
     if (dash == std::string::npos || dash == 0) continue;
+    const std::string digits = rest.substr(0, dash);  // alive while `end` points into it
     char* end = nullptr;
-    const long pid = std::strtol(rest.substr(0, dash).c_str(), &end, 10);
+    const long pid = std::strtol(digits.c_str(), &end, 10);
     if (*end != '\0' || pid <= 0) continue;
     if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) fs::remove(e.path(), ec);
   }

@@ -9,7 +9,9 @@
 ///
 /// OFF, OBJ and PLY are parsed here in double precision (OpenMesh 9's OFF and OBJ readers
 /// round coordinates to float; PLY custom properties are only read by OpenMesh from ASCII
-/// files). STL, a float format, is read through OpenMesh, which also welds its triangle soup.
+/// files). Binary STL, a float format, is read through OpenMesh, which also welds its triangle
+/// soup; ASCII STL is parsed here, strictly, and welded by exact position. Text formats refuse
+/// non-finite and malformed values naming the line (docs/robustness.md).
 /// Output is written to a temporary file in the target folder and renamed into place.
 #include <Eigen/Core>
 #include <string>
