@@ -14,7 +14,8 @@ add_executable(meshemd_cli
   cmd_transfer.cpp
   cmd_denoise.cpp
   cmd_generate.cpp
+  cmd_render.cpp
 )
 set_target_properties(meshemd_cli PROPERTIES OUTPUT_NAME meshemd)
-target_link_libraries(meshemd_cli PRIVATE meshemd::meshemd meshemd::runtime meshemd_app_environment CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(meshemd_cli PRIVATE meshemd::meshemd meshemd::render meshemd::runtime meshemd_app_environment CLI11::CLI11 nlohmann_json::nlohmann_json
   $<BUILD_INTERFACE:meshemd_warnings>)

@@ -19,5 +19,6 @@ Runner register_compare(CLI::App& app);
 Runner register_denoise(CLI::App& app);
 Runner register_generate(CLI::App& app);
 Runner register_subdivide(CLI::App& app);
+Runner register_render(CLI::App& app);
 
 }  // namespace meshemd::cli

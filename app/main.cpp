@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
   runners["compare"] = meshemd::cli::register_compare(app);
   runners["generate"] = meshemd::cli::register_generate(app);
   runners["subdivide"] = meshemd::cli::register_subdivide(app);
+  runners["render"] = meshemd::cli::register_render(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

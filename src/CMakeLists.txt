@@ -90,3 +90,6 @@ target_include_directories(meshemd_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshemd_runtime PUBLIC meshemd PRIVATE ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:meshemd_warnings>)
 target_link_options(meshemd_runtime INTERFACE
   "LINKER:--export-dynamic-symbol=rand,--export-dynamic-symbol=srand,--export-dynamic-symbol=GOMP_parallel")
+
+# The renderer (meshemd::render): OSMesa, libpng, FreeType, apart from the core library.
+add_subdirectory(render)

@@ -87,4 +87,22 @@ endif()
 add_test(NAME bad_input_corpus
   COMMAND ${CMAKE_COMMAND} -E env MESHEMD=$<TARGET_FILE:meshemd_cli>
           /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/bad_inputs/corpus.py)
-set_tests_properties(bad_input_corpus PROPERTIES TIMEOUT 300)
+# Under the sanitizers (scripts/sanitize.sh) every one of the ~2000 runs of the tool starts slower.
+if(CMAKE_CXX_FLAGS MATCHES "sanitize")
+  set_tests_properties(bad_input_corpus PROPERTIES TIMEOUT 3000)
+else()
+  set_tests_properties(bad_input_corpus PROPERTIES TIMEOUT 300)
+endif()
+
+# The renderer (meshemd::render, docs/render.md): its own binary, so that the core tests need no
+# OpenGL; libpng reads the PNGs back; the CLI's render command is run too.
+find_package(PNG REQUIRED)
+add_executable(meshemd_render_tests test_render.cpp)
+target_link_libraries(meshemd_render_tests PRIVATE meshemd::render GTest::gtest GTest::gtest_main ${PNG_LIBRARIES}
+  meshemd_warnings)
+target_include_directories(meshemd_render_tests PRIVATE ${PNG_INCLUDE_DIRS})
+target_compile_definitions(meshemd_render_tests PRIVATE
+  MESHEMD_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+  MESHEMD_CLI="$<TARGET_FILE:meshemd_cli>")
+add_dependencies(meshemd_render_tests meshemd_cli)
+gtest_discover_tests(meshemd_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

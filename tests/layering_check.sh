@@ -15,6 +15,7 @@ rank() {
     filter) echo 6 ;;
     denoise|metrics) echo 7 ;;
     runtime) echo 8 ;;
+    render) echo 8 ;;
     meshemd.h) echo 9 ;;
     *) echo -1 ;;
   esac
