@@ -15,6 +15,7 @@ option(MESHEMD_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(MESHEMD_BUILD_EXAMPLES "Build the examples" ON)
 option(MESHEMD_WITH_CHOLMOD "Use SuiteSparse CHOLMOD (else Eigen SimplicialLDLT)" ON)
 option(MESHEMD_WERROR "Treat warnings as errors" OFF)
+option(MESHEMD_BUILD_FUZZERS "Build the libFuzzer targets (clang; everything instrumented, with ASan + UBSan)" OFF)
 # The Python module (python/): on when pybind11's CMake package is found (Debian pybind11-dev),
 # for the interpreter that has NumPy (Debian's /usr/bin/python3; a pyenv python3 first on PATH
 # may lack it).
@@ -61,8 +62,19 @@ add_library(meshemd_warnings INTERFACE)
 target_compile_options(meshemd_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<BOOL:${MESHEMD_WERROR}>:-Werror>)
 
+if(MESHEMD_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MESHEMD_BUILD_FUZZERS needs clang (libFuzzer): scripts/fuzz.sh configures it")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(src)
 add_subdirectory(app)
+if(MESHEMD_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
 if(MESHEMD_BUILD_PYTHON)
   add_subdirectory(python)
 endif()

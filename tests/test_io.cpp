@@ -309,6 +309,13 @@ TEST(IO, PlyHeaderEndsAtItsOwnLineAndFaceListsAreFoundOrRefused) {
   write_text(p, head + verts + "element face 2\nproperty list uchar int vertex_indices\nend_header\n" +
                     "0 0 0 7\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 1 3 2\n");
   EXPECT_NE(read_error(p).find("more values on the line"), std::string::npos);
+  // Face indices and list lengths beyond long long's range (their conversion would be undefined).
+  write_text(p, head + verts + "element face 1\nproperty list uchar double vertex_indices\nend_header\n" +
+                    "0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1e300 2\n");
+  EXPECT_NE(read_error(p).find("face index out of range"), std::string::npos) << read_error(p);
+  write_text(p, head + verts + "element face 1\nproperty list double int vertex_indices\nend_header\n" +
+                    "0 0 0\n1 0 0\n0 1 0\n1 1 0\n1e300 0 1 2\n");
+  EXPECT_NE(read_error(p).find("bad list length"), std::string::npos) << read_error(p);
   // Data after the last element: the header's counts are wrong.
   write_text(p, head + verts + "element face 1\nproperty list uchar int vertex_indices\nend_header\n" + body);
   EXPECT_NE(read_error(p).find("after the last element"), std::string::npos);

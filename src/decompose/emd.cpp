@@ -5,6 +5,7 @@
 
 #include "decompose/context.h"
 #include "decompose/envelope.h"
+#include "decompose/stability.h"
 #include "meshemd/decompose/extrema.h"
 #include "meshemd/errors.h"
 #include "util/execution.h"
@@ -94,6 +95,7 @@ Decomposition emd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const E
   // Residue as g - sum f_k, so that the decomposition sums back to g up to rounding.
   d.residue = g;
   for (const auto& f : d.imfs) d.residue -= f;
+  detail::warn_if_unstable(d, g, "IMF");
   std::shared_ptr<const SharedAnalysis> analysis = envelopes.release_analysis();  // (frees the factors)
   if (context) context->impl().analysis = std::move(analysis);
   return d;

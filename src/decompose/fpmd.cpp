@@ -6,6 +6,7 @@
 
 #include "decompose/context.h"
 #include "decompose/envelope.h"
+#include "decompose/stability.h"
 #include "linalg/gram.h"
 #include "meshemd/decompose/extrema.h"
 #include "meshemd/errors.h"
@@ -196,6 +197,7 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
   d.stop_reason = "extracted the requested " + std::to_string(o.levels) + " levels";
   d.residue = g;
   for (const auto& f : d.imfs) d.residue -= f;
+  detail::warn_if_unstable(d, g, "FPMD level");
   if (envelopes) {
     std::shared_ptr<const SharedAnalysis> analysis = envelopes->release_analysis();  // (frees the factors)
     if (context) context->impl().analysis = std::move(analysis);

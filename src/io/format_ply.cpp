@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 
@@ -319,14 +320,15 @@ PolygonSoup read_ply(const std::string& path) {
         const Property& p = e.props[k];
         if (p.is_list) {
           const double c = rd.read(p.count_type);
-          if (!(c >= 0) || c != static_cast<double>(static_cast<long long>(c)) ||
-              c > static_cast<double>(rd.remaining()) + 1)
+          // (Range first: converting a double beyond long long's range is undefined.)
+          if (!(c >= 0) || c > static_cast<double>(rd.remaining()) + 1 || c != std::floor(c))
             rd.fail("bad list length");
           const long long cnt = static_cast<long long>(c);
           for (long long j = 0; j < cnt; ++j) {
             const double v = rd.read(p.type);
             if (static_cast<int>(k) == iface) {
-              if (v != static_cast<double>(static_cast<long long>(v))) rd.fail("non-integer face index");
+              if (!(std::abs(v) <= 4e18)) rd.fail("face index out of range");
+              if (v != std::floor(v)) rd.fail("non-integer face index");
               soup.face_indices.push_back(static_cast<long long>(v));
             }
           }

@@ -31,12 +31,19 @@ ExecutionScope::~ExecutionScope() {
 namespace meshemd {
 void Diagnostics::warn(const std::string& message) {
   const std::lock_guard<std::mutex> lock(mutex_);
-  warnings_.push_back(message);
+  for (auto& [m, count] : warnings_)
+    if (m == message) {
+      ++count;
+      return;
+    }
+  warnings_.emplace_back(message, 1);
 }
 
 std::vector<std::string> Diagnostics::warnings() const {
   const std::lock_guard<std::mutex> lock(mutex_);
-  return warnings_;
+  std::vector<std::string> out;
+  for (const auto& [m, count] : warnings_) out.push_back(count > 1 ? m + " (" + std::to_string(count) + " times)" : m);
+  return out;
 }
 
 ScopedExecutionPolicy::ScopedExecutionPolicy(const ExecutionPolicy& policy)

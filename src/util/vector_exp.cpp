@@ -9,17 +9,15 @@
 // four-lane variant is called only from code compiled for AVX2). glibc picks the best
 // implementation of each for the processor when the library is loaded.
 extern "C" __m128d _ZGVbN2v_exp(__m128d);
-#pragma GCC push_options
-#pragma GCC target("avx2")
-extern "C" __m256d _ZGVdN4v_exp(__m256d);
+// (The target attribute, not GCC's target pragma, which clang ignores.)
+extern "C" __attribute__((target("avx2"))) __m256d _ZGVdN4v_exp(__m256d);
 namespace {
-std::size_t exp4_in_place(double* x, std::size_t n) {
+__attribute__((target("avx2"))) std::size_t exp4_in_place(double* x, std::size_t n) {
   std::size_t k = 0;
   for (; k + 4 <= n; k += 4) _mm256_storeu_pd(x + k, _ZGVdN4v_exp(_mm256_loadu_pd(x + k)));
   return k;
 }
 }  // namespace
-#pragma GCC pop_options
 namespace {
 // (__builtin_cpu_init: this initialiser may run before libgcc's own.)
 const bool has_avx2 = [] {

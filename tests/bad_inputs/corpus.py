@@ -787,9 +787,18 @@ def clean_env():
 ENV = clean_env()
 
 
+# A binary built with AddressSanitizer (scripts/sanitize.sh) reserves terabytes of address space
+# for its shadow memory and cannot start under an address-space limit: there the same bound is
+# put on the sanitizer's allocator instead (an allocation above it is a fatal report).
+SANITIZED = 'ASAN_OPTIONS' in os.environ
+if SANITIZED:
+    ENV['ASAN_OPTIONS'] = (ENV['ASAN_OPTIONS'] + ':' if ENV['ASAN_OPTIONS'] else '') + \
+        'max_allocation_size_mb=%d:hard_rss_limit_mb=%d' % (MEMORY_LIMIT >> 20, MEMORY_LIMIT >> 20)
+
+
 def preexec(memlimit, fsize):
     def fn():
-        if memlimit:
+        if memlimit and not SANITIZED:
             resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT, MEMORY_LIMIT))
         if fsize:
             resource.setrlimit(resource.RLIMIT_FSIZE, (FSIZE_LIMIT, FSIZE_LIMIT))
