@@ -19,7 +19,19 @@ namespace meshemd::cli {
 void add_common_options(CLI::App* cmd, CommonOptions& common, bool writes_mesh) {
   cmd->add_flag("--json", common.json, "Print a machine-readable JSON report on stdout");
   cmd->add_flag("-q,--quiet", common.quiet, "No progress messages on stderr");
-  if (writes_mesh) cmd->add_flag("--ascii", common.ascii, "Write ASCII instead of binary PLY/STL");
+  if (writes_mesh) {
+    cmd->add_flag("--ascii", common.ascii, "Write ASCII instead of binary PLY/STL");
+    cmd->add_option("--colors", common.colors,
+                    "PLY outputs with fields: field (vertex colours of the main field, coolwarm) or none; the field "
+                    "is also written as the float vertex property 'quality' (MeshLab)")
+        ->check(CLI::IsMember({"field", "none"}))
+        ->capture_default_str();
+  }
+}
+
+void show_field(WriteOptions& options, const CommonOptions& common, const std::string& field) {
+  options.quality_field = field;
+  options.color_field = common.colors == "none" ? std::string() : field;
 }
 
 RunContext& run_context() {

@@ -11,10 +11,15 @@
 namespace meshemd::cli {
 
 struct CommonOptions {
-  bool json = false;   // machine-readable report on stdout
-  bool quiet = false;  // no progress on stderr
-  bool ascii = false;  // ASCII instead of binary PLY/STL output
+  bool json = false;             // machine-readable report on stdout
+  bool quiet = false;            // no progress on stderr
+  bool ascii = false;            // ASCII instead of binary PLY/STL output
+  std::string colors = "field";  // PLY outputs with fields: "field" (coolwarm colours) or "none"
 };
+
+// The field a PLY output shows: written also as MeshLab's float vertex 'quality', and as
+// coolwarm colours unless --colors none.
+void show_field(WriteOptions& options, const CommonOptions& common, const std::string& field);
 
 void add_common_options(CLI::App* cmd, CommonOptions& common, bool writes_mesh);
 

@@ -128,7 +128,7 @@ Runner register_decompose(CLI::App& app) {
         for (int v : features) mark[v] = 1;
         wo.fields.push_back({"feature", mark});
       }
-      wo.color_field = "signal";
+      show_field(wo, o->common, "signal");
       staged.write_mesh(o->output, mesh, wo);
       if (!o->meshes.empty()) {
         timer.start("reconstruct");
@@ -136,7 +136,7 @@ Runner register_decompose(CLI::App& app) {
         auto write_signal_mesh = [&](const Eigen::VectorXd& sig, const std::string& name) {
           WriteOptions mw = wo;
           mw.fields = {{"signal", sig}};
-          mw.color_field = "signal";
+          show_field(mw, o->common, "signal");
           staged.write_mesh(level_mesh(name), Mesh{rec.reconstruct(sig, target), mesh.F}, mw);
         };
         for (size_t k = 0; k < d.imfs.size(); ++k)

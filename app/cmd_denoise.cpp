@@ -54,7 +54,7 @@ Runner register_features(CLI::App& app) {
       WriteOptions wo;
       wo.binary = !o->common.ascii;
       wo.fields = {{"feature", mark}};
-      wo.color_field = "feature";
+      show_field(wo, o->common, "feature");
       write_mesh(o->output, file.mesh, wo);
     } else {
       write_vertex_list(o->output, feat);

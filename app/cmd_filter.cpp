@@ -174,7 +174,7 @@ Runner register_filter(CLI::App& app) {
         const Mesh out{filter.reconstructor().reconstruct(s2, target), mesh.F};
         if (format_from_path(outputs[i]) == MeshFormat::PLY) {
           wo.fields = {{"signal", s2}};
-          wo.color_field = "signal";
+          show_field(wo, o->common, "signal");
         }
         staged.write_mesh(outputs[i], out, wo);
         const DisplacementStats ds = displacement_stats(mesh.V, out.V, ops.boundary_vertices);

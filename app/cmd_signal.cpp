@@ -39,7 +39,7 @@ Runner register_signal(CLI::App& app) {
     WriteOptions wo;
     wo.binary = !o->common.ascii;
     wo.fields = {{"signal", s}};
-    wo.color_field = "signal";
+    show_field(wo, o->common, "signal");
     write_mesh(o->output, file.mesh, wo);
     timer.stop();
     nlohmann::json r = start_report("signal", o->input, file);

@@ -60,7 +60,7 @@ Runner register_transfer(CLI::App& app) {
     wo.binary = !o->common.ascii;
     if (format_from_path(o->output) == MeshFormat::PLY) {
       wo.fields = {{"signal", s2new}};
-      wo.color_field = "signal";
+      show_field(wo, o->common, "signal");
     }
     write_mesh(o->output, out, wo);
     timer.stop();

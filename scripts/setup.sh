@@ -5,7 +5,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 packages=(g++ cmake ninja-build pkg-config
           libeigen3-dev libsuitesparse-dev libmetis-dev libopenblas-dev libopenmesh-dev
-          libcli11-dev nlohmann-json3-dev clang-format pybind11-dev python3-dev python3-numpy python3-pytest libgtest-dev libbenchmark-dev libstb-dev libcgal-dev libcgal-demo
+          libcli11-dev nlohmann-json3-dev clang-format pybind11-dev python3-dev python3-numpy python3-pytest python3-meshio libgtest-dev libbenchmark-dev libstb-dev libcgal-dev libcgal-demo
           libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core)
 packages+=("$@")  # extra packages a script needs (fuzz.sh: clang and libFuzzer)
 missing=()

@@ -366,6 +366,12 @@ void write_ply(std::ostream& out, const Mesh& mesh, const WriteOptions& options)
     if (!f) throw InvalidInput("colour field '" + options.color_field + "' is not among the fields");
     colours = coolwarm_colors(f->values);
   }
+  const ScalarField* quality = nullptr;  // also written as float 'quality', MeshLab's per-vertex scalar
+  if (!options.quality_field.empty()) {
+    for (const auto& c : options.fields)
+      if (c.name == options.quality_field) quality = &c;
+    if (!quality) throw InvalidInput("quality field '" + options.quality_field + "' is not among the fields");
+  }
   std::string buf = "ply\nformat ";
   buf += options.binary ? "binary_little_endian 1.0\n" : "ascii 1.0\n";
   buf += "comment written by meshemd\n";
@@ -378,6 +384,10 @@ void write_ply(std::ostream& out, const Mesh& mesh, const WriteOptions& options)
     if (f.name.empty() || f.name.find_first_of(" \t\r\n") != std::string::npos)
       throw InvalidInput("field name '" + f.name + "' is not a valid PLY property name");
     buf += "property double " + f.name + "\n";
+  }
+  if (quality) {
+    buf += "comment quality: '" + options.quality_field + "' as float (MeshLab's vertex quality)\n";
+    buf += "property float quality\n";
   }
   if (!colours.empty()) buf += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   buf += "element face " + std::to_string(mesh.F.rows()) + "\n";
@@ -393,6 +403,10 @@ void write_ply(std::ostream& out, const Mesh& mesh, const WriteOptions& options)
         const double v = f.values[i];
         put_raw(&v, 8);
       }
+      if (quality) {
+        const auto q = static_cast<float>(quality->values[i]);
+        put_raw(&q, 4);
+      }
       if (!colours.empty()) put_raw(colours[static_cast<size_t>(i)].data(), 3);
     } else {
       for (int k = 0; k < 3; ++k) {
@@ -400,6 +414,7 @@ void write_ply(std::ostream& out, const Mesh& mesh, const WriteOptions& options)
         put_double(buf, mesh.V(i, k));
       }
       for (const auto& f : options.fields) buf += ' ', put_double(buf, f.values[i]);
+      if (quality) buf += ' ', put_double(buf, static_cast<double>(static_cast<float>(quality->values[i])));
       if (!colours.empty())
         for (int k = 0; k < 3; ++k) buf += ' ' + std::to_string(colours[static_cast<size_t>(i)][k]);
       buf += '\n';

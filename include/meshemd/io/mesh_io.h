@@ -65,6 +65,9 @@ MeshFile read_mesh(const std::string& path);
 struct WriteOptions {
   std::vector<ScalarField> fields;  ///< written as PLY double vertex properties (PLY only)
   std::string color_field;          ///< PLY: colour vertices by this field (coolwarm, symmetric)
+  /// PLY: also write this field as the float vertex property `quality`, the per-vertex scalar
+  /// MeshLab shows (Render > Color > Per Vertex Quality), so that other programs see the field.
+  std::string quality_field;
   bool binary = true;               ///< PLY and STL: binary (true) or ASCII
 };
 
