@@ -30,6 +30,7 @@ check no_folder "does not exist" -- "$MESHEMD" signal "$out/ok.off" -o "$out/no/
 check no_field "no vertex field named 'curv'" -- "$MESHEMD" reconstruct "$out/ok.off" "$out/ok_signal.ply" --field curv -o "$out/x5.off"
 check bad_mu "mu must be" -- "$MESHEMD" reconstruct "$out/ok.off" "$out/ok_signal.ply" --mu -2 -o "$out/x6.off"
 check bad_ext "unknown mesh format" -- "$MESHEMD" signal "$out/ok.off" -o "$out/x7.xyz"
+check no_ext "no file extension" -- "$MESHEMD" signal "$out/ok.off" -o "$out/x7b"
 # EMD commands.
 printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' > "$out/tri.off"
 check transfer_conn "same connectivity" -- "$MESHEMD" transfer "$out/ok.off" "$out/tri.off" -o "$out/x8.off"

@@ -27,7 +27,10 @@ done
 for f in fandisk_imf1 fandisk_imf2 fandisk_imf3 fandisk_residue; do
   [ -s "$out/fandisk_levels/$f.ply" ] || fail "missing level mesh $f"
 done
-[ -s "$out/fandisk_filtered_1.ply" ] && [ -s "$out/fandisk_filtered_2.ply" ] || fail "missing filter outputs"
+[ -s "$out/lion_filtered_1.ply" ] && [ -s "$out/lion_filtered_2.ply" ] || fail "missing filter outputs"
+for f in lion_filters.png fandisk_denoise.png; do
+  head -c 8 "$out/$f" | od -An -c | grep -q 'P   N   G' || fail "$f is not a PNG"
+done
 grep -q '"sifting_iterations"' "$out/decompose.json" || fail "decompose report lacks IMF statistics"
 # FPMD decomposition: levels, residue and the feature field; features found on fandisk.
 for f in imf1 imf2 imf3 residue feature; do

@@ -86,6 +86,8 @@ MeshFormat format_from_path(const std::string& path) {
   if (ext == "obj") return MeshFormat::OBJ;
   if (ext == "ply") return MeshFormat::PLY;
   if (ext == "stl") return MeshFormat::STL;
+  if (ext.empty() || path.find('/', dot) != std::string::npos)
+    throw IOError(path + ": no file extension to tell the mesh format (use .off, .obj, .ply or .stl)");
   throw IOError(path + ": unknown mesh format '." + ext + "' (use .off, .obj, .ply or .stl)");
 }
 
