@@ -68,7 +68,7 @@ struct WriteOptions {
   /// PLY: also write this field as the float vertex property `quality`, the per-vertex scalar
   /// MeshLab shows (Render > Color > Per Vertex Quality), so that other programs see the field.
   std::string quality_field;
-  bool binary = true;               ///< PLY and STL: binary (true) or ASCII
+  bool binary = true;  ///< PLY and STL: binary (true) or ASCII
 };
 
 /// Writes a mesh; 17 significant digits (shortest exact form) in text formats.
