@@ -100,7 +100,7 @@ void check_valid(const std::string& why) {
   throw InvalidInput(why);
 }
 
-MeshFile read_input(const std::string& path, const CommonOptions&, bool needs_faces) {
+MeshFile read_input(const std::string& path, bool needs_faces) {
   if (run_context().input.empty()) run_context().input = path;
   MeshFile file = read_mesh(path);
   for (const std::string& w : file.report.warnings)

@@ -46,7 +46,7 @@ void check_valid(const std::string& why);
 // read_mesh, with the reader's warnings on stderr ("meshemd: warning: PATH: ...", --quiet or
 // not: they are no progress; also in the report's "read" object), and a mesh without faces refused when
 // the command processes a surface.
-MeshFile read_input(const std::string& path, const CommonOptions& common, bool needs_faces = true);
+MeshFile read_input(const std::string& path, bool needs_faces = true);
 
 // A report that every command fills in: command, input, sizes, parameters, timings.
 nlohmann::json start_report(const std::string& command, const std::string& input, const MeshFile& file);

@@ -71,7 +71,7 @@ Runner register_decompose(CLI::App& app) {
     const ReconstructionTarget target = o->rec.parsed_target();
     StageTimer timer = make_timer(o->common);
     timer.start("read");
-    const MeshFile file = read_input(o->input, o->common);
+    const MeshFile file = read_input(o->input);
     const Mesh& mesh = file.mesh;
     timer.start("operators");
     const SurfaceOperators ops = build_surface_operators(mesh);

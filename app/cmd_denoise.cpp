@@ -43,7 +43,7 @@ Runner register_features(CLI::App& app) {
     check_valid(o->f.validate());
     StageTimer timer = make_timer(o->common);
     timer.start("read");
-    const MeshFile file = read_input(o->input, o->common);
+    const MeshFile file = read_input(o->input);
     timer.start("features");
     const MeshTopology t = build_topology(file.mesh);
     const std::vector<int> feat = detect_features(file.mesh, t, o->f);
@@ -91,7 +91,7 @@ Runner register_noise(CLI::App& app) {
     check_output(o->output, {o->input});
     StageTimer timer = make_timer(o->common);
     timer.start("read");
-    const MeshFile file = read_input(o->input, o->common);
+    const MeshFile file = read_input(o->input);
     timer.start("noise");
     const Mesh noisy = add_gaussian_noise(file.mesh, o->n);
     timer.start("write");
@@ -126,8 +126,8 @@ Runner register_compare(CLI::App& app) {
   return [o]() {
     StageTimer timer = make_timer(o->common);
     timer.start("read");
-    const MeshFile a = read_input(o->result, o->common);
-    const MeshFile b = read_input(o->reference, o->common);
+    const MeshFile a = read_input(o->result);
+    const MeshFile b = read_input(o->reference);
     if (a.mesh.num_vertices() != b.mesh.num_vertices() || a.mesh.F != b.mesh.F)
       throw InvalidInput(o->result + ": connectivity differs from " + o->reference);
     timer.start("compare");
@@ -244,7 +244,7 @@ Runner register_denoise(CLI::App& app) {
       throw InvalidInput("--sigma-c and --sigma-s must be finite numbers > 0");
     StageTimer timer = make_timer(o->common);
     timer.start("read");
-    const MeshFile file = read_input(o->input, o->common);
+    const MeshFile file = read_input(o->input);
     std::vector<int> given;
     if (o->features == "auto")
       o->d.features = FeatureSource::Auto;

@@ -117,7 +117,7 @@ Runner register_filter(CLI::App& app) {
 
     StageTimer timer = make_timer(o->common);
     timer.start("read");
-    const MeshFile file = read_input(o->input, o->common);
+    const MeshFile file = read_input(o->input);
     const Mesh& mesh = file.mesh;
     timer.start("operators");
     const SurfaceOperators ops = build_surface_operators(mesh);
@@ -133,7 +133,7 @@ Runner register_filter(CLI::App& app) {
       } else {
         const size_t colon = o->region_field.rfind(':');
         if (colon == std::string::npos) throw InvalidInput("--region-field expects FILE.ply:NAME");
-        const MeshFile wf = read_input(o->region_field.substr(0, colon), o->common, false);
+        const MeshFile wf = read_input(o->region_field.substr(0, colon), false);
         if (wf.mesh.num_vertices() != mesh.num_vertices())
           throw InvalidInput(o->region_field.substr(0, colon) + ": vertex count differs from " + o->input);
         weights = wf.field(o->region_field.substr(colon + 1)).values.cwiseMax(0.0).cwiseMin(1.0);

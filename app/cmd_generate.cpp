@@ -100,7 +100,7 @@ Runner register_subdivide(CLI::App& app) {
     check_output(o->output, {o->input});
     StageTimer timer = make_timer(o->common);
     timer.start("read");
-    const MeshFile file = read_input(o->input, o->common);
+    const MeshFile file = read_input(o->input);
     if (o->times < 0) throw InvalidInput("--times must be >= 0");
     check_subdivided_size(file.mesh.num_faces(), o->times, "--times");
     timer.start("subdivide");

@@ -21,7 +21,7 @@ Runner register_info(CLI::App& app) {
   return [o]() {
     StageTimer timer = make_timer(o->common);
     timer.start("read");
-    const MeshFile file = read_input(o->input, o->common, false);
+    const MeshFile file = read_input(o->input, false);
     timer.start("topology");
     const SurfaceOperators ops = build_surface_operators(file.mesh);
     timer.stop();

@@ -40,8 +40,8 @@ Runner register_reconstruct(CLI::App& app) {
     const ReconstructionTarget target = parse_reconstruction_target(o->target);
     StageTimer timer = make_timer(o->common);
     timer.start("read");
-    const MeshFile file = read_input(o->input, o->common);
-    const MeshFile fields = read_input(o->fields, o->common, false);
+    const MeshFile file = read_input(o->input);
+    const MeshFile fields = read_input(o->fields, false);
     if (fields.mesh.num_vertices() != file.mesh.num_vertices())
       throw InvalidInput(o->fields + ": has " + std::to_string(fields.mesh.num_vertices()) + " vertices but " +
                          o->input + " has " + std::to_string(file.mesh.num_vertices()));

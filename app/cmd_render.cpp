@@ -180,7 +180,7 @@ Runner register_render(CLI::App& app) {
     std::vector<MeshFile> files;
     std::vector<Eigen::VectorXd> fields(n);
     for (std::size_t k = 0; k < n; ++k) {
-      files.push_back(read_input(o->inputs[k], o->common));
+      files.push_back(read_input(o->inputs[k]));
       if (!o->field.empty()) {
         try {
           fields[k] = files.back().field(o->field).values;

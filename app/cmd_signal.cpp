@@ -28,7 +28,7 @@ Runner register_signal(CLI::App& app) {
     check_output(o->output, {o->input}, true);
     StageTimer timer = make_timer(o->common);
     timer.start("read");
-    const MeshFile file = read_input(o->input, o->common);
+    const MeshFile file = read_input(o->input);
     timer.start("operators");
     const SurfaceOperators ops = build_surface_operators(file.mesh);
     timer.start("signal");

@@ -32,8 +32,8 @@ Runner register_transfer(CLI::App& app) {
     const ReconstructionTarget target = o->rec.parsed_target();
     StageTimer timer = make_timer(o->common);
     timer.start("read");
-    const MeshFile src = read_input(o->source, o->common);
-    const MeshFile dst = read_input(o->target, o->common);
+    const MeshFile src = read_input(o->source);
+    const MeshFile dst = read_input(o->target);
     if (src.mesh.num_vertices() != dst.mesh.num_vertices())
       throw InvalidInput(o->target + ": has " + std::to_string(dst.mesh.num_vertices()) + " vertices, " + o->source +
                          " has " + std::to_string(src.mesh.num_vertices()) +

@@ -116,14 +116,11 @@ int main(int argc, char** argv) {
                  "levels, or a lower --max-memory to fail earlier)\n",
                  where().c_str());
     return 1;
-  } catch (const meshemd::SolverError& e) {
-    std::fprintf(stderr, "meshemd: error: %s%s\n", where().c_str(), e.what());
-    return 1;
-  } catch (const meshemd::ResourceError& e) {
-    std::fprintf(stderr, "meshemd: error: %s%s\n", where().c_str(), e.what());
-    return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "meshemd: error: %s\n", e.what());
+    // A solver's or a memory limit's error arises inside a computation: say where.
+    const bool inside =
+        dynamic_cast<const meshemd::SolverError*>(&e) || dynamic_cast<const meshemd::ResourceError*>(&e);
+    std::fprintf(stderr, "meshemd: error: %s%s\n", inside ? where().c_str() : "", e.what());
     return 1;
   }
   return 1;
