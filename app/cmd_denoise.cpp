@@ -1,10 +1,14 @@
 // meshemd features / noise / compare / denoise: sharp features, synthetic noise, quality
 // metrics and feature-preserving denoising (paper §4.2.1.1, §6.3; docs/method.md §6-§10).
 #include <cmath>
+#include <functional>
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include "cli_common.h"
 #include "commands.h"
+#include "meshemd/denoise/auto_preset.h"
 #include "meshemd/denoise/denoise.h"
 #include "meshemd/errors.h"
 #include "meshemd/metrics/compare.h"
@@ -167,66 +171,75 @@ Runner register_compare(CLI::App& app) {
 
 Runner register_denoise(CLI::App& app) {
   struct Opts {
-    std::string input, output, method = "fpmd", features = "auto", target = "paper", preset = "cad";
+    std::string input, output, method = "hybrid", features = "auto", target = "paper", preset = "auto";
     DenoiseOptions d;
     BilateralOptions b;
     LaplacianFeatureOptions lf;
     bool no_normal_update = false;
     CommonOptions common;
+    std::vector<std::pair<std::string, std::function<void(DenoiseOptions&, DenoiseOptions&)>>> overrides;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = app.add_subcommand("denoise", "Feature-preserving denoising: FPMD residue (§6.3) or a baseline");
   cmd->add_option("input", o->input, "Noisy mesh")->required();
   cmd->add_option("-o,--output", o->output, "Output mesh")->required();
-  cmd->add_option("--method", o->method, "fpmd, bilateral or laplacian-features")
-      ->check(CLI::IsMember({"fpmd", "bilateral", "laplacian-features"}))
+  cmd->add_option("--method", o->method,
+                  "paper (FPMD + reconstruction, §6.3 alone), hybrid (paper + vertex update on bilaterally filtered "
+                  "normals of the reconstruction), guided (paper + vertex update on the noisy normals filtered with "
+                  "the reconstruction as guide), or a baseline: bilateral-normal (Zheng et al. 2011: the vertex "
+                  "update on the noisy mesh), bilateral (Fleishman et al. 2003), laplacian-features")
+      ->check(CLI::IsMember({"paper", "hybrid", "guided", "bilateral-normal", "bilateral", "laplacian-features"}))
       ->capture_default_str();
-  // The preset replaces the FPMD defaults as soon as it is parsed; options given explicitly
-  // are assigned after the parse, so they override the preset wherever they stand.
+  // A named preset replaces the FPMD defaults as soon as it is parsed; options given
+  // explicitly are assigned after the parse, so they override the preset wherever they stand.
+  // `auto` is resolved once the mesh is read: the chosen preset's values, then every option
+  // given explicitly copied over them (`overrides`).
   cmd->add_option("--preset", o->preset,
-                  "cad (sharp features, the defaults), flat (piecewise-planar CAD: smoother normals for the vertex "
+                  "auto (chosen from the mesh: scan without sharp features, flat when mostly planar, else cad), cad "
+                  "(sharp features and curved patches), flat (piecewise-planar CAD: smoother normals for the vertex "
                   "update) or scan (organic: no features, gentler vertex update)")
-      ->check(CLI::IsMember({"cad", "flat", "scan"}))
+      ->check(CLI::IsMember({"auto", "cad", "flat", "scan"}))
       ->trigger_on_parse()
       ->each([o](const std::string& name) {
+        if (name == "auto") return;
         o->d = denoise_preset(parse_denoise_preset(name));
         o->features = o->d.features == FeatureSource::None ? "none" : "auto";
       })
       ->capture_default_str();
+  auto field = [cmd, o](const char* flag, auto member, const char* help) {
+    cmd->add_option(flag, member(o->d), help)->capture_default_str();
+    o->overrides.emplace_back(flag, [member](DenoiseOptions& dst, DenoiseOptions& src) { member(dst) = member(src); });
+  };
   cmd->add_option("--features", o->features, "auto (detect), none, or a vertex-list FILE")->capture_default_str();
-  cmd->add_option("--levels", o->d.fpmd.levels, "FPMD levels N")->capture_default_str();
-  cmd->add_option("--t", o->d.fpmd.t, "t: extremum fraction of the k-ring")->capture_default_str();
-  cmd->add_option("--tau", o->d.fpmd.tau, "τ: feature enforcement of the weights (0.3 for CAD)")->capture_default_str();
-  cmd->add_option("--lambda", o->d.fpmd.lambda, "λ: weight of the feature soft constraints")->capture_default_str();
-  cmd->add_option("--mu", o->d.reconstruction.mu, "μ: weight of vertex positions in the reconstruction")
-      ->capture_default_str();
-  cmd->add_option("--nu", o->d.reconstruction.nu, "ν: weight of boundary positions")->capture_default_str();
-  cmd->add_option("--passes", o->d.passes, "FPMD + reconstruction passes")->capture_default_str();
+  field("--levels", [](DenoiseOptions& d) -> int& { return d.fpmd.levels; }, "FPMD levels N");
+  field("--t", [](DenoiseOptions& d) -> double& { return d.fpmd.t; }, "t: extremum fraction of the k-ring");
+  field("--tau", [](DenoiseOptions& d) -> double& { return d.fpmd.tau; }, "τ: feature enforcement of the weights");
+  field("--lambda", [](DenoiseOptions& d) -> double& { return d.fpmd.lambda; },
+        "λ: weight of the feature soft constraints");
+  field("--mu", [](DenoiseOptions& d) -> double& { return d.reconstruction.mu; },
+        "μ: weight of vertex positions in the reconstruction");
+  field("--nu", [](DenoiseOptions& d) -> double& { return d.reconstruction.nu; }, "ν: weight of boundary positions");
+  field("--passes", [](DenoiseOptions& d) -> int& { return d.passes; }, "FPMD + reconstruction passes");
   cmd->add_option("--target", o->target, "Reconstruction target: paper (s'n', default) or delta")
       ->check(CLI::IsMember({"paper", "delta"}))
       ->capture_default_str();
-  cmd->add_option("--vertex-update", o->d.vertex_update_iterations,
-                  "Steps fitting the faces to filtered normals after the reconstruction")
-      ->capture_default_str();
-  cmd->add_option("--vertex-update-normals", o->d.vertex_update_normal_iterations,
-                  "Bilateral normal passes for the vertex update")
-      ->capture_default_str();
-  cmd->add_option(
-         "--vertex-update-sigma", o->d.vertex_update_normal_sigma,
-         "Range width of the vertex update's normal filter (its upper bound with --vertex-update-sigma-scale > 0)")
-      ->capture_default_str();
-  cmd->add_option("--vertex-update-sigma-scale", o->d.vertex_update_sigma_scale,
-                  "Vertex-update range width = this x the median normal difference of the reconstruction (0: fixed "
-                  "--vertex-update-sigma)")
-      ->capture_default_str();
-  cmd->add_option("--vertex-update-sigma-floor", o->d.vertex_update_sigma_floor,
-                  "Smallest range width with --vertex-update-sigma-scale")
-      ->capture_default_str();
-  cmd->add_option("--normal-sigma", o->d.feature_options.normal_sigma, "Range width of the bilateral normal filter")
-      ->capture_default_str();
-  cmd->add_option("--normal-iterations", o->d.feature_options.normal_iterations,
-                  "Bilateral normal passes (features, normal update)")
-      ->capture_default_str();
+  field("--vertex-update", [](DenoiseOptions& d) -> int& { return d.vertex_update_iterations; },
+        "Steps fitting the faces to filtered normals (after the reconstruction; bilateral-normal: on the noisy mesh)");
+  field("--vertex-update-normals", [](DenoiseOptions& d) -> int& { return d.vertex_update_normal_iterations; },
+        "Normal filter passes for the vertex update");
+  field("--vertex-update-sigma", [](DenoiseOptions& d) -> double& { return d.vertex_update_normal_sigma; },
+        "Range width of the vertex update's normal filter (its upper bound with --vertex-update-sigma-scale > 0)");
+  field("--vertex-update-sigma-scale", [](DenoiseOptions& d) -> double& { return d.vertex_update_sigma_scale; },
+        "Vertex-update range width = this x the median normal difference of the mesh it filters (0: fixed "
+        "--vertex-update-sigma)");
+  field("--vertex-update-sigma-floor", [](DenoiseOptions& d) -> double& { return d.vertex_update_sigma_floor; },
+        "Smallest range width with --vertex-update-sigma-scale");
+  field("--guide-iterations", [](DenoiseOptions& d) -> int& { return d.guide_iterations; },
+        "guided: bilateral normal passes on the reconstruction that make the guide");
+  field("--normal-sigma", [](DenoiseOptions& d) -> double& { return d.feature_options.normal_sigma; },
+        "Range width of the bilateral normal filter (features, normal update)");
+  field("--normal-iterations", [](DenoiseOptions& d) -> int& { return d.feature_options.normal_iterations; },
+        "Bilateral normal passes (features, normal update)");
   cmd->add_flag("--no-normal-update", o->no_normal_update, "Reconstruct with the noisy normals");
   cmd->add_option("--sigma-c", o->b.sigma_c, "bilateral: spatial sigma / mean edge length")->capture_default_str();
   cmd->add_option("--sigma-s", o->b.sigma_s, "bilateral: range sigma / mean edge length")->capture_default_str();
@@ -234,7 +247,7 @@ Runner register_denoise(CLI::App& app) {
   cmd->add_option("--feature-weight", o->lf.feature_weight, "laplacian-features: weight of feature positions")
       ->capture_default_str();
   add_common_options(cmd, o->common, true);
-  return [o]() {
+  return [o, cmd]() {
     check_output(o->output, {o->input, features_file(o->features)});
     o->d.update_normals = !o->no_normal_update;
     o->d.target = parse_reconstruction_target(o->target);
@@ -245,8 +258,41 @@ Runner register_denoise(CLI::App& app) {
     StageTimer timer = make_timer(o->common);
     timer.start("read");
     const MeshFile file = read_input(o->input);
+    nlohmann::json r = start_report("denoise", o->input, file);
+    const bool fpmd_method = o->method == "paper" || o->method == "hybrid" || o->method == "guided";
+    std::vector<int> detected;  // features found while choosing the preset
+    bool reuse_detected = false;
+    if (o->preset == "auto" && (fpmd_method || o->method == "bilateral-normal")) {
+      timer.start("preset");
+      PresetChoice c = choose_preset(file.mesh, o->d.feature_options);
+      DenoiseOptions chosen = denoise_preset(c.preset);
+      for (auto& [flag, copy] : o->overrides)
+        if (cmd->count(flag) > 0) copy(chosen, o->d);
+      chosen.update_normals = o->d.update_normals;
+      chosen.target = o->d.target;
+      o->d = chosen;
+      const bool features_given = cmd->count("--features") > 0;
+      if (!features_given) o->features = o->d.features == FeatureSource::None ? "none" : "auto";
+      // The detector ran with the options denoise_fpmd would use: its result is reused.
+      reuse_detected = o->features == "auto";
+      detected = std::move(c.features);
+      r["preset"] = {{"requested", "auto"},
+                     {"chosen", preset_name(c.preset)},
+                     {"feature_fraction", c.measures.feature_fraction},
+                     {"planar_fraction", c.measures.planar_fraction}};
+      if (!o->common.quiet)
+        std::fprintf(stderr, "%s: preset auto: %s (features %.1f %% of the vertices, planar regions %.0f %% of the area)\n",
+                     o->input.c_str(), preset_name(c.preset), 100 * c.measures.feature_fraction,
+                     100 * c.measures.planar_fraction);
+      check_valid(o->d.validate());
+    } else {
+      r["preset"] = {{"requested", o->preset}, {"chosen", o->preset}};
+    }
     std::vector<int> given;
-    if (o->features == "auto")
+    if (o->features == "auto" && reuse_detected) {
+      o->d.features = FeatureSource::Given;
+      given = std::move(detected);
+    } else if (o->features == "auto")
       o->d.features = FeatureSource::Auto;
     else if (o->features == "none")
       o->d.features = FeatureSource::None;
@@ -254,16 +300,17 @@ Runner register_denoise(CLI::App& app) {
       o->d.features = FeatureSource::Given;
       given = read_vertex_list(o->features);
     }
-    nlohmann::json r = start_report("denoise", o->input, file);
     Mesh out;
     timer.start("denoise");
-    if (o->method == "fpmd") {
+    if (fpmd_method) {
+      if (o->method == "paper") o->d.vertex_update_iterations = 0;
+      if (o->method == "guided") o->d.vertex_update_normals = VertexUpdateNormals::Guided;
       const DenoiseResult res = denoise_fpmd(file.mesh, o->d, given);
       out = res.mesh;
       r["feature_vertices"] = res.features.size();
       r["vertex_update_sigma_used"] = res.vertex_update_sigma;
       r["decomposition"] = decomposition_json(res.decomposition);
-      r["parameters"] = {{"method", "fpmd"},
+      r["parameters"] = {{"method", o->method},
                          {"levels", o->d.fpmd.levels},
                          {"t", o->d.fpmd.t},
                          {"tau", o->d.fpmd.tau},
@@ -274,7 +321,6 @@ Runner register_denoise(CLI::App& app) {
                          {"target", o->target},
                          {"normal_update", o->d.update_normals},
                          {"features", o->features},
-                         {"preset", o->preset},
                          {"vertex_update", o->d.vertex_update_iterations},
                          {"vertex_update_normal_iterations", o->d.vertex_update_normal_iterations},
                          {"vertex_update_sigma", o->d.vertex_update_normal_sigma},
@@ -282,6 +328,23 @@ Runner register_denoise(CLI::App& app) {
                          {"vertex_update_sigma_floor", o->d.vertex_update_sigma_floor},
                          {"normal_iterations", o->d.feature_options.normal_iterations},
                          {"normal_sigma", o->d.feature_options.normal_sigma}};
+    } else if (o->method == "bilateral-normal") {
+      // The vertex update of the FPMD methods, on the noisy mesh.
+      BilateralNormalOptions bn;
+      bn.normal_iterations = o->d.vertex_update_normal_iterations;
+      bn.vertex_iterations = o->d.vertex_update_iterations;
+      bn.sigma = o->d.vertex_update_normal_sigma;
+      bn.sigma_scale = o->d.vertex_update_sigma_scale;
+      bn.sigma_floor = o->d.vertex_update_sigma_floor;
+      const BilateralNormalResult res = denoise_bilateral_normal(file.mesh, bn);
+      out = res.mesh;
+      r["vertex_update_sigma_used"] = res.sigma;
+      r["parameters"] = {{"method", o->method},
+                         {"vertex_update", bn.vertex_iterations},
+                         {"vertex_update_normal_iterations", bn.normal_iterations},
+                         {"vertex_update_sigma", bn.sigma},
+                         {"vertex_update_sigma_scale", bn.sigma_scale},
+                         {"vertex_update_sigma_floor", bn.sigma_floor}};
     } else if (o->method == "bilateral") {
       out = denoise_bilateral(file.mesh, o->b);
       r["parameters"] = {{"method", "bilateral"},

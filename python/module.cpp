@@ -536,8 +536,21 @@ PYBIND11_MODULE(meshemd, m) {
          const ExecutionPolicy& execution) {
         const Mesh mesh = mesh_of(V, F);
         Mesh out;
-        if (method == "fpmd") {
-          DenoiseOptions o = denoise_preset(parse_denoise_preset(preset));
+        const bool fpmd_method = method == "paper" || method == "hybrid" || method == "guided";
+        if (fpmd_method || method == "bilateral-normal") {
+          const std::optional<std::vector<int>> given = features_argument(features, mesh.num_vertices());
+          std::vector<int> detected;
+          DenoiseOptions o;
+          if (preset == "auto") {
+            PresetChoice c = [&] {
+              py::gil_scoped_release release;
+              return choose_preset(mesh);
+            }();
+            o = denoise_preset(c.preset);
+            detected = std::move(c.features);
+          } else {
+            o = denoise_preset(parse_denoise_preset(preset));
+          }
           o.execution = execution;
           if (levels) o.fpmd.levels = *levels;
           if (t) o.fpmd.t = *t;
@@ -546,16 +559,25 @@ PYBIND11_MODULE(meshemd, m) {
           if (mu) o.reconstruction.mu = *mu;
           if (passes) o.passes = *passes;
           if (vertex_update) o.vertex_update_iterations = *vertex_update;
+          if (method == "paper") o.vertex_update_iterations = 0;
+          if (method == "guided") o.vertex_update_normals = VertexUpdateNormals::Guided;
           if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
-          const std::optional<std::vector<int>> given = features_argument(features, mesh.num_vertices());
-          if (!given)
-            o.features = FeatureSource::Auto;
-          else if (given->empty())
-            o.features = FeatureSource::None;
-          else
-            o.features = FeatureSource::Given;
+          // features "auto" keeps the preset's choice (detected, or none for 'scan').
+          if (given) o.features = given->empty() ? FeatureSource::None : FeatureSource::Given;
+          if (!given && preset == "auto" && o.features == FeatureSource::Auto) o.features = FeatureSource::Given;
+          const std::vector<int>& list = given ? *given : detected;
           py::gil_scoped_release release;
-          out = denoise_fpmd(mesh, o, given ? *given : std::vector<int>{}).mesh;
+          if (method == "bilateral-normal") {
+            BilateralNormalOptions bn;
+            bn.normal_iterations = o.vertex_update_normal_iterations;
+            bn.vertex_iterations = o.vertex_update_iterations;
+            bn.sigma = o.vertex_update_normal_sigma;
+            bn.sigma_scale = o.vertex_update_sigma_scale;
+            bn.sigma_floor = o.vertex_update_sigma_floor;
+            out = denoise_bilateral_normal(mesh, bn).mesh;
+          } else {
+            out = denoise_fpmd(mesh, o, list).mesh;
+          }
         } else if (method == "bilateral") {
           BilateralOptions b;
           b.sigma_c = sigma_c;
@@ -574,17 +596,22 @@ PYBIND11_MODULE(meshemd, m) {
           const SurfaceOperators ops = build_surface_operators(mesh);
           out = denoise_laplacian_features(mesh, detect_features(mesh, ops.topology), l);
         } else {
-          throw InvalidInput("method must be 'fpmd', 'bilateral' or 'laplacian-features', not '" + method + "'");
+          throw InvalidInput(
+              "method must be 'paper', 'hybrid', 'guided', 'bilateral-normal', 'bilateral' or 'laplacian-features', "
+              "not '" +
+              method + "'");
         }
         return out_positions(out.V);
       },
-      py::arg("V"), py::arg("F"), py::arg("method") = "fpmd", py::arg("preset") = "cad", py::arg("features") = "auto",
+      py::arg("V"), py::arg("F"), py::arg("method") = "hybrid", py::arg("preset") = "auto", py::arg("features") = "auto",
       py::arg("levels") = py::none(), py::arg("t") = py::none(), py::arg("tau") = py::none(),
       py::arg("lambda_") = py::none(), py::arg("mu") = py::none(), py::arg("passes") = py::none(),
       py::arg("vertex_update") = py::none(), py::arg("sigma_c") = 0.4, py::arg("sigma_s") = 0.05,
       py::arg("iterations") = 3, py::arg("feature_weight") = 10.0, py::arg("execution") = ExecutionPolicy{},
-      "Denoised positions. 'fpmd': FPMD, reconstruction and vertex update with preset 'cad', 'flat' or "
-      "'scan' (docs/denoise.md); levels, t, tau, lambda_, mu, passes and vertex_update (steps) override the "
+      "Denoised positions (docs/denoise.md). 'paper': FPMD and reconstruction; 'hybrid': and the vertex update; "
+      "'guided': the vertex update on the noisy normals filtered with the reconstruction as guide; "
+      "'bilateral-normal': the vertex update alone (Zheng et al. 2011). Preset 'auto' (chosen from the mesh), "
+      "'cad', 'flat' or 'scan'; levels, t, tau, lambda_, mu, passes and vertex_update (steps) override the "
       "preset's. 'bilateral' (Fleishman et al. 2003): sigma_c, sigma_s in mean edge lengths, iterations. "
       "'laplacian-features': feature_weight.");
 

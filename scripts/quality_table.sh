@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
-# Denoising quality table (docs/denoise.md): noisy input, ours (FPMD with and without
-# features, the flat and scan presets, and without the vertex update), bilateral (σ_c = 0.4ρ, σ_s = 0.025ρ and 0.05ρ, 3 iterations), Laplacian with
-# features (weight 10), MeshDenoiser (meshsdfilter-tools, docs/method.md §10 options) and
-# OpenMesh-Smoothing 10, on CAD meshes at K = 0.05..0.3 and organic meshes at K = 0.1, 0.2,
+# Denoising quality table and ablation (docs/denoise.md): noisy input; the paper's pipeline
+# alone (with its parameters, and tuned); the vertex update alone; FPMD + vertex update with
+# the automatic and each named preset; the guided variant; bilateral normal filtering (best
+# fixed setting per noise level); bilateral (σ_c = 0.4ρ, σ_s = 0.025ρ and 0.05ρ, 3
+# iterations); Laplacian with features (weight 10); MeshDenoiser (meshsdfilter-tools,
+# docs/method.md §10 options), OpenMesh-Smoothing 10 and MeshLab's TwoStep Smooth (its
+# defaults, scripts/meshlab_twostep.mlx), on CAD meshes at K = 0.05..0.3 and organic meshes at K = 0.1, 0.2,
 # seeds 1-3. Prints a Markdown table of means over seeds (Ea degrees, Ev x 1e3, max x 1e3,
 # flipped faces %, wall time s), writes the same means and rounding to OUT/denoise_quality.csv
 # (mesh,K,method,ea_degrees,ev_x1e3,max_x1e3,flipped_percent,seconds) and keeps every
@@ -25,6 +28,7 @@ cp "$data/fandisk.off" "$data/anchor_dense.off" "$data/bunny00.off" "$data/armad
 "$bin" generate octahedron --subdivide 5 -o "$out/clean/octahedron.off"
 "$bin" subdivide "$data/cube.off" --scheme midpoint --times 5 -o "$out/clean/cube.off"
 cp "$root/scripts/meshdenoiser.txt" "$out/work/meshdenoiser.txt"  # docs/method.md §10 options
+cp "$root/scripts/meshlab_twostep.mlx" "$out/work/twostep.mlx"      # MeshLab's defaults
 cad="fandisk octahedron cube anchor_dense"
 organic="bunny00 armadillo"
 seeds="1 2 3"; cad_k="0.05 0.1 0.2 0.3"; org_k="0.1 0.2"
@@ -47,13 +51,28 @@ run_mesh() {  # run_mesh MESH "K..."
     mkdir -p "$w"
     "$bin" noise "$out/clean/$m.off" -o "$w/noisy.off" --sigma "$k" --seed "$s" -q
     measure "$m" "$k" "$s" noisy "$w/noisy.off" "$(now)"
-    t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/ours.off" -q; measure "$m" "$k" "$s" ours "$w/ours.off" "$t0"
-    t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/ours_nf.off" --features none -q; measure "$m" "$k" "$s" ours-no-features "$w/ours_nf.off" "$t0"
-    t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/ours_scan.off" --preset scan -q; measure "$m" "$k" "$s" ours-scan "$w/ours_scan.off" "$t0"
-    t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/ours_flat.off" --preset flat -q; measure "$m" "$k" "$s" ours-flat "$w/ours_flat.off" "$t0"
-    # The paper's pipeline alone (no vertex update), with mu = 1.
-    t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/ours_paper.off" --vertex-update 0 --mu 1 -q
-    measure "$m" "$k" "$s" ours-no-vertex-update "$w/ours_paper.off" "$t0"
+    # The ablation: the paper's pipeline alone (its parameters; ours), the vertex update alone
+    # (the chosen preset's, on the noisy mesh), FPMD + vertex update (auto and each preset) and
+    # the guided variant.
+    run() { local name=$1; shift; local t0; t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/$name.off" -q "$@"
+            measure "$m" "$k" "$s" "$name" "$w/$name.off" "$t0"; }
+    run paper-parameters --method paper --preset cad --t 0.8 --tau 0.6 --lambda 0.1 --mu 0.1
+    run paper-tuned --method paper --mu 1
+    run vertex-update-alone --method bilateral-normal
+    run hybrid
+    run hybrid-cad --preset cad
+    run hybrid-flat --preset flat
+    run hybrid-scan --preset scan
+    run guided --method guided
+    # Bilateral normal filtering with the best fixed setting per noise level and kind of mesh,
+    # chosen on meshes outside the table (docs/denoise.md).
+    case "$m:$k" in
+      bunny00:*|armadillo:*) bn=(5 0.5 10) ;;
+      *:0.05|*:0.1) bn=(20 0.35 20) ;;
+      *) bn=(40 0.5 20) ;;
+    esac
+    run bilateral-normal --method bilateral-normal --preset cad --vertex-update-normals "${bn[0]}" \
+      --vertex-update-sigma "${bn[1]}" --vertex-update-sigma-scale 0 --vertex-update "${bn[2]}"
     t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/bil025.off" --method bilateral --sigma-c 0.4 --sigma-s 0.025 --iterations 3 -q
     measure "$m" "$k" "$s" bilateral-0.025 "$w/bil025.off" "$t0"
     t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/bil05.off" --method bilateral --sigma-c 0.4 --sigma-s 0.05 --iterations 3 -q
@@ -63,6 +82,8 @@ run_mesh() {  # run_mesh MESH "K..."
     measure "$m" "$k" "$s" MeshDenoiser "$w/msd.off" "$t0"
     t0=$(now); OpenMesh-Smoothing 10 "$w/noisy.off" "$w/oms.off" >/dev/null 2>&1
     measure "$m" "$k" "$s" OpenMesh-Smoothing "$w/oms.off" "$t0"
+    t0=$(now); xvfb-run -a meshlabserver -i "$w/noisy.off" -o "$w/meshlab.off" -s "$out/work/twostep.mlx" >/dev/null 2>&1
+    measure "$m" "$k" "$s" MeshLab-TwoStep "$w/meshlab.off" "$t0"
   done; done
 }
 for m in $cad; do run_mesh "$m" "$cad_k"; done

@@ -37,6 +37,8 @@ add_library(meshemd
   reconstruct/reconstruct.cpp
   filter/filter.cpp
   denoise/features.cpp
+  denoise/normal_filter.cpp
+  denoise/auto_preset.cpp
   denoise/vertex_update.cpp
   denoise/denoise.cpp
   metrics/noise.cpp

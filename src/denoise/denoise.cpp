@@ -55,6 +55,18 @@ DenoisePreset parse_denoise_preset(const std::string& name) {
   throw InvalidInput("unknown denoise preset '" + name + "' (cad, flat or scan)");
 }
 
+const char* preset_name(DenoisePreset p) {
+  switch (p) {
+    case DenoisePreset::Flat:
+      return "flat";
+    case DenoisePreset::Scan:
+      return "scan";
+    case DenoisePreset::Cad:
+      break;
+  }
+  return "cad";
+}
+
 namespace {
 
 // Vertex normals from face normals N (area-weighted), then the feature-aware 1-ring average.
@@ -144,7 +156,11 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std
               : o.vertex_update_normal_sigma;
       res.vertex_update_sigma = sigma;
       const Eigen::MatrixXd Nv =
-          filtered_face_normals(res.mesh, ops.topology, o.vertex_update_normal_iterations, sigma);
+          o.vertex_update_normals == VertexUpdateNormals::Guided
+              ? guided_face_normals(res.mesh, ops.topology, face_normals(noisy),
+                                    filtered_face_normals(res.mesh, ops.topology, o.guide_iterations, sigma),
+                                    o.vertex_update_normal_iterations, sigma)
+              : filtered_face_normals(res.mesh, ops.topology, o.vertex_update_normal_iterations, sigma);
       fit_vertices_to_normals(res.mesh, ops.topology, Nv, o.vertex_update_iterations);
     }
   }
@@ -188,6 +204,29 @@ Mesh denoise_bilateral(const Mesh& noisy, const BilateralOptions& o) {
     m.V = V;
   }
   return m;
+}
+
+std::string BilateralNormalOptions::validate() const {
+  if (normal_iterations < 0 || normal_iterations > 1000) return "normal_iterations must be from 0 to 1000";
+  if (vertex_iterations < 0 || vertex_iterations > 1000) return "vertex_iterations must be from 0 to 1000";
+  if (!(sigma > 0) || !std::isfinite(sigma)) return "sigma must be a finite number > 0";
+  if (!(sigma_scale >= 0) || !std::isfinite(sigma_scale)) return "sigma_scale must be a finite number >= 0";
+  if (!(sigma_floor > 0) || !std::isfinite(sigma_floor)) return "sigma_floor must be a finite number > 0";
+  return {};
+}
+
+BilateralNormalResult denoise_bilateral_normal(const Mesh& noisy, const BilateralNormalOptions& o) {
+  if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
+  validate_mesh(noisy);
+  const MeshTopology t = build_topology(noisy);
+  BilateralNormalResult res;
+  res.sigma = o.sigma_scale > 0 ? std::clamp(o.sigma_scale * median_normal_difference(noisy, t),
+                                             std::min(o.sigma_floor, o.sigma), o.sigma)
+                                : o.sigma;
+  res.mesh = noisy;
+  fit_vertices_to_normals(res.mesh, t, filtered_face_normals(noisy, t, o.normal_iterations, res.sigma),
+                          o.vertex_iterations);
+  return res;
 }
 
 Mesh denoise_laplacian_features(const Mesh& noisy, const std::vector<int>& features, const LaplacianFeatureOptions& o) {

@@ -16,6 +16,16 @@ namespace meshemd {
 /// Where the feature vertices come from.
 enum class FeatureSource { Auto, None, Given };
 
+/// What the vertex update's target normals are filtered from (docs/denoise.md).
+enum class VertexUpdateNormals {
+  /// Bilateral normal filtering of the reconstructed mesh's own face normals.
+  Bilateral,
+  /// The noisy mesh's face normals, joint-bilateral filtered with the reconstructed mesh's
+  /// face normals as the fixed guide (guided_face_normals): FPMD's feature-preserving residue
+  /// tells the filter where not to average.
+  Guided,
+};
+
 /// Defaults (the `cad` preset) differ from the paper's where measurement says so
 /// (docs/denoise.md; fandisk, K = 0.1): τ = 0.3 (the paper's CAD value), t = 0.6, λ = 1 (soft
 /// feature constraints that hold: residue correlation with the clean signal 0.92 instead of
@@ -57,6 +67,10 @@ struct DenoiseOptions {
   double vertex_update_normal_sigma = 0.35;
   double vertex_update_sigma_scale = 2.0;
   double vertex_update_sigma_floor = 0.1;
+  VertexUpdateNormals vertex_update_normals = VertexUpdateNormals::Bilateral;
+  /// Guided: bilateral normal filtering passes of the reconstruction's normals that make the
+  /// guide (range width as the vertex update's).
+  int guide_iterations = 10;
   /// Threads and process-wide settings of the whole call (those of `fpmd` and `reconstruction`
   /// are not used under it).
   ExecutionPolicy execution;
@@ -75,6 +89,8 @@ enum class DenoisePreset { Cad, Flat, Scan };
 DenoiseOptions denoise_preset(DenoisePreset preset);
 /// "cad", "flat" or "scan"; throws InvalidInput otherwise.
 DenoisePreset parse_denoise_preset(const std::string& name);
+/// "cad", "flat" or "scan".
+const char* preset_name(DenoisePreset preset);
 
 struct DenoiseResult {
   Mesh mesh;
@@ -98,6 +114,25 @@ struct BilateralOptions {
   int iterations = 3;
 };
 Mesh denoise_bilateral(const Mesh& noisy, const BilateralOptions& options = {});
+
+/// Bilateral normal filtering (Zheng, Fu, Au, Tai 2011, local scheme): `normal_iterations`
+/// passes of filtered_face_normals with range width `sigma` on the noisy mesh, then
+/// `vertex_iterations` steps of fit_vertices_to_normals (Sun et al. 2007). With
+/// `sigma_scale` > 0 the range width is sigma_scale x median_normal_difference of the noisy
+/// mesh, clamped to [sigma_floor, sigma], as the vertex update of denoise_fpmd does.
+struct BilateralNormalOptions {
+  int normal_iterations = 20;
+  double sigma = 0.35;
+  int vertex_iterations = 10;
+  double sigma_scale = 0;
+  double sigma_floor = 0.1;
+  std::string validate() const;
+};
+struct BilateralNormalResult {
+  Mesh mesh;
+  double sigma = 0;  ///< the range width used
+};
+BilateralNormalResult denoise_bilateral_normal(const Mesh& noisy, const BilateralNormalOptions& options = {});
 
 /// Global Laplacian smoothing with feature vertices as positional constraints (Nealen et al.
 /// 2006, Liu et al. 2007): minimise ||L_u V'||^2 + sum_i w_i^2 ||v'_i - v_i||^2 with L_u the

@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "meshemd/denoise/normal_filter.h"
 #include "meshemd/mesh.h"
 #include "meshemd/operators/topology.h"
 
@@ -58,16 +59,6 @@ std::vector<int> voting_features(const Mesh& mesh, const MeshTopology& topology,
 /// Vertices incident to an edge with dihedral angle above `degrees`.
 std::vector<int> dihedral_features(const Mesh& mesh, const MeshTopology& topology, double degrees,
                                    const Eigen::MatrixXd* face_normals = nullptr);
-
-/// Face normals after `iterations` passes of bilateral normal filtering over face neighbours
-/// sharing a vertex (spatial weight by face distance / mean edge length, range weight
-/// exp(-|n_f - n_g|^2 / (2 sigma^2)), area-weighted).
-Eigen::MatrixXd filtered_face_normals(const Mesh& mesh, const MeshTopology& topology, int iterations, double sigma);
-
-/// Median of |n_f - n_g| over the pairs of faces sharing a vertex: a robust measure of the
-/// normal noise (flat and smooth regions dominate the median, sharp edges do not). 0 for a
-/// mesh without such pairs.
-double median_normal_difference(const Mesh& mesh, const MeshTopology& topology);
 
 /// Reads / writes a vertex index list (one per line, '#' comments).
 std::vector<int> read_vertex_list(const std::string& path);
