@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "meshemd/denoise/features.h"
 #include "meshemd/errors.h"
 #include "meshemd/operators/surface_operators.h"
 
@@ -331,6 +332,30 @@ EmdProgress emd_progress(const StageTimer& timer, const std::string& label) {
   return [&timer, label](int k, int j, double sd) {
     timer.note(label + "IMF " + std::to_string(k) + ", sifting " + std::to_string(j) + ", SD " + std::to_string(sd));
   };
+}
+
+FpmdProgress fpmd_progress(const StageTimer& timer) {
+  if (!timer.showing()) return {};
+  return [&timer](int k, int mx, int mn) {
+    timer.note("level " + std::to_string(k) + ": " + std::to_string(mx) + " maxima, " + std::to_string(mn) + " minima");
+  };
+}
+
+void add_fpmd_options(CLI::App* cmd, FpmdOptions& fpmd, std::string& features) {
+  cmd->add_option("--t", fpmd.t, "fpmd: t, extremum fraction of the k-ring")->capture_default_str();
+  cmd->add_option("--tau", fpmd.tau, "fpmd: τ, feature enforcement of the edge-aware weights")->capture_default_str();
+  cmd->add_option("--lambda", fpmd.lambda, "fpmd: λ, weight of the feature soft constraints")->capture_default_str();
+  cmd->add_option("--features", features, "fpmd: auto (detect), none, or a vertex-list FILE")->capture_default_str();
+}
+
+std::vector<int> feature_vertices(const Mesh& mesh, const MeshTopology& topology, const std::string& features) {
+  if (features == "auto") return detect_features(mesh, topology);
+  if (features == "none") return {};
+  std::vector<int> list = read_vertex_list(features);
+  for (int v : list)
+    if (v < 0 || v >= mesh.num_vertices())
+      throw InvalidInput(features + ": feature vertex " + std::to_string(v) + " is out of range");
+  return list;
 }
 
 std::string stem_of(const std::string& path) { return std::filesystem::path(path).stem().string(); }

@@ -95,6 +95,7 @@ StageTimer make_timer(const CommonOptions& common);
 }  // namespace meshemd::cli
 
 #include "meshemd/decompose/emd.h"
+#include "meshemd/decompose/fpmd.h"
 #include "meshemd/reconstruct/reconstruct.h"
 
 namespace meshemd::cli {
@@ -115,6 +116,13 @@ void add_reconstruction_options(CLI::App* cmd, ReconstructionFlags& flags);
 
 nlohmann::json decomposition_json(const Decomposition& d);
 EmdProgress emd_progress(const StageTimer& timer, const std::string& label = "");
+FpmdProgress fpmd_progress(const StageTimer& timer);
+
+// FPMD flags: --t, --tau, --lambda and --features (auto, none or a vertex-list FILE).
+void add_fpmd_options(CLI::App* cmd, FpmdOptions& fpmd, std::string& features);
+// The feature vertices a --features value asks for: detected (auto), none, or read from the
+// file (checked against the mesh's vertex count).
+std::vector<int> feature_vertices(const Mesh& mesh, const MeshTopology& topology, const std::string& features);
 
 // "dir/name.ext" -> "name"
 std::string stem_of(const std::string& path);

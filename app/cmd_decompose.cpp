@@ -32,11 +32,7 @@ Runner register_decompose(CLI::App& app) {
                   "coords: EMD of x, y, z (ref. [34])")
       ->check(CLI::IsMember({"emd", "fpmd", "coords"}))
       ->capture_default_str();
-  cmd->add_option("--t", o->fpmd.t, "fpmd: t, extremum fraction of the k-ring")->capture_default_str();
-  cmd->add_option("--tau", o->fpmd.tau, "fpmd: τ, feature enforcement of the edge-aware weights")
-      ->capture_default_str();
-  cmd->add_option("--lambda", o->fpmd.lambda, "fpmd: λ, weight of the feature soft constraints")->capture_default_str();
-  cmd->add_option("--features", o->features, "fpmd: auto (detect), none, or a vertex-list FILE")->capture_default_str();
+  add_fpmd_options(cmd, o->fpmd, o->features);
   cmd->add_option("--meshes", o->meshes,
                   "Folder for the meshes of each IMF plus the residue, and of the residue (Fig. 3)");
   add_emd_options(cmd, o->emd);
@@ -100,23 +96,9 @@ Runner register_decompose(CLI::App& app) {
         d = emd(ops, s, o->emd, emd_progress(timer), &context);
       } else {
         timer.start("features");
-        if (o->features == "auto")
-          features = detect_features(mesh, ops.topology);
-        else if (o->features != "none") {
-          features = read_vertex_list(o->features);
-          for (int v : features)
-            if (v < 0 || v >= mesh.num_vertices())
-              throw InvalidInput(o->features + ": feature vertex " + std::to_string(v) + " is out of range");
-        }
+        features = feature_vertices(mesh, ops.topology, o->features);
         timer.start("fpmd");
-        const StageTimer* tp = &timer;
-        d = fpmd(ops, s, features, o->fpmd,
-                 timer.showing() ? FpmdProgress([tp](int k, int mx, int mn) {
-                   tp->note("level " + std::to_string(k) + ": " + std::to_string(mx) + " maxima, " +
-                            std::to_string(mn) + " minima");
-                 })
-                                 : FpmdProgress(),
-                 &context);
+        d = fpmd(ops, s, features, o->fpmd, fpmd_progress(timer), &context);
         r["feature_vertices"] = features.size();
       }
       timer.start("write");

@@ -211,35 +211,50 @@ Runner register_denoise(CLI::App& app) {
     o->overrides.emplace_back(flag, [member](DenoiseOptions& dst, DenoiseOptions& src) { member(dst) = member(src); });
   };
   cmd->add_option("--features", o->features, "auto (detect), none, or a vertex-list FILE")->capture_default_str();
-  field("--levels", [](DenoiseOptions& d) -> int& { return d.fpmd.levels; }, "FPMD levels N");
-  field("--t", [](DenoiseOptions& d) -> double& { return d.fpmd.t; }, "t: extremum fraction of the k-ring");
-  field("--tau", [](DenoiseOptions& d) -> double& { return d.fpmd.tau; }, "τ: feature enforcement of the weights");
-  field("--lambda", [](DenoiseOptions& d) -> double& { return d.fpmd.lambda; },
-        "λ: weight of the feature soft constraints");
-  field("--mu", [](DenoiseOptions& d) -> double& { return d.reconstruction.mu; },
-        "μ: weight of vertex positions in the reconstruction");
-  field("--nu", [](DenoiseOptions& d) -> double& { return d.reconstruction.nu; }, "ν: weight of boundary positions");
-  field("--passes", [](DenoiseOptions& d) -> int& { return d.passes; }, "FPMD + reconstruction passes");
+  field(
+      "--levels", [](DenoiseOptions& d) -> int& { return d.fpmd.levels; }, "FPMD levels N");
+  field(
+      "--t", [](DenoiseOptions& d) -> double& { return d.fpmd.t; }, "t: extremum fraction of the k-ring");
+  field(
+      "--tau", [](DenoiseOptions& d) -> double& { return d.fpmd.tau; }, "τ: feature enforcement of the weights");
+  field(
+      "--lambda", [](DenoiseOptions& d) -> double& { return d.fpmd.lambda; },
+      "λ: weight of the feature soft constraints");
+  field(
+      "--mu", [](DenoiseOptions& d) -> double& { return d.reconstruction.mu; },
+      "μ: weight of vertex positions in the reconstruction");
+  field(
+      "--nu", [](DenoiseOptions& d) -> double& { return d.reconstruction.nu; }, "ν: weight of boundary positions");
+  field(
+      "--passes", [](DenoiseOptions& d) -> int& { return d.passes; }, "FPMD + reconstruction passes");
   cmd->add_option("--target", o->target, "Reconstruction target: paper (s'n', default) or delta")
       ->check(CLI::IsMember({"paper", "delta"}))
       ->capture_default_str();
-  field("--vertex-update", [](DenoiseOptions& d) -> int& { return d.vertex_update_iterations; },
-        "Steps fitting the faces to filtered normals (after the reconstruction; bilateral-normal: on the noisy mesh)");
-  field("--vertex-update-normals", [](DenoiseOptions& d) -> int& { return d.vertex_update_normal_iterations; },
-        "Normal filter passes for the vertex update");
-  field("--vertex-update-sigma", [](DenoiseOptions& d) -> double& { return d.vertex_update_normal_sigma; },
-        "Range width of the vertex update's normal filter (its upper bound with --vertex-update-sigma-scale > 0)");
-  field("--vertex-update-sigma-scale", [](DenoiseOptions& d) -> double& { return d.vertex_update_sigma_scale; },
-        "Vertex-update range width = this x the median normal difference of the mesh it filters (0: fixed "
-        "--vertex-update-sigma)");
-  field("--vertex-update-sigma-floor", [](DenoiseOptions& d) -> double& { return d.vertex_update_sigma_floor; },
-        "Smallest range width with --vertex-update-sigma-scale");
-  field("--guide-iterations", [](DenoiseOptions& d) -> int& { return d.guide_iterations; },
-        "guided: bilateral normal passes on the reconstruction that make the guide");
-  field("--normal-sigma", [](DenoiseOptions& d) -> double& { return d.feature_options.normal_sigma; },
-        "Range width of the bilateral normal filter (features, normal update)");
-  field("--normal-iterations", [](DenoiseOptions& d) -> int& { return d.feature_options.normal_iterations; },
-        "Bilateral normal passes (features, normal update)");
+  field(
+      "--vertex-update", [](DenoiseOptions& d) -> int& { return d.vertex_update_iterations; },
+      "Steps fitting the faces to filtered normals (after the reconstruction; bilateral-normal: on the noisy mesh)");
+  field(
+      "--vertex-update-normals", [](DenoiseOptions& d) -> int& { return d.vertex_update_normal_iterations; },
+      "Normal filter passes for the vertex update");
+  field(
+      "--vertex-update-sigma", [](DenoiseOptions& d) -> double& { return d.vertex_update_normal_sigma; },
+      "Range width of the vertex update's normal filter (its upper bound with --vertex-update-sigma-scale > 0)");
+  field(
+      "--vertex-update-sigma-scale", [](DenoiseOptions& d) -> double& { return d.vertex_update_sigma_scale; },
+      "Vertex-update range width = this x the median normal difference of the mesh it filters (0: fixed "
+      "--vertex-update-sigma)");
+  field(
+      "--vertex-update-sigma-floor", [](DenoiseOptions& d) -> double& { return d.vertex_update_sigma_floor; },
+      "Smallest range width with --vertex-update-sigma-scale");
+  field(
+      "--guide-iterations", [](DenoiseOptions& d) -> int& { return d.guide_iterations; },
+      "guided: bilateral normal passes on the reconstruction that make the guide");
+  field(
+      "--normal-sigma", [](DenoiseOptions& d) -> double& { return d.feature_options.normal_sigma; },
+      "Range width of the bilateral normal filter (features, normal update)");
+  field(
+      "--normal-iterations", [](DenoiseOptions& d) -> int& { return d.feature_options.normal_iterations; },
+      "Bilateral normal passes (features, normal update)");
   cmd->add_flag("--no-normal-update", o->no_normal_update, "Reconstruct with the noisy normals");
   cmd->add_option("--sigma-c", o->b.sigma_c, "bilateral: spatial sigma / mean edge length")->capture_default_str();
   cmd->add_option("--sigma-s", o->b.sigma_s, "bilateral: range sigma / mean edge length")->capture_default_str();
@@ -258,6 +273,9 @@ Runner register_denoise(CLI::App& app) {
     StageTimer timer = make_timer(o->common);
     timer.start("read");
     const MeshFile file = read_input(o->input);
+    const bool features_file_given = o->features != "auto" && o->features != "none";
+    std::vector<int> given;
+    if (features_file_given) given = read_vertex_list(o->features);
     nlohmann::json r = start_report("denoise", o->input, file);
     const bool fpmd_method = o->method == "paper" || o->method == "hybrid" || o->method == "guided";
     std::vector<int> detected;  // features found while choosing the preset
@@ -280,25 +298,24 @@ Runner register_denoise(CLI::App& app) {
                      {"chosen", preset_name(c.preset)},
                      {"feature_fraction", c.measures.feature_fraction},
                      {"planar_fraction", c.measures.planar_fraction}};
-      if (!o->common.quiet)
-        std::fprintf(stderr, "%s: preset auto: %s (features %.1f %% of the vertices, planar regions %.0f %% of the area)\n",
+      if (timer.showing())  // a terminal, without --quiet; --json always has it
+        std::fprintf(stderr,
+                     "%s: preset auto: %s (features %.1f %% of the vertices, planar regions %.0f %% of the area)\n",
                      o->input.c_str(), preset_name(c.preset), 100 * c.measures.feature_fraction,
                      100 * c.measures.planar_fraction);
       check_valid(o->d.validate());
     } else {
       r["preset"] = {{"requested", o->preset}, {"chosen", o->preset}};
     }
-    std::vector<int> given;
     if (o->features == "auto" && reuse_detected) {
       o->d.features = FeatureSource::Given;
       given = std::move(detected);
-    } else if (o->features == "auto")
+    } else if (o->features == "auto") {
       o->d.features = FeatureSource::Auto;
-    else if (o->features == "none")
+    } else if (o->features == "none") {
       o->d.features = FeatureSource::None;
-    else {
+    } else {
       o->d.features = FeatureSource::Given;
-      given = read_vertex_list(o->features);
     }
     Mesh out;
     timer.start("denoise");

@@ -12,6 +12,7 @@
 #include "meshemd/decompose/coordinate_emd.h"
 #include "meshemd/denoise/features.h"
 #include "meshemd/errors.h"
+#include "meshemd/filter/feature_filter.h"
 #include "meshemd/filter/filter.h"
 #include "meshemd/operators/signal.h"
 
@@ -25,6 +26,8 @@ Runner register_filter(CLI::App& app) {
     std::vector<double> region_sphere;
     double blend_width = 5.0;
     EmdOptions emd;
+    FeatureFilterOptions ff;
+    std::string features = "auto";
     ReconstructionFlags rec;
     CommonOptions common;
   };
@@ -34,8 +37,18 @@ Runner register_filter(CLI::App& app) {
   cmd->add_option("-o,--output", o->output,
                   "Output mesh; with several filters, OUT's stem gets _1, _2, ... in the order given")
       ->required();
-  cmd->add_option("--method", o->method, "emd: filter the signal; coords: filter x, y, z (ref. [34])")
-      ->check(CLI::IsMember({"emd", "coords"}))
+  cmd->add_option("--method", o->method,
+                  "emd: filter the signal's IMFs; fpmd: filter its FPMD levels with the sharp features held "
+                  "(docs/filters.md); coords: filter x, y, z (ref. [34])")
+      ->check(CLI::IsMember({"emd", "fpmd", "coords"}))
+      ->capture_default_str();
+  add_fpmd_options(cmd, o->ff.fpmd, o->features);
+  cmd->add_option("--hold-rings", o->ff.hold_rings, "fpmd: the features and this many rings around them are held")
+      ->capture_default_str();
+  cmd->add_option("--held-weight", o->ff.held_weight, "fpmd: weight of the held positions (in place of μ)")
+      ->capture_default_str();
+  cmd->add_option("--taper", o->ff.taper,
+                  "fpmd: the gains fade to 1 over this many mean edge lengths towards the held vertices")
       ->capture_default_str();
   CLI::Option* gains_option =
       cmd->add_option("--gains", o->gains, "Gains of IMF 1..K, e.g. 1,2.5,1 (repeatable)")->allow_extra_args(false);
@@ -112,7 +125,10 @@ Runner register_filter(CLI::App& app) {
     }
     const std::string region_field_file =
         o->region_field.empty() ? std::string() : o->region_field.substr(0, o->region_field.rfind(':'));
-    check_outputs(outputs, {o->input, o->region_vertices, region_field_file});
+    check_outputs(outputs, {o->input, o->region_vertices, region_field_file, features_file(o->features)});
+    o->ff.fpmd.levels = o->emd.levels;
+    o->ff.reconstruction = ro;
+    if (o->method == "fpmd") check_valid(o->ff.validate());
     StagedOutputs staged;
 
     StageTimer timer = make_timer(o->common);
@@ -155,23 +171,45 @@ Runner register_filter(CLI::App& app) {
     wo.binary = !o->common.ascii;
     nlohmann::json r = start_report("filter", o->input, file);
     nlohmann::json results = nlohmann::json::array();
-    if (o->method == "emd") {
+    if (o->method == "emd" || o->method == "fpmd") {
       SignalOptions so;
       so.boundary_rows = ro.boundary_rows;
-      timer.start("signal");
-      const Eigen::VectorXd s = mean_curvature_signal(ops, mesh.V, so);
-      timer.start("emd");
-      DecompositionContext context;
-      Decomposition d = emd(ops, s, o->emd, emd_progress(timer), &context);
-      r["decomposition"] = decomposition_json(d);
-      timer.start("factorize");
-      const SurfaceFilter filter(mesh, ops, std::move(d), ro, &context);
+      std::unique_ptr<SurfaceFilter> plain;
+      std::unique_ptr<FeatureFilter> held;
+      if (o->method == "emd") {
+        timer.start("signal");
+        const Eigen::VectorXd s = mean_curvature_signal(ops, mesh.V, so);
+        timer.start("emd");
+        DecompositionContext context;
+        Decomposition d = emd(ops, s, o->emd, emd_progress(timer), &context);
+        timer.start("factorize");
+        plain = std::make_unique<SurfaceFilter>(mesh, ops, std::move(d), ro, &context);
+      } else {
+        timer.start("features");
+        const std::vector<int> features = feature_vertices(mesh, ops.topology, o->features);
+        timer.start("fpmd");
+        held = std::make_unique<FeatureFilter>(mesh, ops, features, o->ff, fpmd_progress(timer));
+        r["feature_vertices"] = features.size();
+        r["held_vertices"] = held->held_vertices().size();
+      }
+      const Decomposition& dec = plain ? plain->decomposition() : held->decomposition();
+      const SurfaceReconstructor& rec = plain ? plain->reconstructor() : held->reconstructor();
+      r["decomposition"] = decomposition_json(dec);
       for (size_t i = 0; i < filters.size(); ++i) {
         timer.start("filter_" + std::to_string(i + 1));
-        const Eigen::VectorXd s2 =
-            regions ? apply_local_gains(filter.decomposition(), blend_gains(weights, filters[i].second, outside))
-                    : apply_gains(filter.decomposition(), filters[i].second);
-        const Mesh out{filter.reconstructor().reconstruct(s2, target), mesh.F};
+        Mesh out{Eigen::MatrixXd(), mesh.F};
+        Eigen::VectorXd s2;
+        if (plain) {
+          s2 = regions ? apply_local_gains(dec, blend_gains(weights, filters[i].second, outside))
+                       : apply_gains(dec, filters[i].second);
+          out.V = rec.reconstruct(s2, target);
+        } else {
+          const Eigen::MatrixXd G =
+              regions ? blend_gains(weights, filters[i].second, outside)
+                      : blend_gains(Eigen::VectorXd::Ones(mesh.num_vertices()), filters[i].second, filters[i].second);
+          out.V = held->apply_local(G, target);
+          s2 = apply_local_gains(dec, held->shared_gains(G));
+        }
         if (format_from_path(outputs[i]) == MeshFormat::PLY) {
           wo.fields = {{"signal", s2}};
           show_field(wo, o->common, "signal");
@@ -182,7 +220,7 @@ Runner register_filter(CLI::App& app) {
                            {"gains", filters[i].second},
                            {"output", outputs[i]},
                            {"mean_displacement_edges", ds.mean / ops.mean_edge_length},
-                           {"cg_iterations", filter.reconstructor().last_stats().cg_iterations}});
+                           {"cg_iterations", rec.last_stats().cg_iterations}});
       }
     } else {
       timer.start("emd");
@@ -205,6 +243,11 @@ Runner register_filter(CLI::App& app) {
     r["parameters"] = {
         {"method", o->method},
         {"levels", o->emd.levels},
+        {"features", o->method == "fpmd" ? o->features : "none"},
+        {"tau", o->ff.fpmd.tau},
+        {"hold_rings", o->ff.hold_rings},
+        {"held_weight", o->ff.held_weight},
+        {"taper_edges", o->ff.taper},
         {"sd", o->emd.sd_threshold},
         {"max_sift", o->emd.max_sift},
         {"reconstruction", o->rec.json()},

@@ -603,17 +603,55 @@ PYBIND11_MODULE(meshemd, m) {
         }
         return out_positions(out.V);
       },
-      py::arg("V"), py::arg("F"), py::arg("method") = "hybrid", py::arg("preset") = "auto", py::arg("features") = "auto",
-      py::arg("levels") = py::none(), py::arg("t") = py::none(), py::arg("tau") = py::none(),
-      py::arg("lambda_") = py::none(), py::arg("mu") = py::none(), py::arg("passes") = py::none(),
-      py::arg("vertex_update") = py::none(), py::arg("sigma_c") = 0.4, py::arg("sigma_s") = 0.05,
-      py::arg("iterations") = 3, py::arg("feature_weight") = 10.0, py::arg("execution") = ExecutionPolicy{},
+      py::arg("V"), py::arg("F"), py::arg("method") = "hybrid", py::arg("preset") = "auto",
+      py::arg("features") = "auto", py::arg("levels") = py::none(), py::arg("t") = py::none(),
+      py::arg("tau") = py::none(), py::arg("lambda_") = py::none(), py::arg("mu") = py::none(),
+      py::arg("passes") = py::none(), py::arg("vertex_update") = py::none(), py::arg("sigma_c") = 0.4,
+      py::arg("sigma_s") = 0.05, py::arg("iterations") = 3, py::arg("feature_weight") = 10.0,
+      py::arg("execution") = ExecutionPolicy{},
       "Denoised positions (docs/denoise.md). 'paper': FPMD and reconstruction; 'hybrid': and the vertex update; "
       "'guided': the vertex update on the noisy normals filtered with the reconstruction as guide; "
       "'bilateral-normal': the vertex update alone (Zheng et al. 2011). Preset 'auto' (chosen from the mesh), "
       "'cad', 'flat' or 'scan'; levels, t, tau, lambda_, mu, passes and vertex_update (steps) override the "
       "preset's. 'bilateral' (Fleishman et al. 2003): sigma_c, sigma_s in mean edge lengths, iterations. "
       "'laplacian-features': feature_weight.");
+
+  m.def(
+      "filter_features",
+      [](const py::handle& V, const py::handle& F, const py::handle& gains, const py::object& features, double t,
+         double tau, double lambda_, int hold_rings, double held_weight, double taper, double mu, double nu,
+         const std::string& target, const ExecutionPolicy& execution) {
+        const Mesh mesh = mesh_of(V, F);
+        const std::vector<double> g = gains_of(gains, "gains");
+        FeatureFilterOptions o;
+        o.fpmd.levels = static_cast<int>(g.size());
+        o.fpmd.t = t;
+        o.fpmd.tau = tau;
+        o.fpmd.lambda = lambda_;
+        o.fpmd.execution = execution;
+        o.hold_rings = hold_rings;
+        o.held_weight = held_weight;
+        o.taper = taper;
+        o.reconstruction = reconstruction_options(mu, nu, "normal-plane", execution);
+        if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
+        const std::optional<std::vector<int>> given = features_argument(features, mesh.num_vertices());
+        const ReconstructionTarget rt = parse_reconstruction_target(target);
+        Eigen::MatrixXd out;
+        {
+          py::gil_scoped_release release;
+          const SurfaceOperators ops = build_surface_operators(mesh);
+          const std::vector<int> list = given ? *given : detect_features(mesh, ops.topology);
+          out = FeatureFilter(mesh, ops, list, o).apply(g, rt);
+        }
+        return out_positions(out);
+      },
+      py::arg("V"), py::arg("F"), py::arg("gains"), py::arg("features") = "auto", py::arg("t") = 0.8,
+      py::arg("tau") = 0.3, py::arg("lambda_") = 0.1, py::arg("hold_rings") = 1, py::arg("held_weight") = 10.0,
+      py::arg("taper") = 2.0, py::arg("mu") = 0.1, py::arg("nu") = 1.0, py::arg("target") = "delta",
+      py::arg("execution") = ExecutionPolicy{},
+      "Feature-preserving filter (docs/filters.md): one gain per FPMD level (len(gains) levels), the feature "
+      "vertices ('auto': detected, or indices) and hold_rings rings around them held with held_weight, the gains "
+      "fading to 1 over taper mean edge lengths towards them. Returns the positions.");
 
   m.def(
       "add_noise",

@@ -36,6 +36,7 @@ add_library(meshemd
   decompose/coordinate_emd.cpp
   reconstruct/reconstruct.cpp
   filter/filter.cpp
+  filter/feature_filter.cpp
   denoise/features.cpp
   denoise/normal_filter.cpp
   denoise/auto_preset.cpp

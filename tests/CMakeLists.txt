@@ -7,6 +7,7 @@ add_executable(meshemd_tests
   test_reconstruct.cpp
   test_emd.cpp
   test_filter.cpp
+  test_feature_filter.cpp
   test_denoise.cpp
   test_vertex_update.cpp
   test_solver.cpp

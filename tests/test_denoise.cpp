@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 #include <numeric>
 #include <random>
 #include <set>
@@ -13,7 +14,9 @@
 #include <utility>
 
 #include "meshemd/decompose/fpmd.h"
+#include "meshemd/denoise/auto_preset.h"
 #include "meshemd/denoise/denoise.h"
+#include "meshemd/denoise/normal_filter.h"
 #include "meshemd/metrics/compare.h"
 #include "meshemd/metrics/noise.h"
 #include "test_helpers.h"
@@ -222,6 +225,15 @@ TEST(Features, VotingFindsTheOctahedronEdgesUnderNoise) {
 // definition: for every face, the faces sharing a vertex with it (itself included) weighted by
 // area x exp(-|c_f - c_g|^2 / 2h^2) x exp(-|n_f - n_g|^2 / 2 sigma^2), normalised; the library
 // runs over the faces in a Morton order of their own, with batched exp.
+TEST(Fpmd, ZeroSignalWithALoneFeatureVertexIsAllZero) {
+  // A flat grid: the signal is 0 everywhere and the 1-ring variance is 0 (its floor underflows).
+  const Mesh m = grid(8, 8);
+  const SurfaceOperators ops = build_surface_operators(m);
+  const Decomposition d = fpmd(ops, Eigen::VectorXd::Zero(m.num_vertices()), {27});
+  EXPECT_TRUE(d.residue.allFinite());
+  EXPECT_EQ(d.residue.cwiseAbs().maxCoeff(), 0.0);
+}
+
 TEST(Features, FilteredNormalsMatchADirectEvaluationOfTheFilter) {
   const NoisyFandisk d;
   const Mesh& m = d.mesh;
@@ -252,6 +264,73 @@ TEST(Features, FilteredNormalsMatchADirectEvaluationOfTheFilter) {
   const Eigen::MatrixXd ours = filtered_face_normals(m, t, 4, sigma);
   EXPECT_LT((ours - N).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_GT((ours - face_normals(m)).cwiseAbs().maxCoeff(), 0.1);  // the filter did change them
+}
+
+TEST(NormalFilter, GuidedFilterWithTheNormalsAsGuideIsOneBilateralPass) {
+  const NoisyFandisk d;
+  const MeshTopology& t = d.ops.topology;
+  const Eigen::MatrixXd N = face_normals(d.mesh);
+  EXPECT_LT(
+      (guided_face_normals(d.mesh, t, N, N, 1, 0.35) - filtered_face_normals(d.mesh, t, 1, 0.35)).cwiseAbs().maxCoeff(),
+      1e-14);
+  EXPECT_EQ(guided_face_normals(d.mesh, t, N, N, 0, 0.35), N);
+  EXPECT_THROW(guided_face_normals(d.mesh, t, N.topRows(3), N, 1, 0.35), InvalidInput);
+}
+
+TEST(NormalFilter, AGuideThatSplitsAtTheEdgesStopsAveragingAcrossThem) {
+  // Noisy octahedron (K = 0.3), guided by its clean face normals: the passes average the noisy
+  // normals of each face of the octahedron only, and converge to that face's normal; unguided
+  // bilateral passes, whose range weights see the noise, do not get close.
+  const Mesh clean = subdivided_octahedron();
+  NoiseOptions no;
+  no.sigma = 0.3;
+  no.seed = 4;
+  const Mesh noisy = add_gaussian_noise(clean, no);
+  const MeshTopology t = build_topology(noisy);
+  const Eigen::MatrixXd C = face_normals(clean);
+  auto mean_angle = [&](const Eigen::MatrixXd& N) {
+    double s = 0;
+    for (int f = 0; f < N.rows(); ++f) s += std::acos(std::clamp(N.row(f).dot(C.row(f)), -1.0, 1.0));
+    return s / static_cast<double>(N.rows()) * 180 / std::numbers::pi;
+  };
+  const double guided = mean_angle(guided_face_normals(noisy, t, face_normals(noisy), C, 200, 0.2));
+  const double plain = mean_angle(filtered_face_normals(noisy, t, 200, 0.2));
+  std::printf("  octahedron K 0.3, 200 passes: mean normal error guided %.3f deg, bilateral %.3f deg\n", guided, plain);
+  EXPECT_LT(guided, 1.0);
+  EXPECT_LT(guided, 0.2 * plain);
+}
+
+TEST(Denoise, BilateralNormalLowersTheErrorAndClampsItsRangeWidth) {
+  const NoisyFandisk d;
+  BilateralNormalOptions o;
+  o.sigma_scale = 2;
+  const BilateralNormalResult r = denoise_bilateral_normal(d.mesh, o);
+  EXPECT_GE(r.sigma, o.sigma_floor);
+  EXPECT_LE(r.sigma, o.sigma);
+  const Mesh clean = test::load("fandisk.off");
+  EXPECT_LT(compare_meshes(r.mesh, clean).ea_degrees, 0.5 * compare_meshes(d.mesh, clean).ea_degrees);
+  o.vertex_iterations = 0;
+  EXPECT_EQ(denoise_bilateral_normal(d.mesh, o).mesh.V, d.mesh.V);
+  o.sigma = -1;
+  EXPECT_THROW(denoise_bilateral_normal(d.mesh, o), InvalidInput);
+}
+
+TEST(Denoise, AutoPresetTellsPlanarCurvedAndOrganicMeshesApart) {
+  NoiseOptions no;
+  no.sigma = 0.2;
+  no.seed = 5;
+  const std::vector<std::pair<Mesh, DenoisePreset>> cases = {{subdivided_octahedron(), DenoisePreset::Flat},
+                                                             {subdivided_cube(), DenoisePreset::Flat},
+                                                             {test::load("fandisk.off"), DenoisePreset::Cad},
+                                                             {test::load("bunny00.off"), DenoisePreset::Scan}};
+  for (const auto& [clean, want] : cases) {
+    for (const Mesh& m : {clean, add_gaussian_noise(clean, no)}) {
+      const PresetChoice c = choose_preset(m);
+      std::printf("  %s: planar %.3f features %.3f\n", preset_name(c.preset), c.measures.planar_fraction,
+                  c.measures.feature_fraction);
+      EXPECT_EQ(c.preset, want) << preset_name(want);
+    }
+  }
 }
 
 // Relabelling the vertices and reordering the faces relabels the filtered normals and the

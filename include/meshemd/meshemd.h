@@ -16,6 +16,7 @@
 #include "meshemd/denoise/vertex_update.h"
 #include "meshemd/errors.h"
 #include "meshemd/execution_policy.h"
+#include "meshemd/filter/feature_filter.h"
 #include "meshemd/filter/filter.h"
 #include "meshemd/generators/generators.h"
 #include "meshemd/io/mesh_io.h"

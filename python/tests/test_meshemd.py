@@ -199,3 +199,24 @@ def test_denoise_options_override_the_preset_and_are_checked():
         meshemd.denoise(N, F, method="bilateral", sigma_s=-1.0)
     with pytest.raises(ValueError):
         meshemd.denoise(N, F, method="nope")
+
+
+def test_feature_filter_and_denoise_methods_equal_the_command_line_tools(tmp_path):
+    src = os.path.join(DATA, "fandisk.off")
+    V0, F0 = meshemd.read_mesh(src)
+    out = str(tmp_path / "fpmd.off")
+    subprocess.run([CLI, "filter", src, "-o", out, "--method", "fpmd", "--gains", "1,2.5,1", "-q"], check=True)
+    Vf, _ = meshemd.read_mesh(out)
+    ours = meshemd.filter_features(V0, F0, [1, 2.5, 1])
+    assert np.max(np.abs(Vf - ours)) <= 1e-9 * np.ptp(V0)
+    assert np.max(np.abs(ours - V0)) > 1e-4 * np.ptp(V0)  # it did filter
+    # Unit gains give the mesh back.
+    assert np.max(np.abs(meshemd.filter_features(V0, F0, [1, 1, 1]) - V0)) <= 1e-9 * np.ptp(V0)
+    N = meshemd.add_noise(V0, F0, 0.1, seed=3)
+    noisy = str(tmp_path / "noisy.off")
+    meshemd.write_mesh(noisy, N, F0)
+    for method in ("paper", "hybrid", "guided", "bilateral-normal"):
+        res = str(tmp_path / f"{method}.off")
+        subprocess.run([CLI, "denoise", noisy, "-o", res, "--method", method, "-q"], check=True)
+        Vd, _ = meshemd.read_mesh(res)
+        assert np.max(np.abs(Vd - meshemd.denoise(N, F0, method=method))) <= 1e-9 * np.ptp(V0), method

@@ -81,7 +81,8 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> edge_aware_rows(const SurfaceOperat
         double w = 0;
         if (!fi || is_feature[static_cast<size_t>(j)]) {
           const double d = g[i] - g[j];
-          w = std::max(std::exp(-d * d / (2 * o.tau * var)), o.weight_floor);
+          // var is 0 only for a signal that is 0 everywhere (tiny^2 underflows): then d is 0 too.
+          w = var > 0 ? std::max(std::exp(-d * d / (2 * o.tau * var)), o.weight_floor) : 1.0;
         }
         cols[q] = j;
         vals[q++] = -w;  // explicit zeros keep the pattern fixed

@@ -73,8 +73,8 @@ PresetChoice choose_preset(const Mesh& noisy, const FeatureOptions& fo, const Au
   const Eigen::MatrixXd N = filtered_face_normals(noisy, t, fo.normal_iterations, fo.normal_sigma);
   PresetChoice c{DenoisePreset::Cad, {}, {}};
   c.features = fo.method == FeatureMethod::Voting ? voting_features(noisy, t, N, fo) : detect_features(noisy, t, fo);
-  c.measures = preset_measures(noisy, t, filtered_face_normals(noisy, t, o.normal_iterations, o.normal_sigma),
-                               c.features, o);
+  c.measures =
+      preset_measures(noisy, t, filtered_face_normals(noisy, t, o.normal_iterations, o.normal_sigma), c.features, o);
   c.preset = choose_preset(c.measures, o);
   return c;
 }

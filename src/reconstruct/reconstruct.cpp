@@ -31,6 +31,7 @@ std::string ReconstructionOptions::validate() const {
   // the Laplacian rows in double precision (the reconstruction returns the input unchanged).
   if (!(mu > 0) || !(mu <= kMaxPositionWeight)) return "mu must be a number > 0 and <= 1e12";
   if (!(nu > 0) || !(nu <= kMaxPositionWeight)) return "nu must be a number > 0 and <= 1e12";
+  if (!(held_weight > 0) || !(held_weight <= kMaxPositionWeight)) return "held_weight must be a number > 0 and <= 1e12";
   if (!(cg_tolerance > 0)) return "cg_tolerance must be positive";
   if (cg_max_iterations < 1) return "cg_max_iterations must be at least 1";
   if (woodbury_after_cg_iterations < 0 || max_woodbury_directions < 0)
@@ -49,6 +50,10 @@ SurfaceReconstructor::SurfaceReconstructor(const Mesh& mesh, const SurfaceOperat
   Lt_ = L_.transpose();
   D_ = Eigen::VectorXd::Constant(n, options.mu * options.mu);
   for (int v : ops.boundary_vertices) D_[v] = options.nu * options.nu;
+  for (int v : options.held_vertices) {
+    if (v < 0 || v >= n) throw InvalidInput("held vertex " + std::to_string(v) + " is out of range");
+    D_[v] = options.held_weight * options.held_weight;
+  }
   if (options.boundary_rows != BoundaryRows::Plain) {
     boundary_ = ops.boundary_vertices;
     projectors_ = boundary_projectors(ops, options.boundary_rows);

@@ -24,9 +24,9 @@ struct PresetMeasures {
 };
 
 struct AutoPresetOptions {
-  double scan_below = 0.35;       ///< planar_fraction below this: `scan` (an organic surface)
-  double flat_above = 0.88;       ///< planar_fraction above this: `flat`; else `cad`
-  double planar_degrees = 8.0;    ///< normal spread allowed within a planar region
+  double scan_below = 0.35;     ///< planar_fraction below this: `scan` (an organic surface)
+  double flat_above = 0.88;     ///< planar_fraction above this: `flat`; else `cad`
+  double planar_degrees = 8.0;  ///< normal spread allowed within a planar region
   double min_region_share = 0.005;
   int normal_iterations = 30;  ///< bilateral normal passes for the planarity measure
   double normal_sigma = 0.35;

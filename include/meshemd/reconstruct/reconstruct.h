@@ -59,6 +59,10 @@ struct ReconstructionOptions {
   double mu = 0.1;                                         ///< μ: weight of interior vertex positions (Eq. 16)
   double nu = 1.0;                                         ///< ν: weight of boundary vertex positions (Eq. 18)
   BoundaryRows boundary_rows = BoundaryRows::NormalPlane;  ///< boundary rows of L (§3)
+  /// Vertices whose positions are held with weight `held_weight` in place of μ (or ν): the
+  /// sharp-feature vertices of a feature-preserving filter (filter --method fpmd).
+  std::vector<int> held_vertices;
+  double held_weight = 10.0;
   /// Relative residual of the normal equations at which a solve stops. A direct solve on a
   /// closed mesh reaches 1e-12 (armadillo Loop x1) and lands 2.6e-11 mean edge lengths from
   /// the exact identity; a refinement step (one more solve) is paid only above this value
