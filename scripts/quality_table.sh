@@ -10,7 +10,8 @@
 # flipped faces %, wall time s), writes the same means and rounding to OUT/denoise_quality.csv
 # (mesh,K,method,ea_degrees,ev_x1e3,max_x1e3,flipped_percent,seconds) and keeps every
 # measurement in OUT/results.tsv.
-# docs/data/denoise_quality.csv is OUT/denoise_quality.csv from the last full run.
+# docs/data/denoise_quality.csv is OUT/denoise_quality.csv from the last full run, and the tables
+# of docs/denoise.md are OUT/denoise_tables.md (scripts/denoise_tables.py).
 # Usage: scripts/quality_table.sh [--quick] OUT
 #   --quick: seed 1 and K = 0.1 only.
 set -euo pipefail
@@ -66,10 +67,13 @@ run_mesh() {  # run_mesh MESH "K..."
     run guided --method guided
     # Bilateral normal filtering with the best fixed setting per noise level and kind of mesh,
     # chosen on meshes outside the table (docs/denoise.md).
+    # Swept on blade, couplingdown and mech-holes-shark (CAD) and bear and camel (organic), seed
+    # 11: normal passes 5-40, range width 0.2-0.5 or adaptive, 10 or 20 steps (docs/denoise.md).
     case "$m:$k" in
       bunny00:*|armadillo:*) bn=(5 0.5 10) ;;
-      *:0.05|*:0.1) bn=(20 0.35 20) ;;
-      *) bn=(40 0.5 20) ;;
+      *:0.05|*:0.1) bn=(20 0.35 10) ;;
+      *:0.2) bn=(20 0.5 10) ;;
+      *) bn=(20 0.5 20) ;;
     esac
     run bilateral-normal --method bilateral-normal --preset cad --vertex-update-normals "${bn[0]}" \
       --vertex-update-sigma "${bn[1]}" --vertex-update-sigma-scale 0 --vertex-update "${bn[2]}"
@@ -101,3 +105,5 @@ awk -F'\t' -v csv="$out/denoise_quality.csv" \
           printf "| %s | %s | %s | %.2f | %.3f | %.2f | %.2f | %.2f |\n", p[1], p[2], p[3], a, b, c, d, e;
           printf "%s,%s,%s,%.2f,%.3f,%.2f,%.2f,%.2f\n", p[1], p[2], p[3], a, b, c, d, e > csv }
         close(csv) }' "$results"
+# The wide tables and the goal cells of docs/denoise.md.
+/usr/bin/python3 "$root/scripts/denoise_tables.py" "$out/denoise_quality.csv" > "$out/denoise_tables.md"
