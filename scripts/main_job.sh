@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job on the embedded default mesh: fandisk from CGAL's data set (installed by
 # scripts/setup.sh). Usage: main_job.sh MESHEMD_BINARY DATA_DIR OUT_DIR
-# info -> signal -> reconstruct -> decompose (EMD, FPMD) -> filter (on lion) -> noise -> denoise
+# info -> signal -> reconstruct -> decompose (EMD, FPMD) -> filter (on lion; fandisk with the
+# features held) -> noise -> denoise
 # -> compare, with pictures of the filters and of the denoising (meshemd render).
 set -euo pipefail
 bin=$1 data=$2 out=$3
@@ -31,6 +32,14 @@ mkdir -p "$out/fandisk_fpmd_levels"
 "$bin" render "$out/lion_signal.ply" "$out/lion_filtered_1.ply" "$out/lion_filtered_2.ply" --field signal \
   --view 0,10 --size 1200x450 --titles "lion,band enhancement (1 2.5 1),low-pass (0 0.5 1)" \
   -o "$out/lion_filters.png" -q
+# The CAD model's filter: FPMD levels with the sharp features held (docs/filters.md), beside
+# plain EMD's band enhancement, which bends its edges.
+"$bin" filter "$mesh" -o "$out/fandisk_fpmd_band.ply" --method fpmd --preset band-enhancement \
+  --json > "$out/filter_fpmd.json"
+"$bin" filter "$mesh" -o "$out/fandisk_emd_band.ply" --preset band-enhancement -q
+"$bin" render "$mesh" "$out/fandisk_emd_band.ply" "$out/fandisk_fpmd_band.ply" --view 40,25 --size 1200x450 \
+  --feature-edges 40 --no-colorbar --titles "fandisk,band enhancement: EMD,band enhancement: FPMD + features held" \
+  -o "$out/fandisk_filters.png" -q
 # Denoising: noise of 0.1 mean edge lengths, FPMD denoising, quality against the clean mesh.
 "$bin" noise "$mesh" -o "$out/fandisk_noisy.off" --sigma 0.1 --seed 1
 "$bin" denoise "$out/fandisk_noisy.off" -o "$out/fandisk_denoised.off" --json > "$out/denoise.json"

@@ -28,6 +28,10 @@ for f in fandisk_imf1 fandisk_imf2 fandisk_imf3 fandisk_residue; do
   [ -s "$out/fandisk_levels/$f.ply" ] || fail "missing level mesh $f"
 done
 [ -s "$out/lion_filtered_1.ply" ] && [ -s "$out/lion_filtered_2.ply" ] || fail "missing filter outputs"
+# The feature-preserving filter held some vertices and changed the mesh; its picture exists.
+grep -q '"held_vertices": [1-9]' "$out/filter_fpmd.json" || fail "fpmd filter held no vertex"
+grep -q '"method": "fpmd"' "$out/filter_fpmd.json" || fail "fpmd filter report lacks its method"
+[ -s "$out/fandisk_filters.png" ] || fail "missing fandisk_filters.png"
 for f in lion_filters.png fandisk_denoise.png; do
   head -c 8 "$out/$f" | od -An -c | grep -q 'P   N   G' || fail "$f is not a PNG"
 done
