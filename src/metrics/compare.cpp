@@ -25,6 +25,7 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 
 struct SurfaceDistance::Impl {
   std::vector<Triangle> triangles;
+  std::vector<int> faces;  // the reference's face of each triangle
   Tree tree;
 };
 
@@ -33,7 +34,9 @@ SurfaceDistance::SurfaceDistance(const Mesh& ref) : impl_(new Impl) {
   auto P = [&](int v) { return K::Point_3(ref.V(v, 0), ref.V(v, 1), ref.V(v, 2)); };
   for (int f = 0; f < ref.num_faces(); ++f) {
     Triangle t(P(ref.F(f, 0)), P(ref.F(f, 1)), P(ref.F(f, 2)));
-    if (!t.is_degenerate()) impl_->triangles.push_back(t);
+    if (t.is_degenerate()) continue;
+    impl_->triangles.push_back(t);
+    impl_->faces.push_back(f);
   }
   if (impl_->triangles.empty()) {
     delete impl_;
@@ -50,6 +53,21 @@ Eigen::VectorXd SurfaceDistance::distances(const Eigen::MatrixXd& P) const {
   for (Eigen::Index i = 0; i < P.rows(); ++i)
     d[i] = std::sqrt(impl_->tree.squared_distance(K::Point_3(P(i, 0), P(i, 1), P(i, 2))));
   return d;
+}
+
+ClosestPoints SurfaceDistance::closest_points(const Eigen::MatrixXd& P) const {
+  ClosestPoints c;
+  c.faces.resize(P.rows());
+  c.points.resize(P.rows(), 3);
+  c.distances.resize(P.rows());
+  for (Eigen::Index i = 0; i < P.rows(); ++i) {
+    const K::Point_3 p(P(i, 0), P(i, 1), P(i, 2));
+    const auto [q, id] = impl_->tree.closest_point_and_primitive(p);
+    c.faces[i] = impl_->faces[static_cast<size_t>(id - impl_->triangles.begin())];
+    c.points.row(i) << q.x(), q.y(), q.z();
+    c.distances[i] = std::sqrt(CGAL::squared_distance(p, q));
+  }
+  return c;
 }
 
 QualityMetrics compare_meshes(const Mesh& result, const Mesh& reference) {

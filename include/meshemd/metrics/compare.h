@@ -8,15 +8,26 @@
 
 namespace meshemd {
 
+/// The closest point of a surface to each of a set of points.
+struct ClosestPoints {
+  Eigen::VectorXi faces;      ///< the face of the reference the closest point lies on (row of its F)
+  Eigen::MatrixXd points;     ///< #P by 3 closest points
+  Eigen::VectorXd distances;  ///< #P distances to them
+};
+
 /// Distances from points to a triangle surface, through an AABB tree (CGAL) built once.
+/// Degenerate triangles (CGAL's is_degenerate) are left out of the tree.
 class SurfaceDistance {
  public:
+  /// \throw InvalidInput if the reference has no non-degenerate triangle.
   explicit SurfaceDistance(const Mesh& reference);
   ~SurfaceDistance();
   SurfaceDistance(const SurfaceDistance&) = delete;
   SurfaceDistance& operator=(const SurfaceDistance&) = delete;
   /// Unsigned distance of each row of P to the reference surface.
   Eigen::VectorXd distances(const Eigen::MatrixXd& P) const;
+  /// The closest point on the reference surface of each row of P, with its face.
+  ClosestPoints closest_points(const Eigen::MatrixXd& P) const;
 
  private:
   struct Impl;
