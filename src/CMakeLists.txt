@@ -41,6 +41,8 @@ add_library(meshemd
   denoise/denoise.cpp
   metrics/noise.cpp
   metrics/compare.cpp
+  transfer/correspondence.cpp
+  transfer/transfer.cpp
   util/colormap.cpp
   util/progress.cpp
   util/parallel.cpp

@@ -7,6 +7,7 @@ add_executable(meshemd_tests
   test_reconstruct.cpp
   test_emd.cpp
   test_filter.cpp
+  test_transfer.cpp
   test_denoise.cpp
   test_vertex_update.cpp
   test_solver.cpp
@@ -15,8 +16,9 @@ add_executable(meshemd_tests
   test_helpers.cpp
   test_main.cpp
 )
+# OpenMeshTools: the decimater that remeshes lion for the transfer tests (test_transfer.cpp).
 target_link_libraries(meshemd_tests PRIVATE meshemd::meshemd meshemd::runtime GTest::gtest meshemd_warnings
-  ${CMAKE_DL_LIBS})
+  OpenMeshCore OpenMeshTools ${CMAKE_DL_LIBS})
 # The unit tests test internals too (src/ private headers).
 target_include_directories(meshemd_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(meshemd_tests PRIVATE

@@ -14,9 +14,10 @@ rank() {
     reconstruct) echo 5 ;;
     filter) echo 6 ;;
     denoise|metrics) echo 7 ;;
-    runtime) echo 8 ;;
-    render) echo 8 ;;
-    meshemd.h) echo 9 ;;
+    transfer) echo 8 ;;
+    runtime) echo 9 ;;
+    render) echo 9 ;;
+    meshemd.h) echo 10 ;;
     *) echo -1 ;;
   esac
 }

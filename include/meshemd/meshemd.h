@@ -31,5 +31,7 @@
 #include "meshemd/operators/vertex_normals.h"
 #include "meshemd/operators/voronoi_areas.h"
 #include "meshemd/reconstruct/reconstruct.h"
+#include "meshemd/transfer/correspondence.h"
+#include "meshemd/transfer/transfer.h"
 #include "meshemd/util/colormap.h"
 #include "meshemd/util/progress.h"
