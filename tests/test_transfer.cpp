@@ -220,6 +220,7 @@ TEST(Transfer, RemeshedLionGetsTheSameConnectivityResult) {
   const TransferResult r2 = transfer_detail(l.S, l.d, Tr);
   EXPECT_FALSE(r2.same_connectivity);
   EXPECT_NEAR(r2.area_ratio, 1.0, 0.05);
+  EXPECT_FALSE(r2.area_reference_is_source);  // T' lies on the base
   const TwoWay tt = two_way(l.T, Tr), rr = two_way(r1.mesh, r2.mesh);
   const TwoWay to_s = two_way(Tr, l.S), r2_s = two_way(r2.mesh, l.S), r1_s = two_way(r1.mesh, l.S);
   std::printf("  H(T,T') %.4g, H(R1,R2) %.4g (mean %.3g) diagonals; to lion (mean): T' %.4g, R2 %.4g, R1 %.4g\n",

@@ -96,8 +96,8 @@ std::string MisfitOptions::validate() const {
   return {};
 }
 
-MisfitReport measure_misfit(const SurfaceCorrespondence& c, const Mesh& source, const Mesh& target,
-                            const MisfitOptions& options) {
+MisfitReport measure_misfit(const SurfaceCorrespondence& c, const Mesh& reference, const Mesh& target,
+                            const MisfitOptions& options, const std::string& reference_name) {
   if (const std::string why = options.validate(); !why.empty()) throw InvalidInput(why);
   const Eigen::Index n = target.V.rows();
   if (c.distances.size() != n)
@@ -105,7 +105,7 @@ MisfitReport measure_misfit(const SurfaceCorrespondence& c, const Mesh& source, 
                        " points for a target of " + std::to_string(n) + " vertices");
   MisfitReport r;
   r.quantile = options.quantile;
-  r.diagonal = bounding_box_diagonal(source.V);
+  r.diagonal = bounding_box_diagonal(reference.V);
   if (n == 0) return r;
   const Eigen::VectorXd d = c.distances / r.diagonal;
   r.mean_distance = d.mean();
@@ -115,7 +115,7 @@ MisfitReport measure_misfit(const SurfaceCorrespondence& c, const Mesh& source, 
   std::nth_element(sorted.begin(), sorted.begin() + std::clamp<std::ptrdiff_t>(k, 0, n - 1), sorted.end());
   r.quantile_distance = sorted[static_cast<size_t>(std::clamp<std::ptrdiff_t>(k, 0, n - 1))];
 
-  const Eigen::MatrixXd target_normals = vertex_normals(target), face_n = face_normals(source);
+  const Eigen::MatrixXd target_normals = vertex_normals(target), face_n = face_normals(reference);
   const double opposed_cos = std::cos(options.opposed_degrees * std::numbers::pi / 180);
   Eigen::Index opposed = 0, compared = 0;
   double angles = 0;
@@ -134,13 +134,13 @@ MisfitReport measure_misfit(const SurfaceCorrespondence& c, const Mesh& source, 
     r.aligned = false;
     r.problem = "misfit " + number(r.quantile_distance) + " diagonals above the threshold " +
                 number(options.max_distance) + " (" + quantile_name(options.quantile) +
-                " of the target vertices' distances to the source surface, in source bounding-box diagonals; mean " +
+                " of the target vertices' distances to " + reference_name + ", in bounding-box diagonals; mean " +
                 number(r.mean_distance) + ", max " + number(r.max_distance) + ")";
   } else if (r.opposed_share > options.max_opposed_share) {
     r.aligned = false;
     r.problem = "opposed normals at " + percent(r.opposed_share) + " of the target vertices, above the threshold " +
-                percent(options.max_opposed_share) + " (a target vertex normal more than " +
-                number(options.opposed_degrees) + " degrees from the source face's at its closest point)";
+                percent(options.max_opposed_share) + " (normals more than " + number(options.opposed_degrees) +
+                " degrees from the surface's at their closest points)";
   }
   return r;
 }

@@ -3,6 +3,7 @@
 #include "meshemd/transfer/transfer.h"
 
 #include "meshemd/filter/filter.h"
+#include "meshemd/metrics/compare.h"
 #include "meshemd/operators/signal.h"
 #include "meshemd/operators/surface_operators.h"
 #include "meshemd/operators/voronoi_areas.h"
@@ -71,14 +72,23 @@ TransferResult transfer(const Mesh& source, const Decomposition* given, const Me
     r.base = Mesh{source_rec.reconstruct(r.decomposition.input - d, options.target), source.F};
     stage("correspondence");
     const SurfaceCorrespondence c = surface_correspondence(r.base, target.V);
-    r.misfit = measure_misfit(c, r.base, target, options.misfit);
+    // Aligned: near the source or near its base. A target made like the base lies on it, one
+    // made like the source (remeshed, or smoothed otherwise) may be off a base that shrank.
+    const Eigen::VectorXd to_source = SurfaceDistance(source).distances(target.V);
+    SurfaceCorrespondence nearer = c;
+    nearer.distances = c.distances.cwiseMin(to_source);
+    r.misfit = measure_misfit(nearer, r.base, target, options.misfit,
+                              "the nearer of the source and its base (the source rebuilt without its detail)");
     if (!r.misfit.aligned)
       throw MisfitError("the target is not aligned with the source: " + r.misfit.problem, r.misfit);
+    r.area_reference_is_source = to_source.mean() < c.distances.mean();
     r.detail = interpolate(c, d);
     if (options.scaling == DetailScaling::Resolution) {
-      const Eigen::VectorXd base_areas = voronoi_areas(r.base);
-      r.area_ratio = (ops2.areas.sum() / static_cast<double>(ops2.areas.size())) /
-                     (base_areas.sum() / static_cast<double>(base_areas.size()));
+      // Mean vertex areas of the target and of the mesh it lies nearer to on average: a base
+      // that shrank has smaller ones, a source with deep detail larger ones.
+      const Eigen::VectorXd ref = r.area_reference_is_source ? ops1.areas : voronoi_areas(r.base);
+      r.area_ratio =
+          (ops2.areas.sum() / static_cast<double>(ops2.areas.size())) / (ref.sum() / static_cast<double>(ref.size()));
       r.detail *= r.area_ratio;
       reconstruction.mu *= r.area_ratio;
       reconstruction.nu *= r.area_ratio;

@@ -36,37 +36,41 @@ Eigen::VectorXd interpolate(const SurfaceCorrespondence& c, const Eigen::VectorX
 Eigen::MatrixXd interpolate_columns(const SurfaceCorrespondence& c, const Eigen::MatrixXd& values);
 
 /// When two meshes are taken as aligned (docs/transfer.md, "The misfit check"). Distances are
-/// relative to the source's bounding-box diagonal.
+/// relative to the reference's bounding-box diagonal.
 struct MisfitOptions {
   /// Largest distance allowed for the `quantile` of the target vertices (the rest may be
   /// farther: a few stray vertices do not refuse a transfer, a misplaced part does).
   double max_distance = 0.01;
   double quantile = 0.99;  ///< in (0, 1]; 1: the largest distance
-  /// A target vertex whose normal is more than `opposed_degrees` from the normal of the source
-  /// face at its closest point is "opposed" (it faces the other way: inverted orientation, or
-  /// the closest point is on the other side of a thin part).
+  /// A target vertex whose normal is more than `opposed_degrees` from the normal of the
+  /// reference face at its closest point is "opposed" (it faces the other way: inverted
+  /// orientation, or the closest point is on the other side of a thin part).
   double opposed_degrees = 90;
   double max_opposed_share = 0.01;  ///< largest share of opposed target vertices allowed
   /// Empty if valid, else what is wrong.
   std::string validate() const;
 };
 
-/// How well a target fits the source surface. Distances relative to the source's diagonal.
+/// How well a target fits a reference surface. Distances relative to the reference's diagonal.
 struct MisfitReport {
-  double diagonal = 0;             ///< the source's bounding-box diagonal (absolute)
-  double mean_distance = 0;        ///< mean target vertex distance to the source surface
+  double diagonal = 0;             ///< the reference's bounding-box diagonal (absolute)
+  double mean_distance = 0;        ///< mean target vertex distance to the reference surface
   double max_distance = 0;         ///< largest
-  double quantile_distance = 0;    ///< the MisfitOptions::quantile of the distances
+  double quantile_distance = 0;    ///< the MisfitOptions::quantile of the distances: the misfit
   double quantile = 0;             ///< which quantile that is
   double opposed_share = 0;        ///< share of opposed target vertices (MisfitOptions::opposed_degrees)
-  double mean_normal_degrees = 0;  ///< mean angle between target vertex normals and the source faces'
+  double mean_normal_degrees = 0;  ///< mean angle between target vertex normals and the reference faces'
   bool aligned = true;             ///< within both thresholds
   std::string problem;             ///< if not aligned: the measure and the threshold it exceeds
 };
 
-/// Measures the misfit of `target` (whose vertices `c` corresponds) against `source`.
+/// Measures the misfit of `target` against `reference`, to which `c` corresponds the target's
+/// vertices: the distances are c.distances, the normals compared are the target's vertex
+/// normals and those of the faces c.faces. `reference_name` names what the distances are to,
+/// in `problem`.
 /// \throw InvalidInput for invalid options or a correspondence of another size.
-MisfitReport measure_misfit(const SurfaceCorrespondence& c, const Mesh& source, const Mesh& target,
-                            const MisfitOptions& options = {});
+MisfitReport measure_misfit(const SurfaceCorrespondence& c, const Mesh& reference, const Mesh& target,
+                            const MisfitOptions& options = {},
+                            const std::string& reference_name = "the reference surface");
 
 }  // namespace meshemd

@@ -7,7 +7,7 @@
 /// the target's vertices on the source's base (the source rebuilt without the detail, which
 /// has the source's vertices: correspondence.h); the detail is carried as a density (per unit
 /// area, with the position weights following the target's resolution), and a check that the
-/// target fits the base refuses targets that do not.
+/// target fits the source or its base refuses targets that do not.
 #include <Eigen/Core>
 #include <functional>
 #include <string>
@@ -24,8 +24,9 @@ namespace meshemd {
 /// How the source's detail values and the reconstruction's position weights follow the
 /// target's resolution through the correspondence (docs/transfer.md, "Resolution").
 enum class DetailScaling {
-  /// Default. With a = (mean vertex area of the target) / (mean vertex area of the base), the
-  /// interpolated detail is multiplied by a, and μ and ν of the target's reconstruction too.
+  /// Default. With a = (mean vertex area of the target) / (mean vertex area of the base, or of
+  /// the source if the target lies nearer to it on average), the interpolated detail is
+  /// multiplied by a, and μ and ν of the target's reconstruction too.
   /// The signal is Δv·n = 4 A H (docs/method.md §2) and the energy of Eq. 16 on a finer mesh
   /// weighs its Laplacian rows by A² against the positions' μ², so both scale with A: a target
   /// of any resolution then gets the surface that a target of the source's resolution gets.
@@ -72,9 +73,13 @@ struct TransferResult {
   /// Closest points: the source's base, the source rebuilt from its signal without the detail
   /// (s_1 - d), which the target's vertices are corresponded to (empty when same_connectivity).
   Mesh base;
-  MisfitReport misfit;  ///< of the target against the base (not measured when same_connectivity)
-  /// Closest points: the target's mean vertex area over the base's (1 when same_connectivity).
+  /// Of the target's vertices against the nearer of the source and the base (distances; the
+  /// base's diagonal) and against the base (normals); not measured when same_connectivity.
+  MisfitReport misfit;
+  /// Closest points: the target's mean vertex area over that of the base or, if the target
+  /// lies nearer to the source on average, of the source (1 when same_connectivity).
   double area_ratio = 1;
+  bool area_reference_is_source = false;  ///< which of the two area_ratio refers to
   /// The μ and ν the target was rebuilt with (options.reconstruction's, times area_ratio with
   /// DetailScaling::Resolution).
   double mu = 0, nu = 0;
