@@ -93,7 +93,9 @@ void check_valid(const std::string& why) {
       {"dihedral_degrees", "--angle"},
       {"normal_iterations", "--normal-iterations"},
       {"normal_sigma", "--normal-sigma"},
-      {"min_support", "--min-support"}};
+      {"min_support", "--min-support"},
+      {"max_distance", "--max-misfit"},
+      {"max_opposed_share", "--max-opposed"}};
   const std::string field = why.substr(0, why.find(' '));
   for (const auto& [name, flag] : kFlags)
     if (field == name) throw InvalidInput(flag + why.substr(field.size()));

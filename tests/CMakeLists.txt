@@ -41,6 +41,10 @@ add_test(NAME cli_main_job
 add_test(NAME cli_errors
   COMMAND ${CMAKE_COMMAND} -E env MESHEMD=$<TARGET_FILE:meshemd_cli>
           bash ${PROJECT_SOURCE_DIR}/tests/cli_errors.sh ${CMAKE_CURRENT_BINARY_DIR}/tmp/clierr)
+# transfer across connectivities: accepted when aligned, refused with the misfit named otherwise.
+add_test(NAME cli_transfer
+  COMMAND ${CMAKE_COMMAND} -E env MESHEMD=$<TARGET_FILE:meshemd_cli>
+          bash ${PROJECT_SOURCE_DIR}/tests/cli_transfer.sh ${CMAKE_CURRENT_BINARY_DIR}/tmp/clitransfer)
 
 # Install into a scratch prefix and build a downstream project against it (find_package).
 add_test(NAME install_and_find_package

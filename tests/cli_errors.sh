@@ -33,9 +33,6 @@ check bad_ext "unknown mesh format" -- "$MESHEMD" signal "$out/ok.off" -o "$out/
 check no_ext "no file extension" -- "$MESHEMD" signal "$out/ok.off" -o "$out/x7b"
 # EMD commands.
 printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' > "$out/tri.off"
-check transfer_conn "same connectivity" -- "$MESHEMD" transfer "$out/ok.off" "$out/tri.off" -o "$out/x8.off"
-printf 'OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0.5\n3 0 1 2\n3 1 2 3\n' > "$out/ok_flip.off"
-check transfer_faces "face list differs" -- "$MESHEMD" transfer "$out/ok.off" "$out/ok_flip.off" -o "$out/x9.off"
 check bad_gains "bad gain" -- "$MESHEMD" filter "$out/ok.off" -o "$out/x10.off" --gains 1,a,1
 check bad_preset "unknown filter preset" -- "$MESHEMD" filter "$out/ok.off" -o "$out/x11.off" --preset loud
 check no_filter "at least one" -- "$MESHEMD" filter "$out/ok.off" -o "$out/x12.off"

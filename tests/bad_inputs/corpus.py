@@ -743,6 +743,10 @@ def build_corpus(base):
                    '10,10,10,0.5', '0,0,0,0.01', '1,0,0', '1,0,0,1,1'):
         option_cases.append(('filter', '--region-sphere', [sphere], []))
     option_cases.append(('filter', '--blend-width', ['-1', 'nan', 'inf'], ['--region-sphere', '1,0,0,0.5']))
+    option_cases.append(('transfer', '--max-misfit', ['-1', 'nan', 'inf', '-inf'], []))
+    option_cases.append(('transfer', '--max-opposed', ['-0.5', '1.5', 'nan'], []))
+    option_cases.append(('transfer', '--mapping', ['index', ''], []))
+    option_cases.append(('transfer', '--detail-scaling', ['area', ''], []))
     for c in ('reconstruct', 'decompose', 'filter', 'transfer', 'denoise'):
         for opt in ('--mu', '--nu'):
             option_cases.append((c, opt, ['0', '-1', 'nan', 'inf', '1e308'], []))
