@@ -481,30 +481,48 @@ PYBIND11_MODULE(meshemd, m) {
   m.def(
       "transfer",
       [](const py::handle& V_source, const py::handle& V_target, const py::handle& F, int levels, double mu, double nu,
-         const std::string& target, const ExecutionPolicy& execution) {
-        const Mesh src = mesh_of(V_source, F), dst = mesh_of(V_target, F);
-        if (src.num_vertices() != dst.num_vertices())
-          throw InvalidInput("V_source and V_target must have the same number of vertices");
-        EmdOptions eo;
-        eo.levels = levels;
-        eo.execution = execution;
-        if (const std::string why = eo.validate(); !why.empty()) throw InvalidInput(why);
-        const ReconstructionOptions ro = reconstruction_options(mu, nu, "normal-plane", execution);
-        const ReconstructionTarget rt = parse_reconstruction_target(target);
+         const std::string& target, const ExecutionPolicy& execution, const py::handle& F_target, double max_misfit,
+         double max_opposed, const std::string& detail_scaling, const std::string& mapping) {
+        const Mesh src = mesh_of(V_source, F);
+        Mesh dst;
+        try {
+          dst = mesh_of(V_target, F_target.is_none() ? F : F_target);
+        } catch (const InvalidInput& e) {
+          if (!F_target.is_none()) throw;
+          throw InvalidInput(std::string(e.what()) + " (a target with other faces needs F_target)");
+        }
+        if (F_target.is_none() && src.num_vertices() != dst.num_vertices())
+          throw InvalidInput("V_source and V_target must have the same number of vertices (or give F_target)");
+        TransferOptions o;
+        o.emd.levels = levels;
+        o.emd.execution = execution;
+        o.reconstruction = reconstruction_options(mu, nu, "normal-plane", execution);
+        o.target = parse_reconstruction_target(target);
+        o.misfit.max_distance = max_misfit;
+        o.misfit.max_opposed_share = max_opposed;
+        o.scaling = parse_detail_scaling(detail_scaling);
+        if (mapping != "auto" && mapping != "closest-point")
+          throw InvalidInput("mapping must be 'auto' or 'closest-point', not '" + mapping + "'");
+        o.mapping = mapping == "auto" ? TransferMapping::Auto : TransferMapping::ClosestPoint;
+        if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
         Eigen::MatrixXd out;
         {
           py::gil_scoped_release release;
-          const SurfaceOperators ops1 = build_surface_operators(src), ops2 = build_surface_operators(dst);
-          const Decomposition d = emd(ops1, mean_curvature_signal(ops1, src.V), eo);
-          const Eigen::VectorXd s2 = mean_curvature_signal(ops2, dst.V) + detail_signal(d, levels);
-          out = SurfaceReconstructor(dst, ops2, ro).reconstruct(s2, rt);
+          out = transfer_detail(src, dst, o).mesh.V;
         }
         return out_positions(out);
       },
       py::arg("V_source"), py::arg("V_target"), py::arg("F"), py::arg("levels") = 3, py::arg("mu") = 0.1,
       py::arg("nu") = 1.0, py::arg("target") = "delta", py::arg("execution") = ExecutionPolicy{},
+      py::arg("F_target") = py::none(), py::arg("max_misfit") = 0.01, py::arg("max_opposed") = 0.01,
+      py::arg("detail_scaling") = "resolution", py::arg("mapping") = "auto",
       "Detail transfer (paper Eq. 20-21): the target's signal plus the source's first `levels` IMFs, "
-      "reconstructed. Both meshes share the faces F.");
+      "reconstructed. F: the source's faces, also the target's unless F_target is given. Meshes of the same "
+      "connectivity correspond by vertex index; others, which must be aligned, through the closest points on "
+      "the source's base, the source rebuilt without the detail (ValueError naming the misfit when 1% of the "
+      "target's vertices are farther than max_misfit source diagonals from it, or more than max_opposed of them "
+      "face the other way). detail_scaling 'resolution' multiplies the detail, mu and nu by the ratio of the "
+      "meshes' mean vertex areas, 'none' keeps them; mapping 'closest-point' uses the correspondence always.");
 
   m.def(
       "features",

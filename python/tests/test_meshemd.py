@@ -106,6 +106,23 @@ def test_transfer_of_a_mesh_onto_itself_adds_its_detail_once_more():
     assert np.max(np.abs(W - V)) > 0
 
 
+def test_transfer_onto_another_connectivity_needs_an_aligned_target():
+    V, F = meshemd.generate("icosphere", 4)
+    N = meshemd.add_noise(V, F, 0.1, seed=1)
+    U, G = meshemd.generate("uv-sphere")
+    W = meshemd.transfer(N, U, F, F_target=G)
+    assert W.shape == U.shape and np.all(np.isfinite(W))
+    r = np.linalg.norm(W, axis=1)
+    assert np.std(r) > 2 * np.std(np.linalg.norm(U, axis=1))  # the noise arrived
+    with pytest.raises(ValueError, match=r"not aligned with the source: misfit 0\.09.*threshold 0\.01"):
+        meshemd.transfer(N, U + 0.2, F, F_target=G)
+    assert np.all(np.isfinite(meshemd.transfer(N, U + 0.2, F, F_target=G, max_misfit=0.5)))
+    with pytest.raises(ValueError, match="needs F_target"):
+        meshemd.transfer(N, U, F)
+    with pytest.raises(ValueError, match="max_distance"):
+        meshemd.transfer(N, U, F, F_target=G, max_misfit=-1)
+
+
 def test_denoise_lowers_the_error_of_a_noisy_cad_mesh():
     V, F = fandisk()
     N = meshemd.add_noise(V, F, 0.1, seed=1)
