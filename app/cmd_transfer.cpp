@@ -55,11 +55,11 @@ Runner register_transfer(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--max-misfit", o->misfit.max_distance,
                   "Closest points: largest distance of 99% of TARGET's vertices to SOURCE or its base (SOURCE "
-                  "rebuilt without the detail), whichever is nearer, in the base's bounding-box diagonals")
+                  "rebuilt without the detail), whichever is nearer, in SOURCE's bounding-box diagonals")
       ->capture_default_str();
   cmd->add_option("--max-opposed", o->misfit.max_opposed_share,
                   "Closest points: largest share of TARGET's vertices whose normal is more than 90 degrees from "
-                  "the base's at the closest point")
+                  "that surface's at the closest point")
       ->capture_default_str();
   cmd->add_option("--detail-scaling", o->scaling,
                   "Closest points: resolution scales the detail and --mu, --nu by the ratio of mean vertex areas "

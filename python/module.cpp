@@ -514,14 +514,15 @@ PYBIND11_MODULE(meshemd, m) {
       },
       py::arg("V_source"), py::arg("V_target"), py::arg("F"), py::arg("levels") = 3, py::arg("mu") = 0.1,
       py::arg("nu") = 1.0, py::arg("target") = "delta", py::arg("execution") = ExecutionPolicy{},
-      py::arg("F_target") = py::none(), py::arg("max_misfit") = 0.01, py::arg("max_opposed") = 0.01,
+      py::arg("F_target") = py::none(), py::arg("max_misfit") = 0.02, py::arg("max_opposed") = 0.05,
       py::arg("detail_scaling") = "resolution", py::arg("mapping") = "auto",
       "Detail transfer (paper Eq. 20-21): the target's signal plus the source's first `levels` IMFs, "
       "reconstructed. F: the source's faces, also the target's unless F_target is given. Meshes of the same "
       "connectivity correspond by vertex index; others, which must be aligned, through the closest points on "
       "the source's base, the source rebuilt without the detail (ValueError naming the misfit when 1% of the "
-      "target's vertices are farther than max_misfit source diagonals from it, or more than max_opposed of them "
-      "face the other way). detail_scaling 'resolution' multiplies the detail, mu and nu by the ratio of the "
+      "target's vertices are farther than max_misfit source diagonals from both the source and the base, or more "
+      "than max_opposed of them face the other way). detail_scaling 'resolution' multiplies the detail, mu and nu by "
+      "the ratio of the "
       "meshes' mean vertex areas, 'none' keeps them; mapping 'closest-point' uses the correspondence always.");
 
   m.def(

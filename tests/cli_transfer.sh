@@ -38,9 +38,9 @@ js=$("$MESHEMD" transfer "$out/noisy.off" "$out/uv.off" -o "$out/uv_detail.ply" 
 rc=$?
 flat=$(printf '%s' "$js" | tr -d ' \n')
 if [ $rc -eq 0 ] && [ -s "$out/uv_detail.ply" ] && [[ "$flat" == *'"correspondence":"closest-point"'* ]] &&
-   [[ "$flat" == *'"quantile_distance":'* ]] && [[ "$flat" == *'"max_misfit":0.01'* ]] &&
+   [[ "$flat" == *'"quantile_distance":'* ]] && [[ "$flat" == *'"max_misfit":0.02'* ]] &&
    [[ "$flat" == *'"area_reference":"source"'* ]] &&
-   grep -q "misfit .* diagonals (99th percentile, threshold 0.01)" "$out/stderr.txt"; then ok
+   grep -q "misfit .* diagonals (99th percentile, threshold 0.02)" "$out/stderr.txt"; then ok
 else fail "aligned: rc=$rc stderr=<$(cat "$out/stderr.txt")> json=<$flat>"; fi
 grep -q "property double detail" "$out/uv_detail.ply" && ok || fail "the PLY output has no detail field"
 # -q silences the misfit line.
@@ -55,7 +55,7 @@ flat=$("$MESHEMD" transfer "$out/noisy.off" "$out/ico.off" -o "$out/ico_cp.off" 
 [[ "$flat" == *'"correspondence":"closest-point"'* ]] && ok || fail "--mapping closest-point: <$flat>"
 
 # Not aligned: one line naming the target, the misfit and the option; nothing written.
-check moved "uv_moved.off: not aligned with" "noisy.off" "misfit 0." "threshold 0.01" "--max-misfit" -- \
+check moved "uv_moved.off: not aligned with" "noisy.off" "misfit 0." "threshold 0.02" "--max-misfit" -- \
   "$MESHEMD" transfer "$out/noisy.off" "$out/uv_moved.off" -o "$out/x1.off"
 [ -e "$out/x1.off" ] && fail "x1.off written although refused" || ok
 check inverted "uv_inverted.off: not aligned with" "opposed normals at 100%" "--max-opposed" -- \

@@ -151,7 +151,7 @@ TEST(Misfit, SeparatesARemeshingFromAMovedOrInvertedTarget) {
   EXPECT_FALSE(translated.aligned);
   EXPECT_GT(translated.quantile_distance, 0.05);
   EXPECT_NE(translated.problem.find("misfit 0.09"), std::string::npos) << translated.problem;
-  EXPECT_NE(translated.problem.find("threshold 0.01"), std::string::npos) << translated.problem;
+  EXPECT_NE(translated.problem.find("threshold 0.02"), std::string::npos) << translated.problem;
 
   const MisfitReport scaled = misfit(moved(l.T, 1.1 * l.T.V));
   EXPECT_FALSE(scaled.aligned);
@@ -254,6 +254,18 @@ TEST(Transfer, AFinerTargetNeedsTheResolutionScaling) {
   EXPECT_LT(with.hausdorff, 0.5 * without.hausdorff);
 }
 
+TEST(Transfer, ATargetMadeLikeTheSourceIsAlignedToo) {
+  // Lion itself Loop-subdivided lies on lion, off its base (misfit 4.9e-4 diagonals against
+  // the nearer of the two; against the base alone the grooves the base filled count).
+  const Lion& l = lion();
+  const TransferResult r = transfer_detail(l.S, l.d, loop_subdivide(l.S, 1));
+  EXPECT_FALSE(r.same_connectivity);
+  EXPECT_TRUE(r.area_reference_is_source);
+  EXPECT_LT(r.misfit.quantile_distance, 0.1 * MisfitOptions{}.max_distance);
+  EXPECT_LT(r.misfit.opposed_share, 0.01);
+  EXPECT_NEAR(r.area_ratio, 0.25, 0.01);
+}
+
 TEST(Transfer, MisalignedTargetsAreRefusedWithTheMisfitNamed) {
   const Lion& l = lion();
   const Mesh& Tr = remeshed_target();
@@ -265,13 +277,15 @@ TEST(Transfer, MisalignedTargetsAreRefusedWithTheMisfitNamed) {
     const std::string what = e.what();
     EXPECT_NE(what.find("not aligned"), std::string::npos) << what;
     EXPECT_NE(what.find("misfit 0.09"), std::string::npos) << what;
-    EXPECT_NE(what.find("threshold 0.01"), std::string::npos) << what;
+    EXPECT_NE(what.find("threshold 0.02"), std::string::npos) << what;
     EXPECT_GT(e.report().quantile_distance, 0.05);
   }
   EXPECT_THROW(transfer_detail(l.S, l.d, moved(Tr, 1.1 * Tr.V)), MisfitError);
-  // A looser threshold accepts the scaled one (its misfit is 0.034 diagonals).
+  // Looser thresholds accept the scaled one (misfit 0.028 diagonals, 1.1 % opposed normals:
+  // where the ears are thin, a scaled ear's closest point lies on the other side).
   TransferOptions loose;
   loose.misfit.max_distance = 0.05;
+  loose.misfit.max_opposed_share = 0.05;
   EXPECT_NO_THROW(transfer_detail(l.S, l.d, moved(Tr, 1.1 * Tr.V), loose));
   Mesh inverted = Tr;
   inverted.F.col(1).swap(inverted.F.col(2));

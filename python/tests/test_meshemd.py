@@ -114,7 +114,7 @@ def test_transfer_onto_another_connectivity_needs_an_aligned_target():
     assert W.shape == U.shape and np.all(np.isfinite(W))
     r = np.linalg.norm(W, axis=1)
     assert np.std(r) > 2 * np.std(np.linalg.norm(U, axis=1))  # the noise arrived
-    with pytest.raises(ValueError, match=r"not aligned with the source: misfit 0\.09.*threshold 0\.01"):
+    with pytest.raises(ValueError, match=r"not aligned with the source: misfit 0\.0[5-9].*threshold 0\.02"):
         meshemd.transfer(N, U + 0.2, F, F_target=G)
     assert np.all(np.isfinite(meshemd.transfer(N, U + 0.2, F, F_target=G, max_misfit=0.5)))
     with pytest.raises(ValueError, match="needs F_target"):

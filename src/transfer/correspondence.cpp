@@ -96,33 +96,37 @@ std::string MisfitOptions::validate() const {
   return {};
 }
 
-MisfitReport measure_misfit(const SurfaceCorrespondence& c, const Mesh& reference, const Mesh& target,
-                            const MisfitOptions& options, const std::string& reference_name) {
+MisfitReport measure_misfit(const Eigen::VectorXd& distances, const Eigen::MatrixXd& target_normals,
+                            const Eigen::MatrixXd& reference_normals, double diagonal, const MisfitOptions& options,
+                            const std::string& reference_name) {
   if (const std::string why = options.validate(); !why.empty()) throw InvalidInput(why);
-  const Eigen::Index n = target.V.rows();
-  if (c.distances.size() != n)
-    throw InvalidInput("measure_misfit: a correspondence of " + std::to_string(c.distances.size()) +
-                       " points for a target of " + std::to_string(n) + " vertices");
+  const Eigen::Index n = distances.size();
+  if (target_normals.rows() != n || reference_normals.rows() != n || target_normals.cols() != 3 ||
+      reference_normals.cols() != 3)
+    throw InvalidInput("measure_misfit: " + std::to_string(n) + " distances but " +
+                       std::to_string(target_normals.rows()) + " and " + std::to_string(reference_normals.rows()) +
+                       " normals (n by 3 each)");
+  if (!(diagonal > 0)) throw InvalidInput("measure_misfit: the diagonal must be > 0");
   MisfitReport r;
   r.quantile = options.quantile;
-  r.diagonal = bounding_box_diagonal(reference.V);
+  r.diagonal = diagonal;
   if (n == 0) return r;
-  const Eigen::VectorXd d = c.distances / r.diagonal;
+  const Eigen::VectorXd d = distances / diagonal;
   r.mean_distance = d.mean();
   r.max_distance = d.maxCoeff();
   std::vector<double> sorted(d.data(), d.data() + n);
-  const auto k = static_cast<std::ptrdiff_t>(std::ceil(options.quantile * static_cast<double>(n))) - 1;
-  std::nth_element(sorted.begin(), sorted.begin() + std::clamp<std::ptrdiff_t>(k, 0, n - 1), sorted.end());
-  r.quantile_distance = sorted[static_cast<size_t>(std::clamp<std::ptrdiff_t>(k, 0, n - 1))];
+  const auto k = std::clamp<std::ptrdiff_t>(
+      static_cast<std::ptrdiff_t>(std::ceil(options.quantile * static_cast<double>(n))) - 1, 0, n - 1);
+  std::nth_element(sorted.begin(), sorted.begin() + k, sorted.end());
+  r.quantile_distance = sorted[static_cast<size_t>(k)];
 
-  const Eigen::MatrixXd target_normals = vertex_normals(target), face_n = face_normals(reference);
   const double opposed_cos = std::cos(options.opposed_degrees * std::numbers::pi / 180);
   Eigen::Index opposed = 0, compared = 0;
   double angles = 0;
   for (Eigen::Index i = 0; i < n; ++i) {
-    const double nt = target_normals.row(i).norm(), ns = face_n.row(c.faces[i]).norm();
-    if (nt == 0 || ns == 0) continue;  // a vertex without faces, a zero-area face: no direction
-    const double cosine = std::clamp(target_normals.row(i).dot(face_n.row(c.faces[i])) / (nt * ns), -1.0, 1.0);
+    const double nt = target_normals.row(i).norm(), nr = reference_normals.row(i).norm();
+    if (nt == 0 || nr == 0) continue;  // a vertex without faces, a zero-area face: no direction
+    const double cosine = std::clamp(target_normals.row(i).dot(reference_normals.row(i)) / (nt * nr), -1.0, 1.0);
     angles += std::acos(cosine) * 180 / std::numbers::pi;
     ++compared;
     if (cosine < opposed_cos) ++opposed;
@@ -134,15 +138,27 @@ MisfitReport measure_misfit(const SurfaceCorrespondence& c, const Mesh& referenc
     r.aligned = false;
     r.problem = "misfit " + number(r.quantile_distance) + " diagonals above the threshold " +
                 number(options.max_distance) + " (" + quantile_name(options.quantile) +
-                " of the target vertices' distances to " + reference_name + ", in bounding-box diagonals; mean " +
+                " of the target vertices' distances to " + reference_name + ", in its bounding-box diagonals; mean " +
                 number(r.mean_distance) + ", max " + number(r.max_distance) + ")";
   } else if (r.opposed_share > options.max_opposed_share) {
     r.aligned = false;
     r.problem = "opposed normals at " + percent(r.opposed_share) + " of the target vertices, above the threshold " +
                 percent(options.max_opposed_share) + " (normals more than " + number(options.opposed_degrees) +
-                " degrees from the surface's at their closest points)";
+                " degrees from those of " + reference_name + " at their closest points)";
   }
   return r;
+}
+
+MisfitReport measure_misfit(const SurfaceCorrespondence& c, const Mesh& reference, const Mesh& target,
+                            const MisfitOptions& options, const std::string& reference_name) {
+  if (c.distances.size() != target.V.rows())
+    throw InvalidInput("measure_misfit: a correspondence of " + std::to_string(c.distances.size()) +
+                       " points for a target of " + std::to_string(target.V.rows()) + " vertices");
+  const Eigen::MatrixXd faces = face_normals(reference);
+  Eigen::MatrixXd at_closest(c.faces.size(), 3);
+  for (Eigen::Index i = 0; i < c.faces.size(); ++i) at_closest.row(i) = faces.row(c.faces[i]);
+  return measure_misfit(c.distances, vertex_normals(target), at_closest, bounding_box_diagonal(reference.V), options,
+                        reference_name);
 }
 
 }  // namespace meshemd

@@ -6,6 +6,7 @@
 #include "meshemd/metrics/compare.h"
 #include "meshemd/operators/signal.h"
 #include "meshemd/operators/surface_operators.h"
+#include "meshemd/operators/vertex_normals.h"
 #include "meshemd/operators/voronoi_areas.h"
 
 namespace meshemd {
@@ -31,6 +32,28 @@ bool same_connectivity(const Mesh& a, const Mesh& b) {
 }
 
 namespace {
+
+// Each target vertex measured against the nearer of the source and its base (its distance, and
+// the normal there): a target made like the base lies on it, one made like the source
+// (remeshed, or smoothed otherwise) may lie off a base that shrank or off the grooves the base
+// filled. `nearer_source`: whether the target lies nearer to the source on average.
+MisfitReport misfit_against_nearer(const Mesh& source, const Mesh& base, const SurfaceCorrespondence& on_base,
+                                   const Mesh& target, const Eigen::MatrixXd& target_normals,
+                                   const MisfitOptions& options, bool& nearer_source) {
+  const ClosestPoints on_source = SurfaceDistance(source).closest_points(target.V);
+  const Eigen::MatrixXd source_normals = face_normals(source), base_normals = face_normals(base);
+  Eigen::VectorXd distances(target.V.rows());
+  Eigen::MatrixXd reference_normals(target.V.rows(), 3);
+  for (Eigen::Index i = 0; i < target.V.rows(); ++i) {
+    const bool source_is_nearer = on_source.distances[i] < on_base.distances[i];
+    distances[i] = source_is_nearer ? on_source.distances[i] : on_base.distances[i];
+    reference_normals.row(i) =
+        source_is_nearer ? source_normals.row(on_source.faces[i]) : base_normals.row(on_base.faces[i]);
+  }
+  nearer_source = on_source.distances.mean() < on_base.distances.mean();
+  return measure_misfit(distances, target_normals, reference_normals, bounding_box_diagonal(source.V), options,
+                        "the nearer of the source and its base (the source rebuilt without its detail)");
+}
 
 // Both entry points: `given` is the source's decomposition, or null to compute it.
 TransferResult transfer(const Mesh& source, const Decomposition* given, const Mesh& target,
@@ -72,16 +95,10 @@ TransferResult transfer(const Mesh& source, const Decomposition* given, const Me
     r.base = Mesh{source_rec.reconstruct(r.decomposition.input - d, options.target), source.F};
     stage("correspondence");
     const SurfaceCorrespondence c = surface_correspondence(r.base, target.V);
-    // Aligned: near the source or near its base. A target made like the base lies on it, one
-    // made like the source (remeshed, or smoothed otherwise) may be off a base that shrank.
-    const Eigen::VectorXd to_source = SurfaceDistance(source).distances(target.V);
-    SurfaceCorrespondence nearer = c;
-    nearer.distances = c.distances.cwiseMin(to_source);
-    r.misfit = measure_misfit(nearer, r.base, target, options.misfit,
-                              "the nearer of the source and its base (the source rebuilt without its detail)");
+    r.misfit =
+        misfit_against_nearer(source, r.base, c, target, ops2.normals, options.misfit, r.area_reference_is_source);
     if (!r.misfit.aligned)
       throw MisfitError("the target is not aligned with the source: " + r.misfit.problem, r.misfit);
-    r.area_reference_is_source = to_source.mean() < c.distances.mean();
     r.detail = interpolate(c, d);
     if (options.scaling == DetailScaling::Resolution) {
       // Mean vertex areas of the target and of the mesh it lies nearer to on average: a base

@@ -40,13 +40,13 @@ Eigen::MatrixXd interpolate_columns(const SurfaceCorrespondence& c, const Eigen:
 struct MisfitOptions {
   /// Largest distance allowed for the `quantile` of the target vertices (the rest may be
   /// farther: a few stray vertices do not refuse a transfer, a misplaced part does).
-  double max_distance = 0.01;
+  double max_distance = 0.02;
   double quantile = 0.99;  ///< in (0, 1]; 1: the largest distance
   /// A target vertex whose normal is more than `opposed_degrees` from the normal of the
   /// reference face at its closest point is "opposed" (it faces the other way: inverted
   /// orientation, or the closest point is on the other side of a thin part).
   double opposed_degrees = 90;
-  double max_opposed_share = 0.01;  ///< largest share of opposed target vertices allowed
+  double max_opposed_share = 0.05;  ///< largest share of opposed target vertices allowed
   /// Empty if valid, else what is wrong.
   std::string validate() const;
 };
@@ -64,11 +64,18 @@ struct MisfitReport {
   std::string problem;             ///< if not aligned: the measure and the threshold it exceeds
 };
 
-/// Measures the misfit of `target` against `reference`, to which `c` corresponds the target's
-/// vertices: the distances are c.distances, the normals compared are the target's vertex
-/// normals and those of the faces c.faces. `reference_name` names what the distances are to,
-/// in `problem`.
-/// \throw InvalidInput for invalid options or a correspondence of another size.
+/// The misfit from per-vertex measurements: the distances of the target's vertices to a
+/// reference surface, the target's vertex normals, and the reference's normals at the closest
+/// points (a zero row: no direction, not compared); distances are divided by `diagonal`.
+/// `reference_name` names the reference in `problem`.
+/// \throw InvalidInput for invalid options, sizes that differ, or a diagonal <= 0.
+MisfitReport measure_misfit(const Eigen::VectorXd& distances, const Eigen::MatrixXd& target_normals,
+                            const Eigen::MatrixXd& reference_normals, double diagonal,
+                            const MisfitOptions& options = {},
+                            const std::string& reference_name = "the reference surface");
+/// The misfit of `target` against `reference`, to which `c` corresponds the target's vertices:
+/// the distances c.distances, the target's vertex normals against those of the faces c.faces,
+/// the reference's diagonal.
 MisfitReport measure_misfit(const SurfaceCorrespondence& c, const Mesh& reference, const Mesh& target,
                             const MisfitOptions& options = {},
                             const std::string& reference_name = "the reference surface");

@@ -73,8 +73,9 @@ struct TransferResult {
   /// Closest points: the source's base, the source rebuilt from its signal without the detail
   /// (s_1 - d), which the target's vertices are corresponded to (empty when same_connectivity).
   Mesh base;
-  /// Of the target's vertices against the nearer of the source and the base (distances; the
-  /// base's diagonal) and against the base (normals); not measured when same_connectivity.
+  /// Of each target vertex against the nearer of the source and the base (its distance, in the
+  /// source's diagonals, and the normal at its closest point); not measured when
+  /// same_connectivity.
   MisfitReport misfit;
   /// Closest points: the target's mean vertex area over that of the base or, if the target
   /// lies nearer to the source on average, of the source (1 when same_connectivity).
