@@ -138,8 +138,8 @@ MisfitReport measure_misfit(const Eigen::VectorXd& distances, const Eigen::Matri
     r.aligned = false;
     r.problem = "misfit " + number(r.quantile_distance) + " diagonals above the threshold " +
                 number(options.max_distance) + " (" + quantile_name(options.quantile) +
-                " of the target vertices' distances to " + reference_name + ", in its bounding-box diagonals; mean " +
-                number(r.mean_distance) + ", max " + number(r.max_distance) + ")";
+                " of the target vertices' distances to " + reference_name + ", relative to the bounding-box diagonal " +
+                number(diagonal) + "; mean " + number(r.mean_distance) + ", max " + number(r.max_distance) + ")";
   } else if (r.opposed_share > options.max_opposed_share) {
     r.aligned = false;
     r.problem = "opposed normals at " + percent(r.opposed_share) + " of the target vertices, above the threshold " +
