@@ -8,6 +8,7 @@ add_executable(meshemd_tests
   test_emd.cpp
   test_filter.cpp
   test_feature_filter.cpp
+  test_transfer.cpp
   test_denoise.cpp
   test_vertex_update.cpp
   test_solver.cpp
@@ -16,8 +17,9 @@ add_executable(meshemd_tests
   test_helpers.cpp
   test_main.cpp
 )
+# OpenMeshTools: the decimater that remeshes lion for the transfer tests (test_transfer.cpp).
 target_link_libraries(meshemd_tests PRIVATE meshemd::meshemd meshemd::runtime GTest::gtest meshemd_warnings
-  ${CMAKE_DL_LIBS})
+  OpenMeshCore OpenMeshTools ${CMAKE_DL_LIBS})
 # The unit tests test internals too (src/ private headers).
 target_include_directories(meshemd_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(meshemd_tests PRIVATE
@@ -40,6 +42,10 @@ add_test(NAME cli_main_job
 add_test(NAME cli_errors
   COMMAND ${CMAKE_COMMAND} -E env MESHEMD=$<TARGET_FILE:meshemd_cli>
           bash ${PROJECT_SOURCE_DIR}/tests/cli_errors.sh ${CMAKE_CURRENT_BINARY_DIR}/tmp/clierr)
+# transfer across connectivities: accepted when aligned, refused with the misfit named otherwise.
+add_test(NAME cli_transfer
+  COMMAND ${CMAKE_COMMAND} -E env MESHEMD=$<TARGET_FILE:meshemd_cli>
+          bash ${PROJECT_SOURCE_DIR}/tests/cli_transfer.sh ${CMAKE_CURRENT_BINARY_DIR}/tmp/clitransfer)
 
 # Install into a scratch prefix and build a downstream project against it (find_package).
 add_test(NAME install_and_find_package
