@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "meshemd/execution_policy.h"
 #include "meshemd/io/mesh_io.h"
 #include "meshemd/util/diagnostics.h"
 #include "meshemd/util/progress.h"
@@ -29,6 +30,7 @@ struct RunContext {
   std::string input;
   std::string step;
   Diagnostics diagnostics;  // the library's numerical fallbacks (the policy points here)
+  ExecutionPolicy policy;   // the policy main() installs, for threads that a command starts
 };
 RunContext& run_context();
 

@@ -20,5 +20,6 @@ Runner register_denoise(CLI::App& app);
 Runner register_generate(CLI::App& app);
 Runner register_subdivide(CLI::App& app);
 Runner register_render(CLI::App& app);
+Runner register_view(CLI::App& app);
 
 }  // namespace meshemd::cli

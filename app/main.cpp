@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
   runners["generate"] = meshemd::cli::register_generate(app);
   runners["subdivide"] = meshemd::cli::register_subdivide(app);
   runners["render"] = meshemd::cli::register_render(app);
+  runners["view"] = meshemd::cli::register_view(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -94,6 +95,7 @@ int main(int argc, char** argv) {
   }
   meshemd::cli::RunContext& run = meshemd::cli::run_context();
   setup.policy.diagnostics = &run.diagnostics;
+  run.policy = setup.policy;  // for the threads a command starts (view's HTTP threads)
   const meshemd::ScopedExecutionPolicy policy(setup.policy);
   // The library's numerical fallbacks, on stderr once the command is done (in --json reports too).
   struct PrintWarnings {

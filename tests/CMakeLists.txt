@@ -106,3 +106,14 @@ target_compile_definitions(meshemd_render_tests PRIVATE
   MESHEMD_CLI="$<TARGET_FILE:meshemd_cli>")
 add_dependencies(meshemd_render_tests meshemd_cli)
 gtest_discover_tests(meshemd_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The viewer (meshemd view): its session and HTTP side in-process (GoogleTest).
+add_executable(meshemd_view_tests view/test_view_session.cpp view/test_view_server.cpp test_helpers.cpp
+  test_main.cpp)
+target_link_libraries(meshemd_view_tests PRIVATE meshemd_view meshemd::runtime GTest::gtest PkgConfig::HTTPLIB
+  meshemd_warnings)
+target_include_directories(meshemd_view_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(meshemd_view_tests PRIVATE
+  MESHEMD_DATA_DIR="${PROJECT_SOURCE_DIR}/data/cgal/meshes"
+  MESHEMD_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+gtest_discover_tests(meshemd_view_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
