@@ -107,7 +107,9 @@ target_compile_definitions(meshemd_render_tests PRIVATE
 add_dependencies(meshemd_render_tests meshemd_cli)
 gtest_discover_tests(meshemd_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
-# The viewer (meshemd view): its session and HTTP side in-process (GoogleTest).
+# The viewer (meshemd view, docs/view.md): its session and HTTP side in-process (GoogleTest),
+# then the page itself in Debian's headless Chromium through playwright-core (exit 77, a skip,
+# only where node, Chromium or viewer/node_modules are missing, saying which).
 add_executable(meshemd_view_tests view/test_view_session.cpp view/test_view_server.cpp test_helpers.cpp
   test_main.cpp)
 target_link_libraries(meshemd_view_tests PRIVATE meshemd_view meshemd::runtime GTest::gtest PkgConfig::HTTPLIB
@@ -117,3 +119,8 @@ target_compile_definitions(meshemd_view_tests PRIVATE
   MESHEMD_DATA_DIR="${PROJECT_SOURCE_DIR}/data/cgal/meshes"
   MESHEMD_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 gtest_discover_tests(meshemd_view_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+add_test(NAME viewer_browser
+  COMMAND ${CMAKE_COMMAND} -E env MESHEMD=$<TARGET_FILE:meshemd_cli>
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.sh ${PROJECT_SOURCE_DIR}/data/cgal/meshes
+          ${CMAKE_CURRENT_BINARY_DIR}/tmp/browser)
+set_tests_properties(viewer_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
