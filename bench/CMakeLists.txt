@@ -12,3 +12,10 @@ target_link_libraries(meshemd_table1_library PRIVATE meshemd::meshemd meshemd_wa
 foreach(t meshemd_bench_core meshemd_table1 meshemd_table1_library)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/src)
 endforeach()
+# The viewer's round trip (meshemd view): POST /api/filter to an in-process server on a loopback
+# port, against the session's solve alone.
+add_executable(meshemd_bench_view bench_view.cpp)
+target_link_libraries(meshemd_bench_view PRIVATE meshemd_view meshemd_app_environment benchmark::benchmark
+  PkgConfig::HTTPLIB meshemd_warnings)
+target_compile_definitions(meshemd_bench_view PRIVATE MESHEMD_DATA_DIR="${PROJECT_SOURCE_DIR}/data/cgal/meshes"
+  MESHEMD_BENCH_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")

@@ -164,6 +164,11 @@ void Server::add_routes() {
     }
     return httplib::Server::HandlerResponse::Unhandled;
   });
+  // The API's replies describe the session's state at that moment: never cached (which also
+  // keeps the browser from writing each reply to its disk cache).
+  h.set_post_routing_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (req.path.rfind("/api/", 0) == 0) res.set_header("Cache-Control", "no-store");
+  });
   h.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
     try {
       std::rethrow_exception(ep);

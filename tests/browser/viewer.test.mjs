@@ -111,6 +111,7 @@ run(['subdivide', path.join(dataDir, 'mannequin-devil.off'), '-o', mesh, '--sche
 const server = spawn(meshemd, ['view', mesh, '--port', '0', '--json', '-q'], {stdio: ['ignore', 'pipe', 'pipe']});
 let serverErr = '';
 server.stderr.on('data', (d) => { serverErr += d; });
+process.on('exit', () => { if (server.exitCode === null && server.signalCode === null) server.kill('SIGKILL'); });
 const exited = new Promise((resolve) => server.on('exit', (code, signal) => resolve({code, signal})));
 const line = await new Promise((resolve, reject) => {
   let out = '';
@@ -168,11 +169,14 @@ try {
     await page.keyboard.press(i % 2 ? 'ArrowRight' : 'ArrowLeft');
     await page.evaluate(() => window.meshemdViewer.idle());
   }
-  const trips = (await page.evaluate(() => window.meshemdViewer.roundTrips())).slice(before);
-  const tripMedian = median(trips);
+  const timings = (await page.evaluate(() => window.meshemdViewer.timings())).slice(before);
+  const trips = timings.map((t) => t.total);
+  const part = (k) => median(timings.map((t) => t[k])).toFixed(1);
   console.log(`viewer_browser: round trip request -> solve -> redraw, ${vertices} vertices: median ` +
-              `${tripMedian.toFixed(1)} ms over ${trips.length} gain changes (min ${Math.min(...trips).toFixed(1)}, ` +
-              `max ${Math.max(...trips).toFixed(1)})`);
+              `${median(trips).toFixed(1)} ms over ${trips.length} gain changes (min ${Math.min(...trips).toFixed(1)}, ` +
+              `max ${Math.max(...trips).toFixed(1)}); medians of the parts: request to reply ${part('fetch')} ms ` +
+              `(of which the server's solve ${part('solve')} ms), positions and normals ${part('update')} ms, ` +
+              `frame and draw ${part('draw')} ms`);
   check(trips.length === 20, `20 gain changes, 20 round trips (${trips.length})`);
 
   // ---- a bad request: 400 with one line, and the session as it was --------------------------
@@ -199,6 +203,9 @@ try {
   const region = await page.evaluate(() => window.meshemdViewer.region());
   const regionShown = await page.evaluate(() => window.meshemdViewer.positions());
   check(region.length > 0 && region.length < vertices, `painted a region of ${region.length} vertices`);
+  const t = (await page.evaluate(() => window.meshemdViewer.timings())).at(-1);
+  console.log(`viewer_browser: the region's request: ${t.total.toFixed(1)} ms (request to reply ${t.fetch.toFixed(1)}, ` +
+              `solve ${t.solve.toFixed(1)}, positions and normals ${t.update.toFixed(1)}, frame and draw ${t.draw.toFixed(1)})`);
   fs.writeFileSync(tmp('region.txt'), region.join('\n') + '\n');
   run(['filter', mesh, '--gains', gains.join(','), '--region-vertices', tmp('region.txt'), '--blend-width', '5',
        '-o', tmp('cli_region.off'), '-q']);
@@ -207,9 +214,22 @@ try {
   check(dr < 1e-5, `region drawn = meshemd filter --region-vertices (max difference ${dr.toExponential(2)})`);
   check(await page.evaluate(() => window.meshemdViewer.lastError()) === null, 'no request of the page failed');
 
+  // ---- download of the mesh shown ----------------------------------------------------------
+  await page.selectOption('#format', 'off');
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#download')]);
+  await download.saveAs(tmp('download.off'));
+  const dl = readOff(tmp('download.off'));
+  const dd = maxRelativeDifference(dl.V, regionShown, cliRegion.V);
+  check(dl.nv === vertices && dd < 1e-6, `download is the mesh shown (${download.suggestedFilename()}, ${dd.toExponential(2)})`);
+
   // ---- the screenshot is a picture of the mesh ---------------------------------------------
+  // IMF 1's colours, and a gain change away and back so that the status line shows a round trip.
   await page.selectOption('#field', 'imf1');
-  await page.waitForTimeout(100);
+  await page.focus('#gain-2');
+  for (const key of ['ArrowRight', 'ArrowLeft']) {
+    await page.keyboard.press(key);
+    await page.evaluate(() => window.meshemdViewer.idle());
+  }
   await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
   const png = await page.screenshot({path: tmp('viewer.png')});
   const img = decodePng(png);
@@ -227,14 +247,6 @@ try {
   check(covered > 0.05 * total && colours.size > 200,
         `screenshot not blank: ${(100 * covered / total).toFixed(1)} % of the canvas covered, ${colours.size} colours ` +
         `(${tmp('viewer.png')})`);
-
-  // ---- download of the mesh shown ----------------------------------------------------------
-  await page.selectOption('#format', 'off');
-  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#download')]);
-  await download.saveAs(tmp('download.off'));
-  const dl = readOff(tmp('download.off'));
-  const dd = maxRelativeDifference(dl.V, regionShown, cliRegion.V);
-  check(dl.nv === vertices && dd < 1e-6, `download is the mesh shown (${download.suggestedFilename()}, ${dd.toExponential(2)})`);
 
   // ---- denoising with a preset ---------------------------------------------------------------
   await page.click('#denoise button:text("scan")');

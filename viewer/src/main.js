@@ -7,7 +7,7 @@ import {MeshScene} from './scene.js';
 
 const $ = (id) => document.getElementById(id);
 const status = $('status');
-const state = {info: null, gains: [], roundTrips: [], lastError: null, busy: false, colorCache: new Map()};
+const state = {info: null, gains: [], roundTrips: [], timings: [], lastError: null, busy: false, colorCache: new Map()};
 
 function showStatus(text, isError = false) {
   status.textContent = text;
@@ -50,9 +50,15 @@ async function pump() {
     const t0 = performance.now();
     try {
       const reply = await api.filter(request);
-      const t1 = await scene.setPositions(reply.positions);
-      const ms = t1 - t0;
+      const t1 = performance.now();
+      const drawn = scene.setPositions(reply.positions);
+      const t2 = performance.now();
+      const t3 = await drawn;
+      const ms = t3 - t0;
       state.roundTrips.push(ms);
+      // request + solve + reply; positions and normals; waiting for the frame and drawing it
+      state.timings.push({total: ms, fetch: t1 - t0, update: t2 - t1, draw: t3 - t2,
+                          solve: 1000 * reply.serverSeconds});
       state.lastError = null;
       showStatus(`filter: ${ms.toFixed(0)} ms round trip (solve ${(1000 * reply.serverSeconds).toFixed(0)} ms, ` +
                  `${reply.cgIterations} CG steps)`);
@@ -200,6 +206,7 @@ window.meshemdViewer = {
   positions: () => Array.from(scene.positions()),
   region: () => brush.vertices(),
   roundTrips: () => state.roundTrips.slice(),
+  timings: () => state.timings.slice(),
   lastError: () => state.lastError,
   // Resolves when no filter request is in flight or waiting.
   idle: async () => { while (inFlight || pendingRequest) await (inFlight ?? Promise.resolve()); },

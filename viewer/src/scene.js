@@ -55,7 +55,7 @@ export class MeshScene {
     this.camera.up.copy(axis(order[2]));
     this.camera.near = diagonal / 100;
     this.camera.far = diagonal * 10;
-    this.camera.position.copy(centre).addScaledVector(axis(order[0]), 1.9 * diagonal);
+    this.camera.position.copy(centre).addScaledVector(axis(order[0]), 1.5 * diagonal);
     this.camera.updateProjectionMatrix();
     // OrbitControls takes the camera's up when it is made.
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
