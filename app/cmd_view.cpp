@@ -129,7 +129,7 @@ Runner register_view(CLI::App& app) {
   add_reconstruction_options(cmd, o->rec);
   add_common_options(cmd, o->common, false);
   return [o]() {
-    // Everything that can be checked before the mesh is read.
+    // The options, before the mesh is read; then the input; then the page's files.
     if (o->port < 0 || o->port > 65535) throw InvalidInput("--port must be from 0 to 65535");
     if (!o->allow_remote && !view::is_loopback_host(o->host))
       throw InvalidInput("--host " + o->host +
@@ -141,9 +141,6 @@ Runner register_view(CLI::App& app) {
     so.allow_remote = o->allow_remote;
     so.assets = assets_folder(o->assets);
     so.name = download_name(o->input);
-    if (const std::string missing = view::missing_assets(so.assets); !missing.empty())
-      throw InvalidInput((o->assets.empty() ? "the viewer's assets: " : "--assets " + o->assets + ": ") + missing +
-                         " is missing (scripts/setup.sh runs npm ci in viewer/ for three.js)");
     check_valid(o->emd.validate());
     view::SessionOptions opts;
     opts.emd = o->emd;
@@ -158,6 +155,9 @@ Runner register_view(CLI::App& app) {
     StageTimer timer = make_timer(o->common);
     timer.start("read");
     MeshFile file = read_input(o->input);
+    if (const std::string missing = view::missing_assets(so.assets); !missing.empty())
+      throw InvalidInput((o->assets.empty() ? "the viewer's assets: " : "--assets " + o->assets + ": ") + missing +
+                         " is missing (scripts/setup.sh runs npm ci in viewer/ for three.js)");
     timer.start("decompose");
     view::Session session(std::move(file.mesh), opts);
     timer.stop();

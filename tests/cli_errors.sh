@@ -31,6 +31,14 @@ check no_field "no vertex field named 'curv'" -- "$MESHEMD" reconstruct "$out/ok
 check bad_mu "mu must be" -- "$MESHEMD" reconstruct "$out/ok.off" "$out/ok_signal.ply" --mu -2 -o "$out/x6.off"
 check bad_ext "unknown mesh format" -- "$MESHEMD" signal "$out/ok.off" -o "$out/x7.xyz"
 check no_ext "no file extension" -- "$MESHEMD" signal "$out/ok.off" -o "$out/x7b"
+# The viewer: options refused before anything is read or bound, a bad input as for every command.
+check view_remote "not a loopback address" -- "$MESHEMD" view "$out/ok.off" --host 0.0.0.0
+check view_remote6 "not a loopback address" -- "$MESHEMD" view "$out/ok.off" --host ::
+check view_port "--port must be from 0 to 65535" -- "$MESHEMD" view "$out/ok.off" --port 70000
+check view_missing "nope.off" -- "$MESHEMD" view "$out/nope.off" --port 0
+check view_bad_index "bad_index.off" -- "$MESHEMD" view "$out/bad_index.off" --port 0
+check view_assets "index.html is missing" -- "$MESHEMD" view "$out/ok.off" --port 0 --assets "$out"
+check view_levels "levels" -- "$MESHEMD" view "$out/ok.off" --port 0 --levels 0
 # EMD commands.
 printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' > "$out/tri.off"
 check transfer_conn "same connectivity" -- "$MESHEMD" transfer "$out/ok.off" "$out/tri.off" -o "$out/x8.off"
