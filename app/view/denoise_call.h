@@ -8,10 +8,10 @@
 
 namespace meshemd::view {
 
-// The presets the page offers: "cad", "flat", "scan".
+// The presets the page offers: "auto" (chosen from the mesh), "cad", "flat", "scan".
 std::vector<std::string> denoise_preset_names();
 
-// FPMD denoising of `mesh` with a preset's parameters (as `meshemd denoise --preset NAME`).
+// The hybrid denoising of `mesh` with a preset's parameters (as `meshemd denoise --preset NAME`).
 // \throw InvalidInput for an unknown preset.
 Mesh denoise_with_preset(const Mesh& mesh, const std::string& preset);
 

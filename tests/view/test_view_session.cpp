@@ -160,6 +160,7 @@ TEST(ViewSession, RequestsParseToWhatTheySay) {
   EXPECT_EQ(c.region->blend_width, 5);
   EXPECT_EQ(c.region->outside_gains, (std::vector<double>{1, 1, 1}));
   EXPECT_EQ(view::parse_denoise_request("{\"preset\":\"scan\"}"), "scan");
+  EXPECT_EQ(view::parse_denoise_request("{\"preset\":\"auto\"}"), "auto");
 }
 
 TEST(ViewSession, DenoiseShowsThePresetsResultAndFiltersStillActOnTheInput) {
