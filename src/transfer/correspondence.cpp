@@ -42,11 +42,18 @@ std::string number(double x) {
   return s.str();
 }
 
-// "the largest", "the median", "the 99th percentile", "the 99.9th percentile"
+// "the largest", "the median", "the 99th percentile", "the 99.9th percentile", "the 1st ..."
 std::string quantile_name(double q) {
   if (q == 1) return "the largest";
   if (q == 0.5) return "the median";
-  return "the " + number(100 * q) + "th percentile";
+  const std::string p = number(100 * q);
+  const bool teen = p.size() >= 2 && p[p.size() - 2] == '1';
+  const char* suffix = teen || p.find('.') != std::string::npos ? "th"
+                       : p.back() == '1'                        ? "st"
+                       : p.back() == '2'                        ? "nd"
+                       : p.back() == '3'                        ? "rd"
+                                                                : "th";
+  return "the " + p + suffix + " percentile";
 }
 
 }  // namespace

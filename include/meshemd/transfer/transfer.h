@@ -5,9 +5,9 @@
 /// rebuilt from s'_2. Meshes of the same connectivity correspond vertex by vertex (Eq. 21 as
 /// printed). Aligned meshes of any other connectivity correspond through the closest points of
 /// the target's vertices on the source's base (the source rebuilt without the detail, which
-/// has the source's vertices: correspondence.h); the detail is carried as a density (per unit
-/// area, with the position weights following the target's resolution), and a check that the
-/// target fits the source or its base refuses targets that do not.
+/// has the source's vertices: correspondence.h), interpolated barycentrically and scaled with
+/// the reconstruction's position weights to the target's resolution (DetailScaling); a check
+/// that the target fits the source or its base refuses targets that do not.
 #include <Eigen/Core>
 #include <functional>
 #include <string>
@@ -100,7 +100,7 @@ class MisfitError : public InvalidInput {
 bool same_connectivity(const Mesh& a, const Mesh& b);
 
 /// Transfers the source's detail onto the target. The misfit is checked after the source's
-/// decomposition and base (it is measured against the base).
+/// decomposition and base (it is measured against the nearer of the source and the base).
 /// \throw MisfitError if the closest-point correspondence is used and the target does not fit
 /// (the message names the measured misfit and the threshold); InvalidInput for invalid meshes
 /// or options; SolverError as the reconstruction does.
