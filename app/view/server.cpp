@@ -1,11 +1,13 @@
-#include "view/server.h"
+#include "view/server.h"  // first: Eigen before <resolv.h> (httplib.h), which defines _res
 
 #include <arpa/inet.h>
 #include <httplib.h>
 #include <netinet/in.h>
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>

@@ -166,7 +166,7 @@ function bindControls(info) {
   brushButton.addEventListener('click', () => {
     brush.active = !brush.active;
     brushButton.setAttribute('aria-pressed', String(brush.active));
-    scene.controls.enabled = !brush.active;  // dragging paints instead of turning
+    scene.setPaintMode(brush.active);
     $('view').classList.toggle('painting', brush.active);
   });
   $('clear-region').addEventListener('click', () => { brush.reset(info.vertices); requestFilter(); });

@@ -103,6 +103,12 @@ export class MeshScene {
     this.requestRender();
   }
 
+  // Painting: the left button paints (brush.js), the right one turns, the wheel zooms.
+  setPaintMode(on) {
+    this.controls.mouseButtons.LEFT = on ? -1 : THREE.MOUSE.ROTATE;
+    this.controls.mouseButtons.RIGHT = on ? THREE.MOUSE.ROTATE : THREE.MOUSE.PAN;
+  }
+
   setWireframe(on) {
     this.material.wireframe = on;
     this.requestRender();
