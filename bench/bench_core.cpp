@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 
+#include "bench_main.h"
 #include "environment.h"
 #include "linalg/constrained_quadratic_solver.h"
 #include "linalg/sparse_cholesky.h"
@@ -218,14 +219,4 @@ BENCHMARK(BM_Operators)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Signal)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReconstructPrecompute)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReconstructSolve)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
-int main(int argc, char** argv) {
-  // As the CLI does: the process runtime and the policy of an executable that owns its process.
-  const meshemd::cli::ProcessSetup setup = meshemd::cli::setup_from_environment();
-  meshemd::runtime::install(setup.runtime);
-  const meshemd::ScopedExecutionPolicy policy(setup.policy);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+int main(int argc, char** argv) { return meshemd::bench::run_benchmarks(argc, argv); }

@@ -10,6 +10,7 @@
 #include <string>
 #include <thread>
 
+#include "bench_main.h"
 #include "environment.h"
 #include "meshemd/meshemd.h"
 #include "meshemd/runtime/process_runtime.h"
@@ -114,13 +115,4 @@ BENCHMARK(BM_ViewFilterRoundTrip)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  const meshemd::cli::ProcessSetup setup = meshemd::cli::setup_from_environment();
-  meshemd::runtime::install(setup.runtime);
-  const meshemd::ScopedExecutionPolicy policy(setup.policy);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+int main(int argc, char** argv) { return meshemd::bench::run_benchmarks(argc, argv); }

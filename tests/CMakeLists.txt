@@ -94,11 +94,12 @@ endif()
 add_test(NAME bad_input_corpus
   COMMAND ${CMAKE_COMMAND} -E env MESHEMD=$<TARGET_FILE:meshemd_cli>
           /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/bad_inputs/corpus.py)
-# Under the sanitizers (scripts/sanitize.sh) every one of the ~2000 runs of the tool starts slower.
+# ~2000 runs of the tool, each paying its start (about 0.1 s: the dynamic loading of OSMesa's LLVM
+# and OpenSSL); under the sanitizers (scripts/sanitize.sh) every start is slower still.
 if(CMAKE_CXX_FLAGS MATCHES "sanitize")
   set_tests_properties(bad_input_corpus PROPERTIES TIMEOUT 3000)
 else()
-  set_tests_properties(bad_input_corpus PROPERTIES TIMEOUT 300)
+  set_tests_properties(bad_input_corpus PROPERTIES TIMEOUT 900)
 endif()
 
 # The renderer (meshemd::render, docs/render.md): its own binary, so that the core tests need no
