@@ -101,14 +101,17 @@ Eigen::MatrixXd from_positions(const FaceNeighbourhood& nh, const Eigen::Matrix3
   return N;
 }
 
-// out = normalize(sum_k w[k] in_{g[k]}), or in_p where the sum vanishes.
-inline void weighted_normal(const double* Pd, std::ptrdiff_t p, const int* g, const double* w, size_t m, double* out) {
+// out = normalize(sum_k w[k] v[k] in_{g[k]}), or in_p where the sum vanishes (v: optional second
+// weights, multiplied in the same loop).
+inline void weighted_normal(const double* Pd, std::ptrdiff_t p, const int* g, const double* w, const double* v,
+                            size_t m, double* out) {
   double sx = 0, sy = 0, sz = 0;
   for (size_t k = 0; k < m; ++k) {
     const double* ng = Pd + 3 * static_cast<std::ptrdiff_t>(g[k]);
-    sx += w[k] * ng[0];
-    sy += w[k] * ng[1];
-    sz += w[k] * ng[2];
+    const double wk = v ? w[k] * v[k] : w[k];
+    sx += wk * ng[0];
+    sy += wk * ng[1];
+    sz += wk * ng[2];
   }
   const double len = std::sqrt(sx * sx + sy * sy + sz * sz);
   const double* np = Pd + 3 * p;
@@ -159,9 +162,7 @@ Eigen::MatrixXd filtered_face_normals(const Mesh& mesh, const MeshTopology& t, i
         const int* g = nh.nbrs.data() + q0;
         w.resize(m);
         range_weights(Pd, p, g, m, neg_inv_two_s2, w.data());
-        const double* ws = nh.wspatial.data() + q0;
-        for (size_t k = 0; k < m; ++k) w[k] *= ws[k];
-        weighted_normal(Pd, p, g, w.data(), m, Qd + 3 * p);
+        weighted_normal(Pd, p, g, w.data(), nh.wspatial.data() + q0, m, Qd + 3 * p);
       }
     });
     P.swap(Q);
@@ -197,7 +198,7 @@ Eigen::MatrixXd guided_face_normals(const Mesh& mesh, const MeshTopology& t, con
       for (auto p = static_cast<std::ptrdiff_t>(p0); p < static_cast<std::ptrdiff_t>(p1); ++p) {
         const int q0 = nh.offsets[static_cast<size_t>(p)];
         const auto m = static_cast<size_t>(nh.offsets[static_cast<size_t>(p) + 1] - q0);
-        weighted_normal(Pd, p, nh.nbrs.data() + q0, nh.wspatial.data() + q0, m, Qd + 3 * p);
+        weighted_normal(Pd, p, nh.nbrs.data() + q0, nh.wspatial.data() + q0, nullptr, m, Qd + 3 * p);
       }
     });
     P.swap(Q);
