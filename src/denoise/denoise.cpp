@@ -28,6 +28,7 @@ std::string DenoiseOptions::validate() const {
     return "vertex_update_sigma_scale must be a finite number >= 0";
   if (!(vertex_update_sigma_floor > 0) || !std::isfinite(vertex_update_sigma_floor))
     return "vertex_update_sigma_floor must be a finite number > 0";
+  if (guide_iterations < 0 || guide_iterations > 1000) return "guide_iterations must be from 0 to 1000";
   return {};
 }
 

@@ -717,6 +717,7 @@ def build_corpus(base):
         'decompose-coords': ['decompose', 'm.off', '-o', 'out.ply', '--method', 'coords'],
         'decompose-fpmd': ['decompose', 'm.off', '-o', 'out.ply', '--method', 'fpmd'],
         'filter': ['filter', 'm.off', '-o', 'out.off', '--gains', '1,2,1'],
+        'filter-fpmd': ['filter', 'm.off', '-o', 'out.off', '--gains', '1,2,1', '--method', 'fpmd'],
         'transfer': ['transfer', 'm.off', 'm2.off', '-o', 'out.off'],
         'reconstruct': ['reconstruct', 'm.off', 'f.ply', '-o', 'out.off'],
         'denoise': ['denoise', 'm.off', '-o', 'out.off'],
@@ -762,6 +763,10 @@ def build_corpus(base):
     option_cases.append(('denoise', '--vertex-update', ['100000', '-1'], []))
     option_cases.append(('denoise', '--vertex-update-normals', ['100000', '-1'], []))
     option_cases.append(('denoise', '--passes', ['0', '11', '-1'], []))
+    option_cases.append(('denoise', '--guide-iterations', ['100000', '-1'], []))
+    option_cases.append(('filter-fpmd', '--hold-rings', ['11', '-1'], []))
+    option_cases.append(('filter-fpmd', '--held-weight', ['0', '-1', 'nan', '1e13'], []))
+    option_cases.append(('filter-fpmd', '--taper', ['-1', 'nan', 'inf'], []))
     option_cases.append(('generate-uv', '--rings', ['2', '4097', '-1'], []))
     option_cases.append(('generate-uv', '--segments', ['2', '4097', '-1'], []))
     for c, opt, values, extra_args in option_cases:

@@ -20,9 +20,9 @@ enum class FeatureSource { Auto, None, Given };
 enum class VertexUpdateNormals {
   /// Bilateral normal filtering of the reconstructed mesh's own face normals.
   Bilateral,
-  /// The noisy mesh's face normals, joint-bilateral filtered with the reconstructed mesh's
-  /// face normals as the fixed guide (guided_face_normals): FPMD's feature-preserving residue
-  /// tells the filter where not to average.
+  /// The noisy mesh's face normals, joint-bilateral filtered (guided_face_normals) with a fixed
+  /// guide: the reconstructed mesh's face normals after `guide_iterations` bilateral passes.
+  /// FPMD's feature-preserving residue tells the filter where not to average.
   Guided,
 };
 
