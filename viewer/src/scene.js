@@ -45,8 +45,8 @@ export class MeshScene {
     this.scene.add(this.mesh);
     this.fieldColors = null;
     this.regionMask = new Uint8Array(n);
-    // Looking along the box's shortest side, its longest side up: the widest view of the shape
-    // whatever the file's up axis.
+    // Mostly along the box's shortest side, a little from above and from the side, its longest
+    // side up: a wide, three-quarter view of the shape whatever the file's up axis.
     const lo = new THREE.Vector3(...bboxMin), hi = new THREE.Vector3(...bboxMax);
     const centre = lo.clone().add(hi).multiplyScalar(0.5), diagonal = hi.distanceTo(lo);
     const extent = hi.clone().sub(lo).toArray();
@@ -55,7 +55,10 @@ export class MeshScene {
     this.camera.up.copy(axis(order[2]));
     this.camera.near = diagonal / 100;
     this.camera.far = diagonal * 10;
-    this.camera.position.copy(centre).addScaledVector(axis(order[0]), 1.5 * diagonal);
+    const direction = axis(order[0]).multiplyScalar(0.85).addScaledVector(axis(order[1]), -0.45)
+                                   .addScaledVector(axis(order[2]), 0.3).normalize();
+    // At 1.75 diagonals the bounding sphere fits the 35° vertical field of view.
+    this.camera.position.copy(centre).addScaledVector(direction, 1.75 * diagonal);
     this.camera.updateProjectionMatrix();
     // OrbitControls takes the camera's up when it is made.
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
