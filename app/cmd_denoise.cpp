@@ -283,7 +283,7 @@ Runner register_denoise(CLI::App& app) {
     if (o->preset == "auto" && (fpmd_method || o->method == "bilateral-normal")) {
       timer.start("preset");
       PresetChoice c = choose_preset(file.mesh, o->d.feature_options);
-      DenoiseOptions chosen = denoise_preset(c.preset);
+      DenoiseOptions chosen = denoise_preset(c);
       for (auto& [flag, copy] : o->overrides)
         if (cmd->count(flag) > 0) copy(chosen, o->d);
       chosen.update_normals = o->d.update_normals;
@@ -347,12 +347,7 @@ Runner register_denoise(CLI::App& app) {
                          {"normal_sigma", o->d.feature_options.normal_sigma}};
     } else if (o->method == "bilateral-normal") {
       // The vertex update of the FPMD methods, on the noisy mesh.
-      BilateralNormalOptions bn;
-      bn.normal_iterations = o->d.vertex_update_normal_iterations;
-      bn.vertex_iterations = o->d.vertex_update_iterations;
-      bn.sigma = o->d.vertex_update_normal_sigma;
-      bn.sigma_scale = o->d.vertex_update_sigma_scale;
-      bn.sigma_floor = o->d.vertex_update_sigma_floor;
+      const BilateralNormalOptions bn = vertex_update_alone(o->d);
       const BilateralNormalResult res = denoise_bilateral_normal(file.mesh, bn);
       out = res.mesh;
       r["vertex_update_sigma_used"] = res.sigma;

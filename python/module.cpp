@@ -565,7 +565,7 @@ PYBIND11_MODULE(meshemd, m) {
               py::gil_scoped_release release;
               return choose_preset(mesh);
             }();
-            o = denoise_preset(c.preset);
+            o = denoise_preset(c);
             detected = std::move(c.features);
           } else {
             o = denoise_preset(parse_denoise_preset(preset));
@@ -583,17 +583,10 @@ PYBIND11_MODULE(meshemd, m) {
           if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
           // features "auto" keeps the preset's choice (detected, or none for 'scan').
           if (given) o.features = given->empty() ? FeatureSource::None : FeatureSource::Given;
-          if (!given && preset == "auto" && o.features == FeatureSource::Auto) o.features = FeatureSource::Given;
           const std::vector<int>& list = given ? *given : detected;
           py::gil_scoped_release release;
           if (method == "bilateral-normal") {
-            BilateralNormalOptions bn;
-            bn.normal_iterations = o.vertex_update_normal_iterations;
-            bn.vertex_iterations = o.vertex_update_iterations;
-            bn.sigma = o.vertex_update_normal_sigma;
-            bn.sigma_scale = o.vertex_update_sigma_scale;
-            bn.sigma_floor = o.vertex_update_sigma_floor;
-            out = denoise_bilateral_normal(mesh, bn).mesh;
+            out = denoise_bilateral_normal(mesh, vertex_update_alone(o)).mesh;
           } else {
             out = denoise_fpmd(mesh, o, list).mesh;
           }

@@ -11,9 +11,7 @@ Mesh denoise_with_preset(const Mesh& mesh, const std::string& preset) {
   if (preset == "auto") {
     // As `meshemd denoise`: the preset chosen from the mesh, its detected features reused.
     const PresetChoice c = choose_preset(mesh);
-    DenoiseOptions o = denoise_preset(c.preset);
-    if (o.features == FeatureSource::Auto) o.features = FeatureSource::Given;
-    return denoise_fpmd(mesh, o, c.features).mesh;
+    return denoise_fpmd(mesh, denoise_preset(c), c.features).mesh;
   }
   return denoise_fpmd(mesh, denoise_preset(parse_denoise_preset(preset))).mesh;
 }

@@ -79,4 +79,10 @@ PresetChoice choose_preset(const Mesh& noisy, const FeatureOptions& fo, const Au
   return c;
 }
 
+DenoiseOptions denoise_preset(const PresetChoice& choice) {
+  DenoiseOptions o = denoise_preset(choice.preset);
+  if (o.features == FeatureSource::Auto) o.features = FeatureSource::Given;
+  return o;
+}
+
 }  // namespace meshemd

@@ -230,6 +230,16 @@ BilateralNormalResult denoise_bilateral_normal(const Mesh& noisy, const Bilatera
   return res;
 }
 
+BilateralNormalOptions vertex_update_alone(const DenoiseOptions& o) {
+  BilateralNormalOptions bn;
+  bn.normal_iterations = o.vertex_update_normal_iterations;
+  bn.vertex_iterations = o.vertex_update_iterations;
+  bn.sigma = o.vertex_update_normal_sigma;
+  bn.sigma_scale = o.vertex_update_sigma_scale;
+  bn.sigma_floor = o.vertex_update_sigma_floor;
+  return bn;
+}
+
 Mesh denoise_laplacian_features(const Mesh& noisy, const std::vector<int>& features, const LaplacianFeatureOptions& o) {
   validate_mesh(noisy);
   if (!(o.feature_weight > 0) || !(o.position_weight > 0)) throw InvalidInput("laplacian: weights must be positive");

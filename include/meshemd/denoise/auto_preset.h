@@ -12,6 +12,7 @@
 namespace meshemd {
 
 enum class DenoisePreset;
+struct DenoiseOptions;
 
 /// What the choice looks at, measured on the noisy mesh.
 struct PresetMeasures {
@@ -48,5 +49,8 @@ struct PresetChoice {
 /// Detects the features (filtered normals, voting), measures and chooses.
 PresetChoice choose_preset(const Mesh& noisy, const FeatureOptions& feature_options = {},
                            const AutoPresetOptions& options = {});
+/// The chosen preset's options; where the preset detects features, they are the choice's
+/// (FeatureSource::Given: pass choice.features to denoise_fpmd, so they are not detected again).
+DenoiseOptions denoise_preset(const PresetChoice& choice);
 
 }  // namespace meshemd

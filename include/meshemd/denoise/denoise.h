@@ -133,6 +133,9 @@ struct BilateralNormalResult {
   double sigma = 0;  ///< the range width used
 };
 BilateralNormalResult denoise_bilateral_normal(const Mesh& noisy, const BilateralNormalOptions& options = {});
+/// The vertex update of `options` (its filter passes, range width and steps) as bilateral normal
+/// filtering of the noisy mesh: the ablation's "vertex update alone".
+BilateralNormalOptions vertex_update_alone(const DenoiseOptions& options);
 
 /// Global Laplacian smoothing with feature vertices as positional constraints (Nealen et al.
 /// 2006, Liu et al. 2007): minimise ||L_u V'||^2 + sum_i w_i^2 ||v'_i - v_i||^2 with L_u the
