@@ -256,6 +256,16 @@ Runner register_denoise(CLI::App& app) {
       "--guide-iterations", [](DenoiseOptions& d) -> int& { return d.guide_iterations; },
       "guided: bilateral normal passes on the reconstruction that make the guide");
   field(
+      "--tangential", [](DenoiseOptions& d) -> int& { return d.tangential_iterations; },
+      "Tangential relaxation steps after the vertex update (hybrid, guided, bilateral-normal), feature vertices "
+      "held: each vertex moves within the surface towards its 1-ring's centroid (0: none)");
+  field(
+      "--tangential-step", [](DenoiseOptions& d) -> double& { return d.tangential_step; },
+      "Fraction of the in-surface move to the 1-ring's centroid taken per step, in (0, 1]");
+  field(
+      "--tangential-max-move", [](DenoiseOptions& d) -> double& { return d.tangential_max_move; },
+      "Longest tangential move of a vertex, in units of the noise sigma (--noise, or measured) x the mean edge");
+  field(
       "--normal-sigma", [](DenoiseOptions& d) -> double& { return d.feature_options.normal_sigma; },
       "Range width of the bilateral normal filter (features, normal update)");
   field(
@@ -360,7 +370,7 @@ Runner register_denoise(CLI::App& app) {
     Mesh out;
     timer.start("denoise");
     if (fpmd_method) {
-      if (o->method == "paper") o->d.vertex_update_iterations = 0;
+      if (o->method == "paper") o->d.vertex_update_iterations = o->d.tangential_iterations = 0;
       if (o->method == "guided") o->d.vertex_update_normals = VertexUpdateNormals::Guided;
       const DenoiseResult res = denoise_fpmd(file.mesh, o->d, given);
       out = res.mesh;
@@ -401,15 +411,22 @@ Runner register_denoise(CLI::App& app) {
                          {"vertex_update_sigma", o->d.vertex_update_normal_sigma},
                          {"vertex_update_sigma_scale", o->d.vertex_update_sigma_scale},
                          {"vertex_update_sigma_floor", o->d.vertex_update_sigma_floor},
+                         {"tangential", o->d.tangential_iterations},
+                         {"tangential_step", o->d.tangential_step},
+                         {"tangential_max_move", o->d.tangential_max_move},
                          {"normal_iterations", o->d.feature_options.normal_iterations},
                          {"normal_sigma", o->d.feature_options.normal_sigma}};
     } else if (o->method == "bilateral-normal") {
       // The vertex update of the FPMD methods, on the noisy mesh.
       const BilateralNormalOptions bn = vertex_update_alone(o->d);
-      const BilateralNormalResult res = denoise_bilateral_normal(file.mesh, bn);
+      const BilateralNormalResult res = denoise_bilateral_normal(file.mesh, bn, given);
       out = res.mesh;
       r["vertex_update_sigma_used"] = res.sigma;
+      if (bn.tangential_iterations > 0) r["feature_vertices"] = res.features.size();
       r["parameters"] = {{"method", o->method},
+                         {"tangential", bn.tangential_iterations},
+                         {"tangential_step", bn.tangential_step},
+                         {"tangential_max_move", bn.tangential_max_move},
                          {"vertex_update", bn.vertex_iterations},
                          {"vertex_update_normal_iterations", bn.normal_iterations},
                          {"vertex_update_sigma", bn.sigma},

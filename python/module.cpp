@@ -551,8 +551,9 @@ PYBIND11_MODULE(meshemd, m) {
       [](const py::handle& V, const py::handle& F, const std::string& method, const std::string& preset,
          const py::object& features, std::optional<int> levels, std::optional<double> t, std::optional<double> tau,
          std::optional<double> lambda_, std::optional<double> mu, std::optional<int> passes,
-         std::optional<int> vertex_update, const py::object& noise, double noise_factor, double sigma_c, double sigma_s,
-         int iterations, double feature_weight, double l0_lambda, const ExecutionPolicy& execution) {
+         std::optional<int> vertex_update, std::optional<int> tangential, const py::object& noise, double noise_factor,
+         double sigma_c, double sigma_s, int iterations, double feature_weight, double l0_lambda,
+         const ExecutionPolicy& execution) {
         const Mesh mesh = mesh_of(V, F);
         Mesh out;
         const bool fpmd_method = method == "paper" || method == "hybrid" || method == "guided";
@@ -578,7 +579,8 @@ PYBIND11_MODULE(meshemd, m) {
           if (mu) o.reconstruction.mu = *mu;
           if (passes) o.passes = *passes;
           if (vertex_update) o.vertex_update_iterations = *vertex_update;
-          if (method == "paper") o.vertex_update_iterations = 0;
+          if (tangential) o.tangential_iterations = *tangential;
+          if (method == "paper") o.vertex_update_iterations = o.tangential_iterations = 0;
           if (method == "guided") o.vertex_update_normals = VertexUpdateNormals::Guided;
           // noise: 'auto' (measured; 'paper': no bound), 'none', or sigma in mean edge lengths.
           if (py::isinstance<py::str>(noise)) {
@@ -599,7 +601,7 @@ PYBIND11_MODULE(meshemd, m) {
           const std::vector<int>& list = given ? *given : detected;
           py::gil_scoped_release release;
           if (method == "bilateral-normal") {
-            out = denoise_bilateral_normal(mesh, vertex_update_alone(o)).mesh;
+            out = denoise_bilateral_normal(mesh, vertex_update_alone(o), list).mesh;
           } else {
             out = denoise_fpmd(mesh, o, list).mesh;
           }
@@ -639,15 +641,16 @@ PYBIND11_MODULE(meshemd, m) {
       py::arg("V"), py::arg("F"), py::arg("method") = "hybrid", py::arg("preset") = "auto",
       py::arg("features") = "auto", py::arg("levels") = py::none(), py::arg("t") = py::none(),
       py::arg("tau") = py::none(), py::arg("lambda_") = py::none(), py::arg("mu") = py::none(),
-      py::arg("passes") = py::none(), py::arg("vertex_update") = py::none(), py::arg("noise") = "auto",
-      py::arg("noise_factor") = DenoiseOptions{}.noise_bound_factor, py::arg("sigma_c") = 0.4,
-      py::arg("sigma_s") = 0.05, py::arg("iterations") = 3, py::arg("feature_weight") = 10.0,
+      py::arg("passes") = py::none(), py::arg("vertex_update") = py::none(), py::arg("tangential") = py::none(),
+      py::arg("noise") = "auto", py::arg("noise_factor") = DenoiseOptions{}.noise_bound_factor,
+      py::arg("sigma_c") = 0.4, py::arg("sigma_s") = 0.05, py::arg("iterations") = 3, py::arg("feature_weight") = 10.0,
       py::arg("l0_lambda") = 0.02, py::arg("execution") = ExecutionPolicy{},
       "Denoised positions (docs/denoise.md). 'paper': FPMD and reconstruction; 'hybrid': and the vertex update; "
       "'guided': the vertex update on the noisy normals filtered with the reconstruction as guide; "
       "'bilateral-normal': the vertex update alone (Zheng et al. 2011). Preset 'auto' (chosen from the mesh), "
-      "'cad', 'flat' or 'scan'; levels, t, tau, lambda_, mu, passes and vertex_update (steps) override the "
-      "preset's. noise: the noise bound (the result moves the vertices by at most noise_factor x sigma, RMS): "
+      "'cad', 'flat' or 'scan'; levels, t, tau, lambda_, mu, passes, vertex_update (steps) and tangential "
+      "(tangential relaxation steps after it, feature vertices held) override the preset's. noise: the noise bound "
+      "(the result moves the vertices by at most noise_factor x sigma, RMS): "
       "'auto' (sigma measured on the input, as noise_level; 'paper': no bound), 'none', or sigma in mean edge "
       "lengths. 'bilateral' (Fleishman et al. 2003): sigma_c, sigma_s in mean edge lengths, iterations. "
       "'laplacian-features': feature_weight. 'l0' (He and Schaefer 2013): l0_lambda, lambda / (mean edge length^2 "

@@ -76,7 +76,7 @@ run_mesh() {  # run_mesh MESH "K..."
       *:0.2) bn=(20 0.5 10) ;;
       *) bn=(20 0.5 20) ;;
     esac
-    run bilateral-normal --method bilateral-normal --preset cad --vertex-update-normals "${bn[0]}" \
+    run bilateral-normal --method bilateral-normal --preset cad --tangential 0 --vertex-update-normals "${bn[0]}" \
       --vertex-update-sigma "${bn[1]}" --vertex-update-sigma-scale 0 --vertex-update "${bn[2]}"
     t0=$(now); "$bin" denoise "$w/noisy.off" -o "$w/bil025.off" --method bilateral --sigma-c 0.4 --sigma-s 0.025 --iterations 3 -q
     measure "$m" "$k" "$s" bilateral-0.025 "$w/bil025.off" "$t0"

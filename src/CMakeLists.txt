@@ -40,6 +40,7 @@ add_library(meshemd
   denoise/features.cpp
   denoise/normal_filter.cpp
   denoise/auto_preset.cpp
+  denoise/tangential_relaxation.cpp
   denoise/vertex_update.cpp
   denoise/denoise.cpp
   denoise/l0.cpp

@@ -12,6 +12,7 @@ add_executable(meshemd_tests
   test_denoise.cpp
   test_noise_level.cpp
   test_l0.cpp
+  test_tangential_relaxation.cpp
   test_vertex_update.cpp
   test_solver.cpp
   test_ordering.cpp

@@ -383,12 +383,17 @@ TEST(Denoise, TheNoiseBoundLeavesNoisyMeshesToThePipeline) {
   EXPECT_DOUBLE_EQ(t.kept, 1.0);
   EXPECT_GT(t.moved, 0.0);
   EXPECT_FALSE(t.noise_bound_applied);
-  // Half the measured move allowed: exactly half of the move kept, along the same directions.
-  o.noise_sigma = bounded.moved / 2;
+  // Half the measured move allowed: exactly half of the move kept, along the same directions
+  // (without the tangential relaxation, which comes after the bound).
+  o.tangential_iterations = 0;
+  o.noise_bound = NoiseBound::None;
+  const DenoiseResult full = denoise_fpmd(d.mesh, o);
+  o.noise_bound = NoiseBound::Given;
+  o.noise_sigma = full.moved / 2;
   o.noise_bound_factor = 1.0;
   const DenoiseResult half = denoise_fpmd(d.mesh, o);
   EXPECT_NEAR(half.kept, 0.5, 1e-12);
-  EXPECT_LT((half.mesh.V - (d.mesh.V + 0.5 * (bounded.mesh.V - d.mesh.V))).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((half.mesh.V - (d.mesh.V + 0.5 * (full.mesh.V - d.mesh.V))).cwiseAbs().maxCoeff(), 1e-12);
 }
 
 // Relabelling the vertices and reordering the faces relabels the filtered normals and the

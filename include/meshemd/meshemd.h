@@ -14,6 +14,7 @@
 #include "meshemd/denoise/features.h"
 #include "meshemd/denoise/l0.h"
 #include "meshemd/denoise/normal_filter.h"
+#include "meshemd/denoise/tangential_relaxation.h"
 #include "meshemd/denoise/vertex_update.h"
 #include "meshemd/errors.h"
 #include "meshemd/execution_policy.h"

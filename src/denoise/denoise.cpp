@@ -29,6 +29,10 @@ std::string DenoiseOptions::validate() const {
   if (!(vertex_update_sigma_floor > 0) || !std::isfinite(vertex_update_sigma_floor))
     return "vertex_update_sigma_floor must be a finite number > 0";
   if (guide_iterations < 0 || guide_iterations > 1000) return "guide_iterations must be from 0 to 1000";
+  if (tangential_iterations < 0 || tangential_iterations > 1000) return "tangential_iterations must be from 0 to 1000";
+  if (!(tangential_step > 0 && tangential_step <= 1)) return "tangential_step must be a number in (0, 1]";
+  if (!(tangential_max_move > 0) || !std::isfinite(tangential_max_move) || tangential_max_move > 1e3)
+    return "tangential_max_move must be a number > 0 and at most 1000";
   if (!(noise_sigma >= 0) || !std::isfinite(noise_sigma) || noise_sigma > 1e3)
     return "noise_sigma must be a number from 0 to 1000 (mean edge lengths)";
   if (!(noise_bound_factor > 0) || !std::isfinite(noise_bound_factor) || noise_bound_factor > 1e3)
@@ -193,6 +197,18 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std
     }
   }
   apply_noise_bound(noisy, o, res);
+  if (o.tangential_iterations > 0 && res.kept > 0) {
+    // After the bound, which measures the move across the surface: the relaxation slides the
+    // vertices along it, by the share of the move the bound kept (none on a clean mesh), each by
+    // at most a few noise sigmas.
+    const double sigma = res.noise_bound_applied ? res.noise_sigma : estimate_noise_level(noisy, o.noise_level).sigma;
+    const double cap = o.tangential_max_move * sigma * mean_edge_length(noisy);
+    if (cap > 0) {
+      Mesh relaxed = res.mesh;
+      relax_tangentially(relaxed, build_topology(relaxed), o.tangential_iterations, o.tangential_step, is_feature, cap);
+      res.mesh.V += res.kept * (relaxed.V - res.mesh.V);
+    }
+  }
   return res;
 }
 
@@ -241,10 +257,17 @@ std::string BilateralNormalOptions::validate() const {
   if (!(sigma > 0) || !std::isfinite(sigma)) return "sigma must be a finite number > 0";
   if (!(sigma_scale >= 0) || !std::isfinite(sigma_scale)) return "sigma_scale must be a finite number >= 0";
   if (!(sigma_floor > 0) || !std::isfinite(sigma_floor)) return "sigma_floor must be a finite number > 0";
+  if (tangential_iterations < 0 || tangential_iterations > 1000) return "tangential_iterations must be from 0 to 1000";
+  if (!(tangential_step > 0 && tangential_step <= 1)) return "tangential_step must be a number in (0, 1]";
+  if (!(tangential_max_move > 0) || !std::isfinite(tangential_max_move) || tangential_max_move > 1e3)
+    return "tangential_max_move must be a number > 0 and at most 1000";
+  if (std::string w = feature_options.validate(); !w.empty()) return w;
+  if (std::string w = noise_level.validate(); !w.empty()) return w;
   return {};
 }
 
-BilateralNormalResult denoise_bilateral_normal(const Mesh& noisy, const BilateralNormalOptions& o) {
+BilateralNormalResult denoise_bilateral_normal(const Mesh& noisy, const BilateralNormalOptions& o,
+                                               const std::vector<int>& given) {
   if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
   validate_mesh(noisy);
   const MeshTopology t = build_topology(noisy);
@@ -255,6 +278,26 @@ BilateralNormalResult denoise_bilateral_normal(const Mesh& noisy, const Bilatera
   res.mesh = noisy;
   fit_vertices_to_normals(res.mesh, t, filtered_face_normals(noisy, t, o.normal_iterations, res.sigma),
                           o.vertex_iterations);
+  if (o.tangential_iterations > 0) {
+    // The features denoise_fpmd would hold: detected on the noisy mesh, as in its first pass.
+    if (o.features == FeatureSource::Given) res.features = given;
+    if (o.features == FeatureSource::Auto)
+      res.features = o.feature_options.method == FeatureMethod::Voting
+                         ? voting_features(noisy, t,
+                                           filtered_face_normals(noisy, t, o.feature_options.normal_iterations,
+                                                                 o.feature_options.normal_sigma),
+                                           o.feature_options)
+                         : detect_features(noisy, t, o.feature_options);
+    std::vector<char> fixed(static_cast<size_t>(noisy.num_vertices()), 0);
+    for (int v : res.features) {
+      if (v < 0 || v >= noisy.num_vertices())
+        throw InvalidInput("feature vertex " + std::to_string(v) + " is out of range");
+      fixed[static_cast<size_t>(v)] = 1;
+    }
+    const double cap =
+        o.tangential_max_move * estimate_noise_level(noisy, o.noise_level).sigma * mean_edge_length(noisy);
+    if (cap > 0) relax_tangentially(res.mesh, t, o.tangential_iterations, o.tangential_step, fixed, cap);
+  }
   return res;
 }
 
@@ -265,6 +308,12 @@ BilateralNormalOptions vertex_update_alone(const DenoiseOptions& o) {
   bn.sigma = o.vertex_update_normal_sigma;
   bn.sigma_scale = o.vertex_update_sigma_scale;
   bn.sigma_floor = o.vertex_update_sigma_floor;
+  bn.tangential_iterations = o.tangential_iterations;
+  bn.tangential_step = o.tangential_step;
+  bn.tangential_max_move = o.tangential_max_move;
+  bn.noise_level = o.noise_level;
+  bn.features = o.features;
+  bn.feature_options = o.feature_options;
   return bn;
 }
 

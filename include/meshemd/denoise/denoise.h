@@ -7,6 +7,7 @@
 
 #include "meshemd/decompose/fpmd.h"
 #include "meshemd/denoise/features.h"
+#include "meshemd/denoise/tangential_relaxation.h"
 #include "meshemd/denoise/vertex_update.h"
 #include "meshemd/mesh.h"
 #include "meshemd/metrics/noise_level.h"
@@ -79,6 +80,16 @@ struct DenoiseOptions {
   /// Guided: bilateral normal filtering passes of the reconstruction's normals that make the
   /// guide (range width as the vertex update's).
   int guide_iterations = 10;
+  /// Tangential relaxation after the vertex update and the noise bound (relax_tangentially; not in
+  /// the paper): this many steps of `tangential_step` x the in-surface part of the umbrella
+  /// vector, feature vertices held, its move scaled by the share the bound kept (a clean mesh
+  /// stays). It removes the part of the noise that lies along the surface, which the vertex
+  /// update, moving along normals, leaves (docs/denoise.md, "Tangential relaxation"). No vertex
+  /// slides further than tangential_max_move x sigma x the mean edge length, sigma the noise
+  /// bound's (measured for this when there is no bound).
+  int tangential_iterations = 1;
+  double tangential_step = 0.5;
+  double tangential_max_move = 2.0;
   /// The noise bound (a discrepancy principle, docs/denoise.md): the result moves the vertices,
   /// in root mean square, by at most noise_bound_factor x sigma x the input's mean edge length,
   /// sigma the input's noise (estimated, or noise_sigma). A larger move is scaled down towards
@@ -151,15 +162,28 @@ struct BilateralNormalOptions {
   int vertex_iterations = 10;
   double sigma_scale = 0;
   double sigma_floor = 0.1;
+  /// Tangential relaxation steps after the vertex update (0: Zheng et al.'s method), with the
+  /// feature vertices held: detected on the noisy mesh as denoise_fpmd does (`features` Auto),
+  /// given, or none.
+  int tangential_iterations = 0;
+  double tangential_step = 0.5;
+  double tangential_max_move = 2.0;  ///< x the noisy mesh's measured sigma x its mean edge length
+  NoiseLevelOptions noise_level;
+  FeatureSource features = FeatureSource::None;
+  FeatureOptions feature_options;
   std::string validate() const;
 };
 struct BilateralNormalResult {
   Mesh mesh;
-  double sigma = 0;  ///< the range width used
+  double sigma = 0;           ///< the range width used
+  std::vector<int> features;  ///< the feature vertices the relaxation held
 };
-BilateralNormalResult denoise_bilateral_normal(const Mesh& noisy, const BilateralNormalOptions& options = {});
-/// The vertex update of `options` (its filter passes, range width and steps) as bilateral normal
-/// filtering of the noisy mesh: the ablation's "vertex update alone".
+/// `given_features` is used when options.features == Given.
+BilateralNormalResult denoise_bilateral_normal(const Mesh& noisy, const BilateralNormalOptions& options = {},
+                                               const std::vector<int>& given_features = {});
+/// The vertex update of `options` (its filter passes, range width and steps, the tangential
+/// relaxation and its features) as bilateral normal filtering of the noisy mesh: the ablation's
+/// "vertex update alone".
 BilateralNormalOptions vertex_update_alone(const DenoiseOptions& options);
 
 /// Global Laplacian smoothing with feature vertices as positional constraints (Nealen et al.
