@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The gallery (docs/gallery.md): the paper's figures made again with meshemd from CGAL's
 # meshes, rendered by `meshemd render` into docs/img/gallery/: Fig. 3-8 and 10-13, the
-# feature-preserving filters and the noise bound.
+# feature-preserving filters, the noise bound and the tangential relaxation.
 # Usage: bash scripts/gallery.sh [OUT_DIR]   (default docs/img/gallery; about 2 minutes, most of
 # it MeshDenoiser, which scripts/install_peers.sh installs; without it Fig. 12-13 leave it out)
 set -euo pipefail
@@ -209,3 +209,15 @@ caps=""; for p in "${panels[@]}"; do caps+="$(caption "$p" "$data/lion.off"),"; 
 
 echo "gallery: $(ls "$out" | wc -l) images in $out"
 echo "Fig. 4 against the clean octahedron: noisy $(quality "$work/octa_noisy.off"), FPMD residue $(quality "$work/octa/octa_noisy_residue.ply")"
+
+# Tangential relaxation (docs/denoise.md): camel with noise K = 0.2 through `denoise` without
+# and with it, flat shaded: the in-surface noise the vertex update leaves tilts faces. Captions
+# against the clean mesh.
+"$M" noise "$data/camel.off" -o "$work/camel_n.off" --sigma 0.2 --seed 1 -q
+"$M" denoise "$work/camel_n.off" -o "$work/camel_t0.off" --tangential 0 -q
+"$M" denoise "$work/camel_n.off" -o "$work/camel_t1.off" -q
+panels=("$data/camel.off" "$work/camel_n.off" "$work/camel_t0.off" "$work/camel_t1.off")
+caps=""; for p in "${panels[@]}"; do caps+="$(caption "$p" "$data/camel.off"),"; done
+"$M" render "${panels[@]}" --view 30,15 --size 1800x560 --flat --zoom 1.8 --no-colorbar \
+  --titles "clean camel,noise K = 0.2,denoise --tangential 0,denoise (1 tangential step)" \
+  --captions "${caps%,}" -o "$out/tangential_camel.png" -q

@@ -75,6 +75,21 @@ TEST(TangentialRelaxation, EachStepMovesWithinTheTangentPlaneAndHoldsFixedVertic
     largest = std::max(largest, d.norm());
   }
   EXPECT_GT(largest, 1e-3);  // the free vertices did move
+  // With a bound on the move, no vertex goes further, and those that would keep their direction.
+  Mesh capped = add_gaussian_noise(icosphere(3), no), free = capped;
+  const double cap = 0.3 * largest;
+  relax_tangentially(capped, build_topology(capped), 3, 0.5, {}, cap);
+  relax_tangentially(free, build_topology(free), 3, 0.5);
+  int bound = 0;
+  for (int i = 0; i < m.num_vertices(); ++i) {
+    const Eigen::RowVector3d dc = capped.V.row(i) - V0.row(i), df = free.V.row(i) - V0.row(i);
+    EXPECT_LE(dc.norm(), cap * (1 + 1e-12)) << i;
+    if (df.norm() > cap) {
+      ++bound;
+      EXPECT_LT((dc / dc.norm() - df / df.norm()).norm(), 1e-12) << i;
+    }
+  }
+  EXPECT_GT(bound, 0);
 }
 
 TEST(TangentialRelaxation, CommutesWithRigidMotionsAndUniformScale) {

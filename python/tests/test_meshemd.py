@@ -235,6 +235,14 @@ def test_denoise_options_override_the_preset_and_are_checked():
     default = meshemd.denoise(N, F)
     assert not np.array_equal(plain, default)  # the option reached the pipeline
     assert meshemd.compare(default, F, V, F)["Ea"] < meshemd.compare(N, F, V, F)["Ea"]
+    # Without the tangential relaxation the vertex update's result: only the in-surface
+    # positions differ (each vertex within 2 noise sigmas of it).
+    unrelaxed = meshemd.denoise(N, F, tangential=0)
+    assert not np.array_equal(unrelaxed, default)
+    edge = meshemd.noise_level(N, F)
+    assert np.max(np.linalg.norm(default - unrelaxed, axis=1)) <= 2 * edge["sigma"] * edge["mean_edge"] * (1 + 1e-9)
+    with pytest.raises(ValueError, match="tangential_iterations"):
+        meshemd.denoise(N, F, tangential=-1)
     with pytest.raises(ValueError):
         meshemd.denoise(N, F, tau=0.0)
     with pytest.raises(ValueError):

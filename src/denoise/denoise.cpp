@@ -149,8 +149,10 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std
     }
   };
   mark_features();
+  MeshTopology topology;  // of the last pass, for the relaxation (the connectivity never changes)
   for (int pass = 0; pass < o.passes; ++pass) {
     const SurfaceOperators ops = build_surface_operators(res.mesh);
+    if (pass + 1 == o.passes) topology = ops.topology;
     // Filtered face normals: for the feature detector (first pass) and the normal update.
     const bool need_filtered = o.update_normals || (pass == 0 && o.features == FeatureSource::Auto);
     const Eigen::MatrixXd Nf = need_filtered
@@ -205,7 +207,7 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std
     const double cap = o.tangential_max_move * sigma * mean_edge_length(noisy);
     if (cap > 0) {
       Mesh relaxed = res.mesh;
-      relax_tangentially(relaxed, build_topology(relaxed), o.tangential_iterations, o.tangential_step, is_feature, cap);
+      relax_tangentially(relaxed, topology, o.tangential_iterations, o.tangential_step, is_feature, cap);
       res.mesh.V += res.kept * (relaxed.V - res.mesh.V);
     }
   }
