@@ -12,6 +12,19 @@
 
 namespace meshemd {
 
+namespace {
+
+// The tangential relaxation's options, shared by DenoiseOptions and BilateralNormalOptions.
+std::string validate_tangential(int iterations, double step, double max_move) {
+  if (iterations < 0 || iterations > 1000) return "tangential_iterations must be from 0 to 1000";
+  if (!(step > 0 && step <= 1)) return "tangential_step must be a number in (0, 1]";
+  if (!(max_move > 0) || !std::isfinite(max_move) || max_move > 1e3)
+    return "tangential_max_move must be a number > 0 and at most 1000";
+  return {};
+}
+
+}  // namespace
+
 std::string DenoiseOptions::validate() const {
   if (std::string w = fpmd.validate(); !w.empty()) return w;
   if (std::string w = reconstruction.validate(); !w.empty()) return w;
@@ -29,10 +42,8 @@ std::string DenoiseOptions::validate() const {
   if (!(vertex_update_sigma_floor > 0) || !std::isfinite(vertex_update_sigma_floor))
     return "vertex_update_sigma_floor must be a finite number > 0";
   if (guide_iterations < 0 || guide_iterations > 1000) return "guide_iterations must be from 0 to 1000";
-  if (tangential_iterations < 0 || tangential_iterations > 1000) return "tangential_iterations must be from 0 to 1000";
-  if (!(tangential_step > 0 && tangential_step <= 1)) return "tangential_step must be a number in (0, 1]";
-  if (!(tangential_max_move > 0) || !std::isfinite(tangential_max_move) || tangential_max_move > 1e3)
-    return "tangential_max_move must be a number > 0 and at most 1000";
+  if (std::string w = validate_tangential(tangential_iterations, tangential_step, tangential_max_move); !w.empty())
+    return w;
   if (!(noise_sigma >= 0) || !std::isfinite(noise_sigma) || noise_sigma > 1e3)
     return "noise_sigma must be a number from 0 to 1000 (mean edge lengths)";
   if (!(noise_bound_factor > 0) || !std::isfinite(noise_bound_factor) || noise_bound_factor > 1e3)
@@ -259,10 +270,8 @@ std::string BilateralNormalOptions::validate() const {
   if (!(sigma > 0) || !std::isfinite(sigma)) return "sigma must be a finite number > 0";
   if (!(sigma_scale >= 0) || !std::isfinite(sigma_scale)) return "sigma_scale must be a finite number >= 0";
   if (!(sigma_floor > 0) || !std::isfinite(sigma_floor)) return "sigma_floor must be a finite number > 0";
-  if (tangential_iterations < 0 || tangential_iterations > 1000) return "tangential_iterations must be from 0 to 1000";
-  if (!(tangential_step > 0 && tangential_step <= 1)) return "tangential_step must be a number in (0, 1]";
-  if (!(tangential_max_move > 0) || !std::isfinite(tangential_max_move) || tangential_max_move > 1e3)
-    return "tangential_max_move must be a number > 0 and at most 1000";
+  if (std::string w = validate_tangential(tangential_iterations, tangential_step, tangential_max_move); !w.empty())
+    return w;
   if (std::string w = feature_options.validate(); !w.empty()) return w;
   if (std::string w = noise_level.validate(); !w.empty()) return w;
   return {};
