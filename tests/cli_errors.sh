@@ -52,6 +52,8 @@ check bad_tau "tau must be" -- "$MESHEMD" denoise "$out/ok.off" -o "$out/x16.off
 check bad_features "nolist.txt: no such file" -- "$MESHEMD" denoise "$out/ok.off" -o "$out/x17.off" --features "$out/nolist.txt"
 check bad_vertex_update "--vertex-update must be from 0 to 1000" -- "$MESHEMD" denoise "$out/ok.off" -o "$out/x18.off" --vertex-update -1
 check bad_vu_sigma_scale "--vertex-update-sigma-scale must be a finite number >= 0" -- "$MESHEMD" denoise "$out/ok.off" -o "$out/x18b.off" --vertex-update-sigma-scale -1
+check bad_tangential_step "--tangential-step must be a number in (0, 1]" -- "$MESHEMD" denoise "$out/ok.off" -o "$out/x18e.off" --tangential-step 2
+check bad_tangential "--tangential must be from 0 to 1000" -- "$MESHEMD" denoise "$out/ok.off" -o "$out/x18f.off" --method bilateral-normal --tangential -1
 check bad_preset "preset" -- "$MESHEMD" denoise "$out/ok.off" -o "$out/x18c.off" --preset round
 check bad_fpmd_features "out of range" -- "$MESHEMD" decompose "$out/ok.off" -o "$out/x18d.ply" --method fpmd --features "$out/region.txt"
 check compare_conn "connectivity differs" -- "$MESHEMD" compare "$out/ok.off" "$out/tri.off"
