@@ -723,6 +723,7 @@ def build_corpus(base):
         'denoise': ['denoise', 'm.off', '-o', 'out.off'],
         'denoise-bilateral': ['denoise', 'm.off', '-o', 'out.off', '--method', 'bilateral'],
         'denoise-l0': ['denoise', 'm.off', '-o', 'out.off', '--method', 'l0'],
+        'denoise-bilateral-normal': ['denoise', 'm.off', '-o', 'out.off', '--method', 'bilateral-normal'],
         'noise': ['noise', 'm.off', '-o', 'out.off', '--sigma', '0.1'],
         'features': ['features', 'm.off', '-o', 'out.txt'],
         'subdivide': ['subdivide', 'm.off', '-o', 'out.off'],
@@ -765,6 +766,10 @@ def build_corpus(base):
     option_cases.append(('denoise', '--vertex-update-normals', ['100000', '-1'], []))
     option_cases.append(('denoise', '--passes', ['0', '11', '-1'], []))
     option_cases.append(('denoise', '--guide-iterations', ['100000', '-1'], []))
+    option_cases.append(('denoise', '--tangential', ['100000', '-1', '1.5'], []))
+    option_cases.append(('denoise', '--tangential-step', ['0', '-1', '1.5', 'nan', 'inf'], []))
+    option_cases.append(('denoise', '--tangential-max-move', ['0', '-1', 'nan', 'inf', '1e9'], []))
+    option_cases.append(('denoise-bilateral-normal', '--tangential', ['-1', '100000'], []))
     option_cases.append(('denoise', '--noise', ['-1', 'nan', 'inf', 'abc', '0.1x', '1e9', ''], []))
     option_cases.append(('denoise', '--noise-factor', ['0', '-1', 'nan', 'inf', '1e9'], []))
     option_cases.append(('denoise-l0', '--l0-lambda', ['0', '-1', 'nan', 'inf'], []))
