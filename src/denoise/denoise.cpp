@@ -217,9 +217,9 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std
     const double sigma = res.noise_bound_applied ? res.noise_sigma : estimate_noise_level(noisy, o.noise_level).sigma;
     const double cap = o.tangential_max_move * sigma * mean_edge_length(noisy);
     if (cap > 0) {
-      Mesh relaxed = res.mesh;
-      relax_tangentially(relaxed, topology, o.tangential_iterations, o.tangential_step, is_feature, cap);
-      res.mesh.V += res.kept * (relaxed.V - res.mesh.V);
+      const Eigen::MatrixXd before = res.mesh.V;
+      relax_tangentially(res.mesh, topology, o.tangential_iterations, o.tangential_step, is_feature, cap);
+      if (res.kept < 1) res.mesh.V = before + res.kept * (res.mesh.V - before);
     }
   }
   return res;
