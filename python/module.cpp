@@ -596,8 +596,13 @@ PYBIND11_MODULE(meshemd, m) {
           }
           o.noise_bound_factor = noise_factor;
           if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
-          // features "auto" keeps the preset's choice (detected, or none for 'scan').
-          if (given) o.features = given->empty() ? FeatureSource::None : FeatureSource::Given;
+          // features "auto" keeps the preset's choice (detected, or none for 'scan'); the features
+          // the automatic choice detected are reused, as `meshemd denoise` does.
+          if (given) {
+            o.features = given->empty() ? FeatureSource::None : FeatureSource::Given;
+          } else if (preset == "auto" && o.features == FeatureSource::Auto) {
+            o.features = FeatureSource::Given;
+          }
           const std::vector<int>& list = given ? *given : detected;
           py::gil_scoped_release release;
           if (method == "bilateral-normal") {

@@ -23,6 +23,15 @@ std::string validate_tangential(int iterations, double step, double max_move) {
   return {};
 }
 
+// Marks `features` in `flags` (one per vertex); throws InvalidInput for an index out of range.
+void mark_features(const std::vector<int>& features, std::vector<char>& flags) {
+  for (int v : features) {
+    if (v < 0 || static_cast<size_t>(v) >= flags.size())
+      throw InvalidInput("feature vertex " + std::to_string(v) + " is out of range");
+    flags[static_cast<size_t>(v)] = 1;
+  }
+}
+
 }  // namespace
 
 std::string DenoiseOptions::validate() const {
@@ -121,7 +130,7 @@ Eigen::MatrixXd updated_normals(const Mesh& m, const MeshTopology& t, const Eige
 }
 
 // The noise bound: the move from the input scaled down to noise_bound_factor x sigma (RMS).
-void apply_noise_bound(const Mesh& noisy, const DenoiseOptions& o, DenoiseResult& res) {
+void apply_noise_bound(const Mesh& noisy, const MeshTopology& topology, const DenoiseOptions& o, DenoiseResult& res) {
   if (noisy.num_vertices() == 0) return;
   const double h = mean_edge_length(noisy);
   if (!(h > 0)) return;
@@ -131,7 +140,7 @@ void apply_noise_bound(const Mesh& noisy, const DenoiseOptions& o, DenoiseResult
   if (o.noise_bound == NoiseBound::Given) {
     res.noise_sigma = o.noise_sigma;
   } else {
-    const NoiseLevel level = estimate_noise_level(noisy, o.noise_level);
+    const NoiseLevel level = estimate_noise_level(noisy, topology, o.noise_level);
     if (level.measured == 0) return;  // no vertex with the neighbours a fit needs: nothing to bound by
     res.noise_sigma = level.sigma;
   }
@@ -152,15 +161,8 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std
   res.mesh = noisy;
   if (o.features == FeatureSource::Given) res.features = given;
   std::vector<char> is_feature(static_cast<size_t>(noisy.num_vertices()), 0);
-  auto mark_features = [&] {
-    for (int v : res.features) {
-      if (v < 0 || v >= noisy.num_vertices())
-        throw InvalidInput("feature vertex " + std::to_string(v) + " is out of range");
-      is_feature[static_cast<size_t>(v)] = 1;
-    }
-  };
-  mark_features();
-  MeshTopology topology;  // of the last pass, for the relaxation (the connectivity never changes)
+  mark_features(res.features, is_feature);
+  MeshTopology topology;  // of the last pass, for the bound and the relaxation (the faces never change)
   for (int pass = 0; pass < o.passes; ++pass) {
     const SurfaceOperators ops = build_surface_operators(res.mesh);
     if (pass + 1 == o.passes) topology = ops.topology;
@@ -174,7 +176,7 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std
       res.features = o.feature_options.method == FeatureMethod::Voting
                          ? voting_features(res.mesh, ops.topology, Nf, o.feature_options)
                          : detect_features(res.mesh, ops.topology, o.feature_options);
-      mark_features();
+      mark_features(res.features, is_feature);
     }
     SignalOptions so;
     so.boundary_rows = o.reconstruction.boundary_rows;
@@ -209,12 +211,13 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std
       fit_vertices_to_normals(res.mesh, ops.topology, Nv, o.vertex_update_iterations);
     }
   }
-  apply_noise_bound(noisy, o, res);
+  apply_noise_bound(noisy, topology, o, res);
   if (o.tangential_iterations > 0 && res.kept > 0) {
     // After the bound, which measures the move across the surface: the relaxation slides the
     // vertices along it, by the share of the move the bound kept (none on a clean mesh), each by
     // at most a few noise sigmas.
-    const double sigma = res.noise_bound_applied ? res.noise_sigma : estimate_noise_level(noisy, o.noise_level).sigma;
+    const double sigma =
+        res.noise_bound_applied ? res.noise_sigma : estimate_noise_level(noisy, topology, o.noise_level).sigma;
     const double cap = o.tangential_max_move * sigma * mean_edge_length(noisy);
     if (cap > 0) {
       const Eigen::MatrixXd before = res.mesh.V;
@@ -300,13 +303,9 @@ BilateralNormalResult denoise_bilateral_normal(const Mesh& noisy, const Bilatera
                                            o.feature_options)
                          : detect_features(noisy, t, o.feature_options);
     std::vector<char> fixed(static_cast<size_t>(noisy.num_vertices()), 0);
-    for (int v : res.features) {
-      if (v < 0 || v >= noisy.num_vertices())
-        throw InvalidInput("feature vertex " + std::to_string(v) + " is out of range");
-      fixed[static_cast<size_t>(v)] = 1;
-    }
+    mark_features(res.features, fixed);
     const double cap =
-        o.tangential_max_move * estimate_noise_level(noisy, o.noise_level).sigma * mean_edge_length(noisy);
+        o.tangential_max_move * estimate_noise_level(noisy, t, o.noise_level).sigma * mean_edge_length(noisy);
     if (cap > 0) relax_tangentially(res.mesh, t, o.tangential_iterations, o.tangential_step, fixed, cap);
   }
   return res;

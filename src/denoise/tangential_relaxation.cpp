@@ -16,7 +16,7 @@ void relax_tangentially(Mesh& m, const MeshTopology& t, int iterations, double s
   if (!fixed.empty() && fixed.size() != static_cast<size_t>(n))
     throw InvalidInput("relax_tangentially: one fixed flag per vertex is needed (" + std::to_string(n) + ")");
   if (t.num_vertices != n) throw InvalidInput("relax_tangentially: the topology is of another mesh");
-  const Eigen::MatrixXd V0 = m.V;
+  const Eigen::MatrixXd V0 = max_move > 0 ? m.V : Eigen::MatrixXd();  // for the cap
   for (int it = 0; it < iterations; ++it) {
     const Eigen::MatrixXd N = vertex_normals(m);
     Eigen::MatrixXd V = m.V;

@@ -80,7 +80,13 @@ double prediction_error(const std::vector<Eigen::Vector3d>& P) {
 NoiseLevel estimate_noise_level(const Mesh& mesh, const NoiseLevelOptions& o) {
   if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
   validate_mesh(mesh);
-  const MeshTopology topo = build_topology(mesh);
+  return estimate_noise_level(mesh, build_topology(mesh), o);
+}
+
+NoiseLevel estimate_noise_level(const Mesh& mesh, const MeshTopology& topo, const NoiseLevelOptions& o) {
+  if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
+  if (topo.num_vertices != mesh.num_vertices())
+    throw InvalidInput("estimate_noise_level: the topology is of another mesh");
   const int n = mesh.num_vertices();
   NoiseLevel out;
   out.mean_edge = mean_edge_length(mesh, topo);

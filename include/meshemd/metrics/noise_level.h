@@ -4,6 +4,7 @@
 #include <string>
 
 #include "meshemd/mesh.h"
+#include "meshemd/operators/topology.h"
 
 namespace meshemd {
 
@@ -38,5 +39,8 @@ struct NoiseLevel {
 /// \pre validate_mesh(mesh) passes (checked). Vertices with fewer than 6 neighbours in their
 /// fit rings are not measured; a mesh without one measured vertex gets sigma 0.
 NoiseLevel estimate_noise_level(const Mesh& mesh, const NoiseLevelOptions& options = {});
+/// The same with the mesh's topology already built (build_topology(mesh), or that of a mesh with
+/// the same faces).
+NoiseLevel estimate_noise_level(const Mesh& mesh, const MeshTopology& topology, const NoiseLevelOptions& options = {});
 
 }  // namespace meshemd
