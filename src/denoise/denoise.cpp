@@ -72,6 +72,7 @@ DenoiseOptions denoise_preset(DenoisePreset p) {
   if (p == DenoisePreset::Scan) {
     o.vertex_update_sigma_scale = 0;
     o.features = FeatureSource::None;
+    o.reconstruction.mu = 3.0;  // bunny00's best; no one μ suits organic meshes (docs/denoise.md)
     o.vertex_update_iterations = 5;
     o.vertex_update_normal_iterations = 2;
   }

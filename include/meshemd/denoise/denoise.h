@@ -38,8 +38,9 @@ enum class NoiseBound {
 /// Defaults (the `cad` preset) differ from the paper's where measurement says so
 /// (docs/denoise.md; fandisk, K = 0.1): τ = 0.3 (the paper's CAD value), t = 0.6, λ = 1 (soft
 /// feature constraints that hold: residue correlation with the clean signal 0.92 instead of
-/// 0.81), weight floor 0.03, μ = 3 (with μ = 0.1 low-frequency errors of the residue move the
-/// whole surface), and 20 vertex-update steps after the reconstruction (not in the paper:
+/// 0.81), weight floor 0.03, μ = 5 (with μ = 0.1 low-frequency errors of the residue move the
+/// whole surface; 5 rather than 3 from CAD meshes outside the quality table, docs/denoise.md
+/// "The reconstruction's μ"), and 20 vertex-update steps after the reconstruction (not in the paper:
 /// fandisk K = 0.1 4.46°/0.80e-3 without, 1.41°/0.33e-3 with, means of seeds 1-3).
 struct DenoiseOptions {
   /// levels 3, t 0.6, τ 0.3, λ 1, weight floor 0.03 (see above)
@@ -51,9 +52,9 @@ struct DenoiseOptions {
     o.weight_floor = 0.03;
     return o;
   }();
-  ReconstructionOptions reconstruction = [] {  ///< μ 3, ν 1
+  ReconstructionOptions reconstruction = [] {  ///< μ 5, ν 1
     ReconstructionOptions o;
-    o.mu = 3.0;
+    o.mu = 5.0;
     return o;
   }();
   ReconstructionTarget target = ReconstructionTarget::Paper;
@@ -95,7 +96,7 @@ struct DenoiseOptions {
   /// sigma the input's noise (estimated, or noise_sigma). A larger move is scaled down towards
   /// the input; with no vertex measurable (estimate_noise_level's `measured` 0) there is no bound.
   /// A clean mesh measures sigma ~ 0 and stays (lion, `scan`: Ea 4.7° without the bound, 0.5°
-  /// with it); the noisy table meshes move by 0.92-1.08 sigma and are not bound.
+  /// with it); the noisy table meshes move by 0.92-1.06 sigma and are not bound.
   NoiseBound noise_bound = NoiseBound::Estimated;
   double noise_sigma = 0;  ///< Given: sigma in mean edge lengths of the input (the K of add_gaussian_noise)
   double noise_bound_factor = 1.5;
@@ -112,8 +113,8 @@ struct DenoiseOptions {
 /// with the fixed range width 0.3, which flattens the low-frequency waviness the
 /// reconstruction leaves on planar faces (octahedron 0.72° with `Cad`, 0.21° with `Flat`) but
 /// bends curved patches (fandisk 1.41° -> 4.3°). `Scan`: organic, scanned surfaces without
-/// sharp features: no features, 5 vertex-update steps on normals filtered twice with the fixed
-/// range width 0.35 (bunny00, armadillo).
+/// sharp features: no features, μ = 3, 5 vertex-update steps on normals filtered twice with the
+/// fixed range width 0.35 (bunny00, armadillo).
 enum class DenoisePreset { Cad, Flat, Scan };
 DenoiseOptions denoise_preset(DenoisePreset preset);
 /// "cad", "flat" or "scan"; throws InvalidInput otherwise.
