@@ -108,6 +108,7 @@ void check_valid(const std::string& why) {
       {"tangential_step", "--tangential-step"},
       {"tangential_max_move", "--tangential-max-move"},
       {"noise_bound_factor", "--noise-factor"},
+      {"noise_bound_vertex_factor", "--noise-vertex-factor"},
       {"lambda_scale", "--l0-lambda"},
       {"alpha_scale", "--l0-alpha"},
       {"max_iterations", "--l0-iterations"},

@@ -279,7 +279,10 @@ Runner register_denoise(CLI::App& app) {
       ->capture_default_str();
   field(
       "--noise-factor", [](DenoiseOptions& d) -> double& { return d.noise_bound_factor; },
-      "Largest move allowed, in units of the noise sigma");
+      "Largest move allowed (root mean square), in units of the noise sigma");
+  field(
+      "--noise-vertex-factor", [](DenoiseOptions& d) -> double& { return d.noise_bound_vertex_factor; },
+      "Largest move of any one vertex, in units of the noise sigma");
   cmd->add_option("--sigma-c", o->b.sigma_c, "bilateral: spatial sigma / mean edge length")->capture_default_str();
   cmd->add_option("--sigma-s", o->b.sigma_s, "bilateral: range sigma / mean edge length")->capture_default_str();
   cmd->add_option("--iterations", o->b.iterations, "bilateral: iterations")->capture_default_str();
@@ -383,15 +386,20 @@ Runner register_denoise(CLI::App& app) {
       r["noise_bound"] = {{"source", source},
                           {"sigma", res.noise_sigma},
                           {"factor", o->d.noise_bound_factor},
+                          {"vertex_factor", o->d.noise_bound_vertex_factor},
                           {"moved", res.moved},
-                          {"kept", res.kept}};
+                          {"kept", res.kept},
+                          {"held_vertices", res.held_vertices}};
       if (res.kept < 1) {  // a warning (stderr, and --json's warnings): the result is not the pipeline's
-        char line[400];
+        char held[160] = "";
+        if (res.held_vertices > 0)
+          std::snprintf(held, sizeof held, "; %d vertices held at %.3g sigma", res.held_vertices,
+                        o->d.noise_bound_vertex_factor);
+        char line[600];
         std::snprintf(line, sizeof line,
                       "%s: noise %.3g mean edges (%s): the result, which moved %.3g, is held to %.3g (%.0f %% of its "
-                      "move; --noise K or --noise none to change)",
-                      o->input.c_str(), res.noise_sigma, source, res.moved, o->d.noise_bound_factor * res.noise_sigma,
-                      100 * res.kept);
+                      "move%s; --noise K or --noise none to change)",
+                      o->input.c_str(), res.noise_sigma, source, res.moved, res.kept * res.moved, 100 * res.kept, held);
         run_context().diagnostics.warn(line);
       }
       r["decomposition"] = decomposition_json(res.decomposition);

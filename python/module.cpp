@@ -552,8 +552,8 @@ PYBIND11_MODULE(meshemd, m) {
          const py::object& features, std::optional<int> levels, std::optional<double> t, std::optional<double> tau,
          std::optional<double> lambda_, std::optional<double> mu, std::optional<int> passes,
          std::optional<int> vertex_update, std::optional<int> tangential, const py::object& noise, double noise_factor,
-         double sigma_c, double sigma_s, int iterations, double feature_weight, double l0_lambda,
-         const ExecutionPolicy& execution) {
+         double noise_vertex_factor, double sigma_c, double sigma_s, int iterations, double feature_weight,
+         double l0_lambda, const ExecutionPolicy& execution) {
         const Mesh mesh = mesh_of(V, F);
         Mesh out;
         const bool fpmd_method = method == "paper" || method == "hybrid" || method == "guided";
@@ -595,6 +595,7 @@ PYBIND11_MODULE(meshemd, m) {
             o.noise_sigma = noise.cast<double>();
           }
           o.noise_bound_factor = noise_factor;
+          o.noise_bound_vertex_factor = noise_vertex_factor;
           if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
           // features "auto" keeps the preset's choice (detected, or none for 'scan'); the features
           // the automatic choice detected are reused, as `meshemd denoise` does.
@@ -648,14 +649,16 @@ PYBIND11_MODULE(meshemd, m) {
       py::arg("tau") = py::none(), py::arg("lambda_") = py::none(), py::arg("mu") = py::none(),
       py::arg("passes") = py::none(), py::arg("vertex_update") = py::none(), py::arg("tangential") = py::none(),
       py::arg("noise") = "auto", py::arg("noise_factor") = DenoiseOptions{}.noise_bound_factor,
-      py::arg("sigma_c") = 0.4, py::arg("sigma_s") = 0.05, py::arg("iterations") = 3, py::arg("feature_weight") = 10.0,
+      py::arg("noise_vertex_factor") = DenoiseOptions{}.noise_bound_vertex_factor, py::arg("sigma_c") = 0.4,
+      py::arg("sigma_s") = 0.05, py::arg("iterations") = 3, py::arg("feature_weight") = 10.0,
       py::arg("l0_lambda") = 0.02, py::arg("execution") = ExecutionPolicy{},
       "Denoised positions (docs/denoise.md). 'paper': FPMD and reconstruction; 'hybrid': and the vertex update; "
       "'guided': the vertex update on the noisy normals filtered with the reconstruction as guide; "
       "'bilateral-normal': the vertex update alone (Zheng et al. 2011). Preset 'auto' (chosen from the mesh), "
       "'cad', 'flat' or 'scan'; levels, t, tau, lambda_, mu, passes, vertex_update (steps) and tangential "
       "(tangential relaxation steps after it, feature vertices held) override the preset's. noise: the noise bound "
-      "(the result moves the vertices by at most noise_factor x sigma, RMS): "
+      "(the result moves the vertices by at most noise_factor x sigma, RMS, and none by more than "
+      "noise_vertex_factor x sigma): "
       "'auto' (sigma measured on the input, as noise_level; 'paper': no bound), 'none', or sigma in mean edge "
       "lengths. 'bilateral' (Fleishman et al. 2003): sigma_c, sigma_s in mean edge lengths, iterations. "
       "'laplacian-features': feature_weight. 'l0' (He and Schaefer 2013): l0_lambda, lambda / (mean edge length^2 "

@@ -357,6 +357,38 @@ TEST(Denoise, ACleanMeshStaysWhereItIs) {
   }
 }
 
+// Blade is thinner than one edge length, with near-degenerate triangles; with noise K = 0.05 the
+// reconstruction throws vertices tens of edge lengths away. Gaussian noise of sigma moves a vertex
+// by more than 6 sigma with a probability of about 1e-7, so the per-vertex bound holds such moves
+// at 6 sigma, and only them.
+TEST(Denoise, NoVertexMovesFurtherThanTheNoiseCouldHaveMovedIt) {
+  const Mesh clean = test::load("blade.off");
+  NoiseOptions no;
+  no.sigma = 0.05;
+  no.seed = 11;
+  const Mesh noisy = add_gaussian_noise(clean, no);
+  const double h = mean_edge_length(noisy);
+  auto largest_move = [&](const Mesh& m) { return (m.V - noisy.V).rowwise().norm().maxCoeff() / h; };
+  DenoiseOptions o = denoise_preset(DenoisePreset::Cad);
+  o.tangential_iterations = 0;  // the relaxation slides vertices after the bound, by its own cap
+  const DenoiseResult held = denoise_fpmd(noisy, o);
+  o.noise_bound = NoiseBound::None;
+  const DenoiseResult free = denoise_fpmd(noisy, o);
+  EXPECT_EQ(free.held_vertices, 0);
+  EXPECT_GT(largest_move(free.mesh), 20 * 6 * held.noise_sigma);  // the artefact this bound is for
+  EXPECT_GT(held.held_vertices, 0);
+  EXPECT_LT(held.held_vertices, noisy.num_vertices() / 50);
+  EXPECT_LE(largest_move(held.mesh), 6 * held.noise_sigma * (1 + 1e-9));
+  const QualityMetrics qf = compare_meshes(free.mesh, clean), qh = compare_meshes(held.mesh, clean);
+  std::printf("  blade K 0.05: held %d vertices; largest distance %.3g -> %.3g, Ea %.2f -> %.2f deg\n",
+              held.held_vertices, qf.max_distance, qh.max_distance, qf.ea_degrees, qh.ea_degrees);
+  EXPECT_LT(qh.max_distance, qf.max_distance / 10);
+  EXPECT_LT(qh.ea_degrees, qf.ea_degrees);
+  // On a mesh the pipeline handles (fandisk, K = 0.1) no vertex is held.
+  const NoisyFandisk d;
+  EXPECT_EQ(denoise_fpmd(d.mesh, DenoiseOptions{}).held_vertices, 0);
+}
+
 TEST(Denoise, TheNoiseBoundLeavesNoisyMeshesToThePipeline) {
   const NoisyFandisk d;
   DenoiseOptions o;
@@ -391,6 +423,7 @@ TEST(Denoise, TheNoiseBoundLeavesNoisyMeshesToThePipeline) {
   o.noise_bound = NoiseBound::Given;
   o.noise_sigma = full.moved / 2;
   o.noise_bound_factor = 1.0;
+  o.noise_bound_vertex_factor = 1e3;  // the RMS bound alone
   const DenoiseResult half = denoise_fpmd(d.mesh, o);
   EXPECT_NEAR(half.kept, 0.5, 1e-12);
   EXPECT_LT((half.mesh.V - (d.mesh.V + 0.5 * (full.mesh.V - d.mesh.V))).cwiseAbs().maxCoeff(), 1e-12);

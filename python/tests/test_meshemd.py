@@ -148,6 +148,8 @@ def test_noise_level_finds_the_noise_added_and_the_bound_keeps_a_clean_mesh():
         meshemd.denoise(N, F, noise="some")
     with pytest.raises(ValueError, match="noise_bound_factor"):
         meshemd.denoise(N, F, noise_factor=0)
+    with pytest.raises(ValueError, match="noise_bound_vertex_factor"):
+        meshemd.denoise(N, F, noise_vertex_factor=float("nan"))
 def test_denoise_l0_lowers_the_error_and_checks_its_lambda():
     V, F = fandisk()
     N = meshemd.add_noise(V, F, 0.1, seed=1)

@@ -57,6 +57,8 @@ std::string DenoiseOptions::validate() const {
     return "noise_sigma must be a number from 0 to 1000 (mean edge lengths)";
   if (!(noise_bound_factor > 0) || !std::isfinite(noise_bound_factor) || noise_bound_factor > 1e3)
     return "noise_bound_factor must be a number > 0 and at most 1000";
+  if (!(noise_bound_vertex_factor > 0) || !std::isfinite(noise_bound_vertex_factor) || noise_bound_vertex_factor > 1e3)
+    return "noise_bound_vertex_factor must be a number > 0 and at most 1000";
   if (std::string w = noise_level.validate(); !w.empty()) return w;
   return {};
 }
@@ -130,13 +132,23 @@ Eigen::MatrixXd updated_normals(const Mesh& m, const MeshTopology& t, const Eige
   return out;
 }
 
-// The noise bound: the move from the input scaled down to noise_bound_factor x sigma (RMS).
+// The noise bound. No vertex may move further than noise_bound_vertex_factor x sigma, and the
+// whole move at most noise_bound_factor x sigma in root mean square. Gaussian noise moves hardly
+// any vertex beyond 6 sigma. When only a few vertices (at most 1 %) of the pipeline's move D went
+// further, they are artefacts: they are held there, and the RMS bound then scales the rest (s x D
+// with each vertex held, s the largest scale in (0, 1] that meets it, by bisection: the RMS grows
+// with s), so that they do not pull the whole result back. When more went further, the move as a
+// whole is too large: it is scaled to the RMS bound, which keeps a smooth move smooth (holding
+// the 13 % of clean lion's vertices that went further instead roughened it from 0.5 to 1.2
+// degrees), and any vertex still beyond the largest move is held there (docs/denoise.md).
 void apply_noise_bound(const Mesh& noisy, const MeshTopology& topology, const DenoiseOptions& o, DenoiseResult& res) {
   if (noisy.num_vertices() == 0) return;
   const double h = mean_edge_length(noisy);
   if (!(h > 0)) return;
-  const Eigen::MatrixXd D = res.mesh.V - noisy.V;
-  res.moved = std::sqrt(D.rowwise().squaredNorm().mean()) / h;
+  Eigen::MatrixXd D = res.mesh.V - noisy.V;
+  const Eigen::VectorXd len = D.rowwise().norm();
+  const auto n = static_cast<double>(len.size());
+  res.moved = std::sqrt(len.squaredNorm() / n) / h;
   if (o.noise_bound == NoiseBound::None) return;
   if (o.noise_bound == NoiseBound::Given) {
     res.noise_sigma = o.noise_sigma;
@@ -146,10 +158,36 @@ void apply_noise_bound(const Mesh& noisy, const MeshTopology& topology, const De
     res.noise_sigma = level.sigma;
   }
   res.noise_bound_applied = true;
+  const double largest = o.noise_bound_vertex_factor * res.noise_sigma * h;
   const double bound = o.noise_bound_factor * res.noise_sigma;
-  if (!(res.moved > bound)) return;
-  res.kept = bound / res.moved;
-  res.mesh.V = noisy.V + res.kept * D;
+  auto rms = [&](double s) {  // of s x D, each vertex held at `largest`
+    double sum = 0;
+    for (Eigen::Index i = 0; i < len.size(); ++i) {
+      const double l = std::min(s * len[i], largest);
+      sum += l * l;
+    }
+    return std::sqrt(sum / n) / h;
+  };
+  const auto beyond = static_cast<double>((len.array() > largest).count());
+  double s = 1;
+  if (beyond > 0.01 * n) {
+    if (res.moved > bound) s = bound / res.moved;
+  } else if (rms(1) > bound) {
+    double lo = 0, hi = 1;
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (rms(mid) > bound ? hi : lo) = mid;
+    }
+    s = lo;
+  }
+  for (Eigen::Index i = 0; i < len.size(); ++i) {
+    const double l = s * len[i];
+    if (l > largest) ++res.held_vertices;
+    D.row(i) *= l > largest ? largest / len[i] : s;
+  }
+  if (res.held_vertices == 0 && s == 1) return;
+  res.mesh.V = noisy.V + D;
+  res.kept = res.moved > 0 ? rms(s) / res.moved : 1.0;
 }
 
 }  // namespace

@@ -772,6 +772,7 @@ def build_corpus(base):
     option_cases.append(('denoise-bilateral-normal', '--tangential', ['-1', '100000'], []))
     option_cases.append(('denoise', '--noise', ['-1', 'nan', 'inf', 'abc', '0.1x', '1e9', ''], []))
     option_cases.append(('denoise', '--noise-factor', ['0', '-1', 'nan', 'inf', '1e9'], []))
+    option_cases.append(('denoise', '--noise-vertex-factor', ['0', '-1', 'nan', 'inf', '1e9'], []))
     option_cases.append(('denoise-l0', '--l0-lambda', ['0', '-1', 'nan', 'inf'], []))
     option_cases.append(('denoise-l0', '--l0-alpha', ['-1', 'nan', 'inf'], []))
     option_cases.append(('denoise-l0', '--l0-iterations', ['0', '-1', '100000'], []))

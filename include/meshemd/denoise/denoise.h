@@ -97,9 +97,17 @@ struct DenoiseOptions {
   /// the input; with no vertex measurable (estimate_noise_level's `measured` 0) there is no bound.
   /// A clean mesh measures sigma ~ 0 and stays (lion, `scan`: Ea 4.7° without the bound, 0.5°
   /// with it); the noisy table meshes move by 0.92-1.06 sigma and are not bound.
+  /// No vertex may move further than noise_bound_vertex_factor x sigma x the mean edge length:
+  /// Gaussian noise of sigma moves a vertex beyond 6 sigma with a probability of about 1e-7, so a
+  /// vertex that moved further is an artefact, such as the reconstruction makes on triangles near
+  /// degenerate (blade with noise K = 0.05: a vertex 29 mean edges away). When at most 1 % of the
+  /// vertices went further they are held there and the RMS bound scales the rest; otherwise the
+  /// whole move is scaled to the RMS bound first (which keeps a smooth move smooth), then held.
+  /// On the table meshes (seed 1) no vertex moves further than 6.8 sigma.
   NoiseBound noise_bound = NoiseBound::Estimated;
   double noise_sigma = 0;  ///< Given: sigma in mean edge lengths of the input (the K of add_gaussian_noise)
   double noise_bound_factor = 1.5;
+  double noise_bound_vertex_factor = 6.0;
   NoiseLevelOptions noise_level;
   /// Threads and process-wide settings of the whole call (those of `fpmd` and `reconstruction`
   /// are not used under it).
@@ -128,11 +136,13 @@ struct DenoiseResult {
   Decomposition decomposition;     ///< of the last pass
   double vertex_update_sigma = 0;  ///< range width the vertex update's normal filter used (last pass)
   /// The noise bound: sigma (estimated or given, in mean edge lengths; 0 without a bound), the
-  /// root-mean-square move of the unbounded result in mean edge lengths, and the share of that
-  /// move kept (1 when the bound did not bind).
+  /// root-mean-square move of the unbounded result in mean edge lengths, the share of that
+  /// move kept (root mean square; 1 when the bound did not bind), and the vertices whose move
+  /// was held at noise_bound_vertex_factor x sigma.
   double noise_sigma = 0;
   double moved = 0;
   double kept = 1;
+  int held_vertices = 0;
   bool noise_bound_applied = false;  ///< the bound was checked (false: None, or nothing measurable)
 };
 
