@@ -207,8 +207,6 @@ caps=""; for p in "${panels[@]}"; do caps+="$(caption "$p" "$data/lion.off"),"; 
   --titles "clean lion,denoise (noise bound),denoise --noise none,noise K = 0.1,denoise of the noisy lion" \
   --captions "${caps%,}" -o "$out/noise_bound_lion.png" -q
 
-echo "gallery: $(ls "$out" | wc -l) images in $out"
-echo "Fig. 4 against the clean octahedron: noisy $(quality "$work/octa_noisy.off"), FPMD residue $(quality "$work/octa/octa_noisy_residue.ply")"
 
 # Tangential relaxation (docs/denoise.md): camel with noise K = 0.2 through `denoise` without
 # and with it, flat shaded: the in-surface noise the vertex update leaves tilts faces. Captions
@@ -221,3 +219,34 @@ caps=""; for p in "${panels[@]}"; do caps+="$(caption "$p" "$data/camel.off"),";
 "$M" render "${panels[@]}" --view 30,15 --size 1800x560 --flat --zoom 1.8 --no-colorbar \
   --titles "clean camel,noise K = 0.2,denoise --tangential 0,denoise (1 tangential step)" \
   --captions "${caps%,}" -o "$out/tangential_camel.png" -q
+
+# The noise bound's per-vertex hold (docs/denoise.md): blade (thinner than one edge length, with
+# slivers) with noise K = 0.05, where the reconstruction throws a few vertices far away; without
+# the hold the RMS bound pulls the whole result back to the noisy input. Turned a quarter about z
+# (x, y -> y, -x) to lie along the panels; captions against the clean mesh.
+"$M" noise "$data/blade.off" -o "$work/blade_n.off" --sigma 0.05 --seed 11 -q
+"$M" denoise "$work/blade_n.off" -o "$work/blade_free.off" --noise-vertex-factor 1000 -q 2>/dev/null
+"$M" denoise "$work/blade_n.off" -o "$work/blade_held.off" -q 2>/dev/null
+caps=""
+for m in "$data/blade.off" "$work/blade_n.off" "$work/blade_free.off" "$work/blade_held.off"; do
+  caps+="$(caption "$m" "$data/blade.off"),"
+  /usr/bin/python3 - "$m" "$work/$(basename "${m%.off}")_turned.off" <<'PY'
+import sys
+tok = open(sys.argv[1]).read().split()
+nv, nf = int(tok[1]), int(tok[2]); p = 4
+out = ["OFF", "%d %d 0" % (nv, nf)]
+for i in range(nv):
+    x, y, z = (float(t) for t in tok[p:p + 3]); p += 3
+    out.append("%.17g %.17g %.17g" % (y, -x, z))
+for f in range(nf):
+    k = int(tok[p]); out.append(" ".join(tok[p:p + k + 1])); p += k + 1
+open(sys.argv[2], "w").write("\n".join(out) + "\n")
+PY
+done
+"$M" render "$work/blade_turned.off" "$work/blade_n_turned.off" "$work/blade_free_turned.off" "$work/blade_held_turned.off" \
+  --columns 1 --view 0,30 --size 1800x1000 --flat --no-colorbar \
+  --titles "clean blade,noise K = 0.05,denoise without the per-vertex hold (--noise-vertex-factor 1000),denoise" \
+  --captions "${caps%,}" -o "$out/noise_bound_blade.png" -q
+
+echo "gallery: $(ls "$out" | wc -l) images in $out"
+echo "Fig. 4 against the clean octahedron: noisy $(quality "$work/octa_noisy.off"), FPMD residue $(quality "$work/octa/octa_noisy_residue.ply")"

@@ -66,6 +66,7 @@ std::string DenoiseOptions::validate() const {
 DenoiseOptions denoise_preset(DenoisePreset p) {
   DenoiseOptions o;
   if (p == DenoisePreset::Flat) {
+    o.fpmd.tau = 0.3;  // τ 0.6 measured no better on the planar models (docs/denoise.md)
     o.vertex_update_normal_iterations = 80;
     o.vertex_update_normal_sigma = 0.3;
     o.vertex_update_iterations = 80;
@@ -74,6 +75,7 @@ DenoiseOptions denoise_preset(DenoisePreset p) {
   if (p == DenoisePreset::Scan) {
     o.vertex_update_sigma_scale = 0;
     o.features = FeatureSource::None;
+    o.fpmd.tau = 0.3;
     o.reconstruction.mu = 3.0;  // bunny00's best; no one μ suits organic meshes (docs/denoise.md)
     o.vertex_update_iterations = 5;
     o.vertex_update_normal_iterations = 2;

@@ -36,18 +36,19 @@ enum class NoiseBound {
 };
 
 /// Defaults (the `cad` preset) differ from the paper's where measurement says so
-/// (docs/denoise.md; fandisk, K = 0.1): τ = 0.3 (the paper's CAD value), t = 0.6, λ = 1 (soft
-/// feature constraints that hold: residue correlation with the clean signal 0.92 instead of
-/// 0.81), weight floor 0.03, μ = 5 (with μ = 0.1 low-frequency errors of the residue move the
-/// whole surface; 5 rather than 3 from CAD meshes outside the quality table, docs/denoise.md
-/// "The reconstruction's μ"), and 20 vertex-update steps after the reconstruction (not in the paper:
-/// fandisk K = 0.1 4.46°/0.80e-3 without, 1.41°/0.33e-3 with, means of seeds 1-3).
+/// (docs/denoise.md; fandisk, K = 0.1): t = 0.6, λ = 1 (soft feature constraints that hold:
+/// residue correlation with the clean signal 0.92 instead of 0.81), weight floor 0.03, μ = 5 (with
+/// μ = 0.1 low-frequency errors of the residue move the whole surface), and 20 vertex-update steps
+/// after the reconstruction (not in the paper: fandisk K = 0.1 4.46°/0.80e-3 without,
+/// 1.41°/0.33e-3 with, means of seeds 1-3). τ = 0.6 is FPMD's default: the paper's CAD value 0.3
+/// is better for FPMD alone, 0.6 with the vertex update after it. μ and τ were chosen on CAD
+/// meshes outside the quality table (docs/denoise.md, "The reconstruction's μ and FPMD's τ").
 struct DenoiseOptions {
-  /// levels 3, t 0.6, τ 0.3, λ 1, weight floor 0.03 (see above)
+  /// levels 3, t 0.6, τ 0.6, λ 1, weight floor 0.03 (see above)
   FpmdOptions fpmd = [] {
     FpmdOptions o;
     o.t = 0.6;
-    o.tau = 0.3;
+    o.tau = 0.6;
     o.lambda = 1.0;
     o.weight_floor = 0.03;
     return o;
@@ -117,12 +118,12 @@ struct DenoiseOptions {
 
 /// Named parameter sets (measured in docs/denoise.md, means of seeds 1-3 at K = 0.1).
 /// `Cad`: the defaults above (sharp features detected). `Flat`: piecewise-planar CAD models
-/// (octahedron, cube): as `Cad`, with 80 vertex-update steps fitting normals filtered 80 times
-/// with the fixed range width 0.3, which flattens the low-frequency waviness the
-/// reconstruction leaves on planar faces (octahedron 0.72° with `Cad`, 0.21° with `Flat`) but
-/// bends curved patches (fandisk 1.41° -> 4.3°). `Scan`: organic, scanned surfaces without
-/// sharp features: no features, μ = 3, 5 vertex-update steps on normals filtered twice with the
-/// fixed range width 0.35 (bunny00, armadillo).
+/// (octahedron, cube): as `Cad` with τ = 0.3, and 80 vertex-update steps fitting normals
+/// filtered 80 times with the fixed range width 0.3, which flattens the low-frequency waviness
+/// the reconstruction leaves on planar faces (octahedron 0.72° with `Cad`, 0.21° with `Flat`)
+/// but bends curved patches (fandisk 1.41° -> 4.3°). `Scan`: organic, scanned surfaces without
+/// sharp features: no features, τ = 0.3, μ = 3, 5 vertex-update steps on normals filtered twice
+/// with the fixed range width 0.35 (bunny00, armadillo).
 enum class DenoisePreset { Cad, Flat, Scan };
 DenoiseOptions denoise_preset(DenoisePreset preset);
 /// "cad", "flat" or "scan"; throws InvalidInput otherwise.
