@@ -26,6 +26,14 @@ using namespace meshemd;
 
 namespace {
 
+// `clean` with isotropic Gaussian noise of sigma mean edge lengths (add_gaussian_noise).
+Mesh with_noise(const Mesh& clean, double sigma, std::uint64_t seed) {
+  NoiseOptions no;
+  no.sigma = sigma;
+  no.seed = seed;
+  return add_gaussian_noise(clean, no);
+}
+
 Mesh subdivided_octahedron() { return midpoint_subdivide(octahedron(), 5); }
 Mesh subdivided_cube() { return midpoint_subdivide(test::load("cube.off"), 5); }
 
@@ -209,10 +217,7 @@ TEST(Features, VotingFindsTheOctahedronEdgesUnderNoise) {
   EXPECT_EQ(truth.size(), 12u * 31u + 6u);  // 31 inner vertices on each of the 12 edges + corners
   for (double K : {0.05, 0.1, 0.2})
     for (std::uint64_t seed : {1, 2, 3}) {
-      NoiseOptions no;
-      no.sigma = K;
-      no.seed = seed;
-      const Mesh noisy = add_gaussian_noise(clean, no);
+      const Mesh noisy = with_noise(clean, K, seed);
       const FeatureScores s = compare_features(detect_features(noisy, t), truth);
       std::printf("  K = %.2f seed %d: precision %.3f recall %.3f (%d detected, %d true)\n", K, static_cast<int>(seed),
                   s.precision, s.recall, s.detected, s.reference);
@@ -282,10 +287,7 @@ TEST(NormalFilter, AGuideThatSplitsAtTheEdgesStopsAveragingAcrossThem) {
   // normals of each face of the octahedron only, and converge to that face's normal; unguided
   // bilateral passes, whose range weights see the noise, do not get close.
   const Mesh clean = subdivided_octahedron();
-  NoiseOptions no;
-  no.sigma = 0.3;
-  no.seed = 4;
-  const Mesh noisy = add_gaussian_noise(clean, no);
+  const Mesh noisy = with_noise(clean, 0.3, 4);
   const MeshTopology t = build_topology(noisy);
   const Eigen::MatrixXd C = face_normals(clean);
   auto mean_angle = [&](const Eigen::MatrixXd& N) {
@@ -363,10 +365,7 @@ TEST(Denoise, ACleanMeshStaysWhereItIs) {
 // at 6 sigma, and only them.
 TEST(Denoise, NoVertexMovesFurtherThanTheNoiseCouldHaveMovedIt) {
   const Mesh clean = test::load("blade.off");
-  NoiseOptions no;
-  no.sigma = 0.05;
-  no.seed = 11;
-  const Mesh noisy = add_gaussian_noise(clean, no);
+  const Mesh noisy = with_noise(clean, 0.05, 11);
   const double h = mean_edge_length(noisy);
   auto largest_move = [&](const Mesh& m) { return (m.V - noisy.V).rowwise().norm().maxCoeff() / h; };
   DenoiseOptions o = denoise_preset(DenoisePreset::Cad);
@@ -489,10 +488,7 @@ TEST(Features, MedianNormalDifferenceIsZeroWhenCleanAndLinearInSmallNoise) {
   EXPECT_LT(median_normal_difference(clean, t), 1e-12);
   double m[2];
   for (int k = 0; k < 2; ++k) {
-    NoiseOptions no;
-    no.sigma = 0.01 * (k + 1);
-    no.seed = 4;
-    m[k] = median_normal_difference(add_gaussian_noise(clean, no), t);
+    m[k] = median_normal_difference(with_noise(clean, 0.01 * (k + 1), 4), t);
   }
   EXPECT_GT(m[0], 0.0);
   EXPECT_NEAR(m[1] / m[0], 2.0, 0.1);
@@ -501,10 +497,7 @@ TEST(Features, MedianNormalDifferenceIsZeroWhenCleanAndLinearInSmallNoise) {
   const Mesh fandisk = test::load("fandisk.off");
   double used[2];
   for (int k = 0; k < 2; ++k) {
-    NoiseOptions no;
-    no.sigma = k == 0 ? 0.05 : 0.2;
-    no.seed = 1;
-    used[k] = denoise_fpmd(add_gaussian_noise(fandisk, no), DenoiseOptions()).vertex_update_sigma;
+    used[k] = denoise_fpmd(with_noise(fandisk, k == 0 ? 0.05 : 0.2, 1), DenoiseOptions()).vertex_update_sigma;
   }
   const DenoiseOptions d;
   EXPECT_GE(used[0], d.vertex_update_sigma_floor);
@@ -516,10 +509,7 @@ TEST(Denoise, LowersEaAndEvBelowTheNoisyInputAndBilateral) {
   std::vector<std::pair<std::string, Mesh>> meshes = {
       {"fandisk", test::load("fandisk.off")}, {"octahedron", subdivided_octahedron()}, {"cube", subdivided_cube()}};
   for (const auto& [name, clean] : meshes) {
-    NoiseOptions no;
-    no.sigma = 0.1;
-    no.seed = 3;
-    const Mesh noisy = add_gaussian_noise(clean, no);
+    const Mesh noisy = with_noise(clean, 0.1, 3);
     const QualityMetrics q0 = compare_meshes(noisy, clean);
     const DenoiseResult r = denoise_fpmd(noisy, DenoiseOptions{});
     const QualityMetrics q1 = compare_meshes(r.mesh, clean);
@@ -536,10 +526,7 @@ TEST(Denoise, LowersEaAndEvBelowTheNoisyInputAndBilateral) {
 
 TEST(Denoise, ScanPresetOnBunnyBeatsTheNoisyInputAndBilateral) {
   const Mesh clean = test::load("bunny00.off");
-  NoiseOptions no;
-  no.sigma = 0.1;
-  no.seed = 2;
-  const Mesh noisy = add_gaussian_noise(clean, no);
+  const Mesh noisy = with_noise(clean, 0.1, 2);
   const QualityMetrics q0 = compare_meshes(noisy, clean);
   const DenoiseResult r = denoise_fpmd(noisy, denoise_preset(DenoisePreset::Scan));
   EXPECT_TRUE(r.features.empty());
@@ -559,10 +546,7 @@ TEST(Denoise, FlatPresetFlattensPlanarModelsBetterThanCad) {
   EXPECT_EQ(parse_denoise_preset("flat"), DenoisePreset::Flat);
   for (const auto& [name, clean] : {std::pair<std::string, Mesh>{"octahedron", subdivided_octahedron()},
                                     std::pair<std::string, Mesh>{"cube", subdivided_cube()}}) {
-    NoiseOptions no;
-    no.sigma = 0.1;
-    no.seed = 1;
-    const Mesh noisy = add_gaussian_noise(clean, no);
+    const Mesh noisy = with_noise(clean, 0.1, 1);
     const QualityMetrics qc = compare_meshes(denoise_fpmd(noisy, denoise_preset(DenoisePreset::Cad)).mesh, clean);
     const QualityMetrics qf = compare_meshes(denoise_fpmd(noisy, denoise_preset(DenoisePreset::Flat)).mesh, clean);
     std::printf("  %s K 0.1 Ea/Ev*1e3: cad %.3f/%.4f  flat %.3f/%.4f\n", name.c_str(), qc.ea_degrees, qc.ev * 1e3,
