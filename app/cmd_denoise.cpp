@@ -373,7 +373,7 @@ Runner register_denoise(CLI::App& app) {
     Mesh out;
     timer.start("denoise");
     if (fpmd_method) {
-      if (o->method == "paper") o->d.vertex_update_iterations = o->d.tangential_iterations = 0;
+      if (o->method == "paper") o->d = paper_pipeline(o->d);
       if (o->method == "guided") o->d.vertex_update_normals = VertexUpdateNormals::Guided;
       const DenoiseResult res = denoise_fpmd(file.mesh, o->d, given);
       out = res.mesh;

@@ -580,7 +580,7 @@ PYBIND11_MODULE(meshemd, m) {
           if (passes) o.passes = *passes;
           if (vertex_update) o.vertex_update_iterations = *vertex_update;
           if (tangential) o.tangential_iterations = *tangential;
-          if (method == "paper") o.vertex_update_iterations = o.tangential_iterations = 0;
+          if (method == "paper") o = paper_pipeline(o);
           if (method == "guided") o.vertex_update_normals = VertexUpdateNormals::Guided;
           // noise: 'auto' (measured; 'paper': no bound), 'none', or sigma in mean edge lengths.
           if (py::isinstance<py::str>(noise)) {

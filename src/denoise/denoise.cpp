@@ -63,6 +63,12 @@ std::string DenoiseOptions::validate() const {
   return {};
 }
 
+DenoiseOptions paper_pipeline(DenoiseOptions o) {
+  o.vertex_update_iterations = 0;
+  o.tangential_iterations = 0;
+  return o;
+}
+
 DenoiseOptions denoise_preset(DenoisePreset p) {
   DenoiseOptions o;
   if (p == DenoisePreset::Flat) {
@@ -143,10 +149,9 @@ Eigen::MatrixXd updated_normals(const Mesh& m, const MeshTopology& t, const Eige
 // whole is too large: it is scaled to the RMS bound, which keeps a smooth move smooth (holding
 // the 13 % of clean lion's vertices that went further instead roughened it from 0.5 to 1.2
 // degrees), and any vertex still beyond the largest move is held there (docs/denoise.md).
-void apply_noise_bound(const Mesh& noisy, const MeshTopology& topology, const DenoiseOptions& o, DenoiseResult& res) {
-  if (noisy.num_vertices() == 0) return;
-  const double h = mean_edge_length(noisy);
-  if (!(h > 0)) return;
+void apply_noise_bound(const Mesh& noisy, const MeshTopology& topology, double h, const DenoiseOptions& o,
+                       DenoiseResult& res) {
+  if (noisy.num_vertices() == 0 || !(h > 0)) return;
   Eigen::MatrixXd D = res.mesh.V - noisy.V;
   const Eigen::VectorXd len = D.rowwise().norm();
   const auto n = static_cast<double>(len.size());
@@ -252,14 +257,15 @@ DenoiseResult denoise_fpmd(const Mesh& noisy, const DenoiseOptions& o, const std
       fit_vertices_to_normals(res.mesh, ops.topology, Nv, o.vertex_update_iterations);
     }
   }
-  apply_noise_bound(noisy, topology, o, res);
+  const double h = mean_edge_length(noisy, topology);  // the noisy mesh's: the faces never change
+  apply_noise_bound(noisy, topology, h, o, res);
   if (o.tangential_iterations > 0 && res.kept > 0) {
     // After the bound, which measures the move across the surface: the relaxation slides the
     // vertices along it, by the share of the move the bound kept (none on a clean mesh), each by
     // at most a few noise sigmas.
     const double sigma =
         res.noise_bound_applied ? res.noise_sigma : estimate_noise_level(noisy, topology, o.noise_level).sigma;
-    const double cap = o.tangential_max_move * sigma * mean_edge_length(noisy);
+    const double cap = o.tangential_max_move * sigma * h;
     if (cap > 0) {
       const Eigen::MatrixXd before = res.mesh.V;
       relax_tangentially(res.mesh, topology, o.tangential_iterations, o.tangential_step, is_feature, cap);
@@ -336,17 +342,11 @@ BilateralNormalResult denoise_bilateral_normal(const Mesh& noisy, const Bilatera
   if (o.tangential_iterations > 0) {
     // The features denoise_fpmd would hold: detected on the noisy mesh, as in its first pass.
     if (o.features == FeatureSource::Given) res.features = given;
-    if (o.features == FeatureSource::Auto)
-      res.features = o.feature_options.method == FeatureMethod::Voting
-                         ? voting_features(noisy, t,
-                                           filtered_face_normals(noisy, t, o.feature_options.normal_iterations,
-                                                                 o.feature_options.normal_sigma),
-                                           o.feature_options)
-                         : detect_features(noisy, t, o.feature_options);
+    if (o.features == FeatureSource::Auto) res.features = detect_features(noisy, t, o.feature_options);
     std::vector<char> fixed(static_cast<size_t>(noisy.num_vertices()), 0);
     mark_features(res.features, fixed);
-    const double cap =
-        o.tangential_max_move * estimate_noise_level(noisy, t, o.noise_level).sigma * mean_edge_length(noisy);
+    const NoiseLevel level = estimate_noise_level(noisy, t, o.noise_level);
+    const double cap = o.tangential_max_move * level.sigma * level.mean_edge;
     if (cap > 0) relax_tangentially(res.mesh, t, o.tangential_iterations, o.tangential_step, fixed, cap);
   }
   return res;

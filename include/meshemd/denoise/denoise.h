@@ -126,6 +126,10 @@ struct DenoiseOptions {
 /// with the fixed range width 0.35 (bunny00, armadillo).
 enum class DenoisePreset { Cad, Flat, Scan };
 DenoiseOptions denoise_preset(DenoisePreset preset);
+/// The paper's pipeline alone (§6.3, steps 1-5 of docs/denoise.md): `options` without the steps
+/// that are not in the paper, the vertex update and the tangential relaxation. (Its noise bound
+/// is the caller's choice: the CLI and Python turn it off unless a noise level is given.)
+DenoiseOptions paper_pipeline(DenoiseOptions options);
 /// "cad", "flat" or "scan"; throws InvalidInput otherwise.
 DenoisePreset parse_denoise_preset(const std::string& name);
 /// "cad", "flat" or "scan".
