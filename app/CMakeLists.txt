@@ -17,7 +17,6 @@ add_executable(meshemd_cli
   cmd_signal.cpp
   cmd_reconstruct.cpp
   cmd_decompose.cpp
-  cmd_filter.cpp
   cmd_transfer.cpp
   cmd_denoise.cpp
   cmd_generate.cpp

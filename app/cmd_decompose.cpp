@@ -1,52 +1,86 @@
-// meshemd decompose IN -o OUT.ply --method emd|fpmd|coords: EMD of the signal (Algorithm 1),
-// its feature-preserving decomposition (FPMD, Algorithm 2), or EMD of the coordinates (the
-// baseline of ref. [34]); with --meshes DIR, the meshes of Fig. 3.
+// meshemd decompose IN -o OUT.ply [--meshes DIR] and meshemd filter IN -o OUT --gains G | --preset
+// NAME: the front door's DecomposedSurface (meshemd/operations/filter.h) translated: the flags of
+// decomposition_parameters() and filter_parameters(), the outcome to files and the report.
 #include <filesystem>
 #include <memory>
 
 #include "cli_common.h"
 #include "commands.h"
-#include "meshemd/decompose/coordinate_emd.h"
-#include "meshemd/decompose/fpmd.h"
-#include "meshemd/denoise/features.h"
+#include "front_door.h"
 #include "meshemd/errors.h"
-#include "meshemd/filter/filter.h"
-#include "meshemd/operators/signal.h"
+#include "meshemd/operations/filter.h"
 
 namespace meshemd::cli {
 
+namespace {
+
+// Progress of the decomposition on the timer (a terminal's stderr).
+DecompositionProgress progress_of(StageTimer& timer) {
+  return [&timer](const std::string& stage, int level, int iteration, double value) {
+    if (level == 0) {
+      timer.start(stage);
+    } else if (timer.showing()) {
+      timer.note(stage == "emd"
+                     ? "IMF " + std::to_string(level) + ", sifting " + std::to_string(iteration) + ", SD " +
+                           std::to_string(value)
+                     : "level " + std::to_string(level) + ": " + std::to_string(static_cast<int>(value)) + " maxima");
+    }
+  };
+}
+
+nlohmann::json settings_json(const std::vector<std::pair<std::string, std::string>>& settings) {
+  nlohmann::json p = nlohmann::json::object();
+  for (const auto& [name, value] : settings) p[name] = value;
+  return p;
+}
+
+void decomposition_report(nlohmann::json& r, const DecomposedSurface& s) {
+  r["parameters"] = settings_json(s.settings());
+  if (s.method() == "coords") {
+    const CoordinateDecomposition& d = s.coordinates();
+    r["decomposition"] = {{"x", decomposition_json(d.axis[0])},
+                          {"y", decomposition_json(d.axis[1])},
+                          {"z", decomposition_json(d.axis[2])}};
+  } else {
+    r["decomposition"] = decomposition_json(s.decomposition());
+  }
+  if (s.method() == "fpmd") {
+    r["feature_vertices"] = s.features().size();
+    r["held_vertices"] = s.held_vertices().size();
+  }
+}
+
+}  // namespace
+
 Runner register_decompose(CLI::App& app) {
   struct Opts {
-    std::string input, output, method = "emd", meshes, features = "auto";
-    EmdOptions emd;
-    FpmdOptions fpmd;
-    ReconstructionFlags rec;
+    std::string input, output, meshes;
     CommonOptions common;
+    std::shared_ptr<ParameterFlags> flags;
   };
   auto o = std::make_shared<Opts>();
-  CLI::App* cmd = app.add_subcommand("decompose", "Decompose the signal into IMFs + residue (Algorithm 1)");
+  CLI::App* cmd = app.add_subcommand("decompose", "Decompose the signal into IMFs + residue (Algorithm 1 or 2)");
   cmd->add_option("input", o->input, "Input mesh")->required();
-  cmd->add_option("-o,--output", o->output, "Output .ply with fields signal, imf1..K, residue")->required();
-  cmd->add_option("--method", o->method,
-                  "emd: EMD of the signal s; fpmd: feature-preserving decomposition of s (Algorithm 2); "
-                  "coords: EMD of x, y, z (ref. [34])")
-      ->check(CLI::IsMember({"emd", "fpmd", "coords"}))
-      ->capture_default_str();
-  add_fpmd_options(cmd, o->fpmd, o->features);
+  cmd->add_option("-o,--output", o->output, "Output .ply with fields signal, imf1..K, residue (fpmd: + feature)")
+      ->required();
+  o->flags = add_parameters(cmd, decomposition_parameters());
   cmd->add_option("--meshes", o->meshes,
                   "Folder for the meshes of each IMF plus the residue, and of the residue (Fig. 3)");
-  add_emd_options(cmd, o->emd);
-  add_reconstruction_options(cmd, o->rec);
   add_common_options(cmd, o->common, true);
   return [o]() {
-    check_valid(o->emd.validate());
-    // Every output before any work: the fields mesh and, with --meshes, one mesh per IMF (at
-    // most --levels) and the residue's, all written at the end or none.
+    const Arguments args = arguments_of(*o->flags);
+    // Every output before any work: the fields mesh and, with --meshes, one mesh per level and
+    // the residue's, all written at the end or none.
     const std::string stem = stem_of(o->input);
     auto level_mesh = [&](const std::string& name) {
       return (std::filesystem::path(o->meshes) / (stem + "_" + name + ".ply")).string();
     };
-    const std::string prefix = o->method == "coords" ? "coords_" : "";
+    std::string method = "emd";
+    int levels = 3;
+    if (const Value* v = find_argument(args, "method")) method = std::get<std::string>(*v);
+    if (const Value* v = find_argument(args, "levels"))
+      levels = static_cast<int>(integer_value(find_parameter(decomposition_parameters(), "levels"), *v));
+    const std::string prefix = method == "coords" ? "coords_" : "";
     std::vector<std::string> outputs{o->output};
     if (!o->meshes.empty()) {
       std::error_code ec;
@@ -54,110 +88,144 @@ Runner register_decompose(CLI::App& app) {
         throw IOError(o->meshes + ": is a file, not a folder (--meshes)");
       std::filesystem::create_directories(o->meshes, ec);  // as mkdir -p
       if (ec) throw IOError(o->meshes + ": cannot create the folder (" + ec.message() + ")");
-      for (int k = 1; k <= o->emd.levels; ++k) outputs.push_back(level_mesh(prefix + "imf" + std::to_string(k)));
+      for (int k = 1; k <= levels; ++k) outputs.push_back(level_mesh(prefix + "imf" + std::to_string(k)));
       outputs.push_back(level_mesh(prefix + "residue"));
     }
     require_ply_output(o->output);  // (the level meshes are PLY by name)
-    check_outputs(outputs, {o->input, features_file(o->features)});
+    std::vector<std::string> inputs = files_of(*o->flags);
+    inputs.push_back(o->input);
+    check_outputs(outputs, inputs);
     StagedOutputs staged;
-    check_valid(o->emd.validate());
-    o->fpmd.levels = o->emd.levels;
-    check_valid(o->fpmd.validate());
-    const ReconstructionOptions ro = o->rec.parsed_options();
-    const ReconstructionTarget target = o->rec.parsed_target();
     StageTimer timer = make_timer(o->common);
     timer.start("read");
     const MeshFile file = read_input(o->input);
     const Mesh& mesh = file.mesh;
-    timer.start("operators");
-    const SurfaceOperators ops = build_surface_operators(mesh);
-    SignalOptions so;
-    so.boundary_rows = ro.boundary_rows;
-    WriteOptions wo;
-    wo.binary = !o->common.ascii;
     nlohmann::json r = start_report("decompose", o->input, file);
     r["output"] = o->output;
-    r["parameters"] = {{"method", o->method},
-                       {"levels", o->emd.levels},
-                       {"sd", o->emd.sd_threshold},
-                       {"max_sift", o->emd.max_sift},
-                       {"reconstruction", o->rec.json()}};
-    if (o->method == "fpmd")
-      r["parameters"].update(
-          {{"t", o->fpmd.t}, {"tau", o->fpmd.tau}, {"lambda", o->fpmd.lambda}, {"features", o->features}});
-    if (o->method == "fpmd") r["parameters"].update(fpmd_readings_json(o->fpmd));
-    if (o->method == "emd" || o->method == "fpmd") {
-      timer.start("signal");
-      const Eigen::VectorXd s = mean_curvature_signal(ops, mesh.V, so);
-      Decomposition d;
-      DecompositionContext context;  // the envelopes' analysis, for the reconstruction of --meshes
-      std::vector<int> features;
-      if (o->method == "emd") {
-        timer.start("emd");
-        d = emd(ops, s, o->emd, emd_progress(timer), &context);
-      } else {
-        timer.start("features");
-        features = feature_vertices(mesh, ops.topology, o->features);
-        timer.start("fpmd");
-        d = fpmd(ops, s, features, o->fpmd, fpmd_progress(timer), &context);
-        r["feature_vertices"] = features.size();
-      }
-      timer.start("write");
-      wo.fields = {{"signal", s}};
-      for (size_t k = 0; k < d.imfs.size(); ++k) wo.fields.push_back({"imf" + std::to_string(k + 1), d.imfs[k]});
-      wo.fields.push_back({"residue", d.residue});
-      if (o->method == "fpmd") {
-        Eigen::VectorXd mark = Eigen::VectorXd::Zero(mesh.num_vertices());
-        for (int v : features) mark[v] = 1;
-        wo.fields.push_back({"feature", mark});
-      }
-      show_field(wo, o->common, "signal");
-      staged.write_mesh(o->output, mesh, wo);
-      if (!o->meshes.empty()) {
-        timer.start("reconstruct");
-        const SurfaceReconstructor rec(mesh, ops, ro, &context);
-        auto write_signal_mesh = [&](const Eigen::VectorXd& sig, const std::string& name) {
-          WriteOptions mw = wo;
-          mw.fields = {{"signal", sig}};
-          show_field(mw, o->common, "signal");
-          staged.write_mesh(level_mesh(name), Mesh{rec.reconstruct(sig, target), mesh.F}, mw);
-        };
-        for (size_t k = 0; k < d.imfs.size(); ++k)
-          write_signal_mesh(d.imfs[k] + d.residue, "imf" + std::to_string(k + 1));
-        write_signal_mesh(d.residue, "residue");
-      }
-      r["decomposition"] = decomposition_json(d);
-    } else {
-      timer.start("emd");
-      const CoordinateDecomposition d = emd_coordinates(ops, mesh.V, o->emd, emd_progress(timer));
-      timer.start("write");
+    const DecomposedSurface s(mesh, args, progress_of(timer));
+    decomposition_report(r, s);
+    timer.start("write");
+    WriteOptions wo;
+    wo.binary = !o->common.ascii;
+    if (s.method() == "coords") {
+      const CoordinateDecomposition& d = s.coordinates();
       const char* axis = "xyz";
-      wo.fields.clear();
       for (int c = 0; c < 3; ++c) {
         const Decomposition& a = d.axis[static_cast<size_t>(c)];
         for (size_t k = 0; k < a.imfs.size(); ++k)
           wo.fields.push_back({std::string(1, axis[c]) + "_imf" + std::to_string(k + 1), a.imfs[k]});
         wo.fields.push_back({std::string(1, axis[c]) + "_residue", a.residue});
       }
-      staged.write_mesh(o->output, mesh, wo);
-      if (!o->meshes.empty()) {
-        const int K = d.levels();
+    } else {
+      const Decomposition& d = s.decomposition();
+      wo.fields = {{"signal", s.signal()}};
+      for (size_t k = 0; k < d.imfs.size(); ++k) wo.fields.push_back({"imf" + std::to_string(k + 1), d.imfs[k]});
+      wo.fields.push_back({"residue", d.residue});
+      if (s.method() == "fpmd") {
+        Eigen::VectorXd mark = Eigen::VectorXd::Zero(mesh.num_vertices());
+        for (int v : s.features()) mark[v] = 1;
+        wo.fields.push_back({"feature", mark});
+      }
+      show_field(wo, o->common, "signal");
+    }
+    staged.write_mesh(o->output, mesh, wo);
+    if (!o->meshes.empty()) {
+      timer.start("reconstruct");
+      for (const auto& [name, mesh_and_signal] : s.level_meshes()) {
         WriteOptions mw;
         mw.binary = wo.binary;
-        const Eigen::MatrixXd R = coordinate_residue(d, K);
-        for (int k = 1; k <= K; ++k) {
-          Eigen::MatrixXd V = R;
-          for (int c = 0; c < 3; ++c) V.col(c) += d.axis[static_cast<size_t>(c)].imfs[static_cast<size_t>(k - 1)];
-          staged.write_mesh(level_mesh("coords_imf" + std::to_string(k)), Mesh{V, mesh.F}, mw);
+        if (mesh_and_signal.second.size()) {
+          mw.fields = {{"signal", mesh_and_signal.second}};
+          show_field(mw, o->common, "signal");
         }
-        staged.write_mesh(level_mesh("coords_residue"), Mesh{R, mesh.F}, mw);
+        staged.write_mesh(level_mesh(prefix + name), Mesh{mesh_and_signal.first, mesh.F}, mw);
       }
-      r["decomposition"] = {{"x", decomposition_json(d.axis[0])},
-                            {"y", decomposition_json(d.axis[1])},
-                            {"z", decomposition_json(d.axis[2])}};
     }
     staged.commit();  // every output written: now into place
     timer.stop();
+    add_timings(r, timer);
+    if (o->common.json) emit(r);
+    return 0;
+  };
+}
+
+Runner register_filter(CLI::App& app) {
+  struct Opts {
+    std::string input, output, region_field;
+    CommonOptions common;
+    std::shared_ptr<ParameterFlags> decomposition, filter;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* cmd = app.add_subcommand("filter", "Scale IMFs by gains and rebuild the surface (Eq. 19)");
+  cmd->add_option("input", o->input, "Input mesh")->required();
+  cmd->add_option("-o,--output", o->output,
+                  "Output mesh; with several filters, OUT's stem gets _1, _2, ... in the order given")
+      ->required();
+  o->decomposition = add_parameters(cmd, decomposition_parameters(), {"target"});
+  o->filter = add_parameters(cmd, filter_parameters(), {"region_weights"});
+  cmd->add_option("--region-field", o->region_field, "Region weights in [0,1] from a PLY field: FILE.ply:NAME");
+  add_common_options(cmd, o->common, true);
+  return [o]() {
+    const Arguments dargs = arguments_of(*o->decomposition);
+    Arguments fargs = arguments_of(*o->filter);
+    // (the filter's --target is the decomposition's too: its reconstruction's)
+    int filters = 0;
+    for (const Argument& a : fargs) filters += a.name == "gains" || a.name == "preset";
+    std::vector<std::string> outputs;
+    if (filters <= 1) {
+      outputs.push_back(o->output);
+    } else {
+      const std::filesystem::path p(o->output);
+      for (int i = 0; i < filters; ++i)
+        outputs.push_back(
+            (p.parent_path() / (p.stem().string() + "_" + std::to_string(i + 1) + p.extension().string())).string());
+    }
+    const std::string region_file =
+        o->region_field.empty() ? std::string() : o->region_field.substr(0, o->region_field.rfind(':'));
+    std::vector<std::string> inputs = files_of(*o->decomposition);
+    for (const std::string& f : files_of(*o->filter)) inputs.push_back(f);
+    inputs.push_back(o->input);
+    inputs.push_back(region_file);
+    check_outputs(outputs, inputs);
+    StagedOutputs staged;
+    StageTimer timer = make_timer(o->common);
+    timer.start("read");
+    const MeshFile file = read_input(o->input);
+    const Mesh& mesh = file.mesh;
+    if (!o->region_field.empty()) {  // the field's values are the region's weights
+      const size_t colon = o->region_field.rfind(':');
+      if (colon == std::string::npos) throw InvalidInput("--region-field expects FILE.ply:NAME");
+      const MeshFile wf = read_input(region_file, false);
+      if (wf.mesh.num_vertices() != mesh.num_vertices())
+        throw InvalidInput(region_file + ": vertex count differs from " + o->input);
+      const Eigen::VectorXd w = wf.field(o->region_field.substr(colon + 1)).values;
+      fargs.push_back({"region_weights", std::vector<double>(w.data(), w.data() + w.size())});
+    }
+    nlohmann::json r = start_report("filter", o->input, file);
+    const DecomposedSurface s(mesh, dargs, progress_of(timer));
+    decomposition_report(r, s);
+    timer.start("filter");
+    const std::vector<FilterResult> results = s.filter(fargs);
+    WriteOptions wo;
+    wo.binary = !o->common.ascii;
+    nlohmann::json list = nlohmann::json::array();
+    for (size_t i = 0; i < results.size(); ++i) {
+      const FilterResult& f = results[i];
+      WriteOptions fw = wo;
+      if (format_from_path(outputs[i]) == MeshFormat::PLY && f.signal.size()) {
+        fw.fields = {{"signal", f.signal}};
+        show_field(fw, o->common, "signal");
+      }
+      staged.write_mesh(outputs[i], Mesh{f.V, mesh.F}, fw);
+      list.push_back({{"filter", f.name},
+                      {"gains", f.gains},
+                      {"output", outputs[i]},
+                      {"mean_displacement_edges", f.mean_displacement},
+                      {"cg_iterations", f.cg_iterations}});
+    }
+    staged.commit();  // every output written: now into place
+    timer.stop();
+    r["filters"] = list;
     add_timings(r, timer);
     if (o->common.json) emit(r);
     return 0;

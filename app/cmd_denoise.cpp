@@ -266,13 +266,10 @@ Runner register_denoise(CLI::App& app) {
   o->flags = add_parameters(cmd, denoise_parameters());
   add_common_options(cmd, o->common, true);
   return [o]() {
+    std::vector<std::string> inputs = files_of(*o->flags);  // a vertex-list file is an input too
+    inputs.push_back(o->input);
+    check_output(o->output, inputs);
     const Arguments args = arguments_of(*o->flags);
-    std::string features_path;  // a vertex-list file is an input too
-    for (const auto& f : o->flags->flags)
-      if (f.parameter->name == "features" && !f.values.empty() && f.values.back() != "auto" &&
-          f.values.back() != "none")
-        features_path = f.values.back();
-    check_output(o->output, {o->input, features_path});
     StageTimer timer = make_timer(o->common);
     timer.start("read");
     const MeshFile file = read_input(o->input);

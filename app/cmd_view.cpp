@@ -15,7 +15,9 @@
 
 #include "cli_common.h"
 #include "commands.h"
+#include "front_door.h"
 #include "meshemd/errors.h"
+#include "meshemd/operations/filter.h"
 #include "view/server.h"
 #include "view/session.h"
 
@@ -108,9 +110,7 @@ Runner register_view(CLI::App& app) {
     std::string input, host = "127.0.0.1", assets;
     int port = 8080;
     bool allow_remote = false;
-    double blend_width = 5.0;
-    EmdOptions emd;
-    ReconstructionFlags rec;
+    std::shared_ptr<ParameterFlags> decomposition, filter;
     CommonOptions common;
   };
   auto o = std::make_shared<Opts>();
@@ -122,10 +122,10 @@ Runner register_view(CLI::App& app) {
   cmd->add_flag("--allow-remote", o->allow_remote,
                 "Allow a --host that other machines can reach (the page has no authentication)");
   cmd->add_option("--assets", o->assets, "The viewer's folder (index.html, src/, node_modules/three)");
-  cmd->add_option("--blend-width", o->blend_width, "Default width of a painted region's blend, in mean edge lengths")
-      ->capture_default_str();
-  add_emd_options(cmd, o->emd);
-  add_reconstruction_options(cmd, o->rec);
+  o->decomposition = add_parameters(cmd, decomposition_parameters());
+  // A painted region's blend, unless the page gives one.
+  static const std::vector<Parameter> region_defaults{find_parameter(filter_parameters(), "blend_width")};
+  o->filter = add_parameters(cmd, region_defaults);
   add_common_options(cmd, o->common, false);
   return [o]() {
     // The options, before the mesh is read; then the input; then the page's files.
@@ -140,15 +140,11 @@ Runner register_view(CLI::App& app) {
     so.allow_remote = o->allow_remote;
     so.assets = assets_folder(o->assets);
     so.name = download_name(o->input);
-    check_valid(o->emd.validate());
     view::SessionOptions opts;
-    opts.emd = o->emd;
-    opts.reconstruction = o->rec.parsed_options();
-    opts.target = o->rec.parsed_target();
-    check_valid(opts.reconstruction.validate());
-    if (!(o->blend_width >= 0) || o->blend_width > view::kMaxBlendWidth)
-      throw InvalidInput("--blend-width must be from 0 to 1000 (mean edge lengths)");
-    opts.blend_width = o->blend_width;
+    opts.decomposition = arguments_of(*o->decomposition);
+    opts.filter_defaults = arguments_of(*o->filter);
+    check_arguments(decomposition_parameters(), opts.decomposition);
+    check_arguments(filter_parameters(), opts.filter_defaults);
     opts.execution = run_context().policy;  // the HTTP threads run under the tool's policy too
 
     StageTimer timer = make_timer(o->common);

@@ -26,6 +26,7 @@ std::shared_ptr<ParameterFlags> add_parameters(CLI::App* cmd, const std::vector<
       for (const std::string& c : p.choices) list += (list.empty() ? "" : ", ") + c;
       help += " {" + list + (p.also_indices ? ", or a vertex-list FILE" : "") + "}";
     }
+    if (p.kind == ValueKind::Indices) help += " (a vertex-list FILE)";
     const bool preset_default = p.default_text.rfind("from the preset", 0) == 0;
     flags->flags.push_back(f);
     ParameterFlags::Flag& slot = flags->flags.back();
@@ -36,13 +37,14 @@ std::shared_ptr<ParameterFlags> add_parameters(CLI::App* cmd, const std::vector<
     } else {
       if (p.kind == ValueKind::Flag) help += " {on, off}";
       slot.option = cmd->add_option(flag_of(p.name), slot.values, help);
-      const char* type = p.kind == ValueKind::Integer ? "INT"
-                         : p.kind == ValueKind::Real  ? "NUMBER"
-                         : p.kind == ValueKind::Flag  ? "on|off"
-                         : p.kind == ValueKind::Reals ? "LIST"
-                         : p.also_indices             ? "NAME|FILE"
-                         : p.also_real                ? "NAME|NUMBER"
-                                                      : "NAME";
+      const char* type = p.kind == ValueKind::Integer   ? "INT"
+                         : p.kind == ValueKind::Real    ? "NUMBER"
+                         : p.kind == ValueKind::Flag    ? "on|off"
+                         : p.kind == ValueKind::Reals   ? "LIST"
+                         : p.kind == ValueKind::Indices ? "FILE"
+                         : p.also_indices               ? "NAME|FILE"
+                         : p.also_real                  ? "NAME|NUMBER"
+                                                        : "NAME";
       slot.option->type_name(type);
       if (!p.default_text.empty()) slot.option->default_str(p.default_text);
       if (!p.repeatable) slot.option->expected(1);
@@ -68,7 +70,7 @@ Arguments arguments_of(const ParameterFlags& flags) {
       if (next[k] >= f.values.size()) continue;
       const std::string& v = f.values[next[k]++];
       const bool keyword = std::find(p.choices.begin(), p.choices.end(), v) != p.choices.end();
-      if (p.also_indices && !keyword) {
+      if ((p.also_indices && !keyword) || p.kind == ValueKind::Indices) {
         args.push_back({p.name, read_vertex_list(v)});  // a vertex-list FILE
       } else {
         args.push_back({p.name, v});
@@ -76,6 +78,18 @@ Arguments arguments_of(const ParameterFlags& flags) {
     }
   }
   return args;
+}
+
+std::vector<std::string> files_of(const ParameterFlags& flags) {
+  std::vector<std::string> files;
+  for (const ParameterFlags::Flag& f : flags.flags) {
+    const Parameter& p = *f.parameter;
+    for (const std::string& v : f.values)
+      if (p.kind == ValueKind::Indices ||
+          (p.also_indices && std::find(p.choices.begin(), p.choices.end(), v) == p.choices.end()))
+        files.push_back(v);
+  }
+  return files;
 }
 
 std::string cli_message(const InvalidArgument& e) { return e.spelled(flag_of(e.parameter())); }

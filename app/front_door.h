@@ -29,13 +29,15 @@ struct ParameterFlags {
 
 // Adds one flag per parameter (except those named in `skip`, which the command declares itself).
 // A Flag parameter that is on by default is --no-NAME, off by default --NAME, and one whose
-// default a preset sets takes on|off. A parameter whose value may be vertex indices
-// (`also_indices`) takes a keyword or a vertex-list FILE.
+// default a preset sets takes on|off. A parameter of vertex indices takes a vertex-list FILE
+// (`also_indices`: a keyword or a FILE).
 std::shared_ptr<ParameterFlags> add_parameters(CLI::App* cmd, const std::vector<Parameter>& parameters,
                                                const std::vector<std::string>& skip = {});
 
 // The arguments given, in the order given (vertex-list files read into indices).
 Arguments arguments_of(const ParameterFlags& flags);
+// The files the flags name (vertex lists): inputs of the command, never written.
+std::vector<std::string> files_of(const ParameterFlags& flags);
 
 // "--noise-factor must be ..." for the library's InvalidArgument on noise_factor.
 std::string cli_message(const InvalidArgument& e);

@@ -70,9 +70,7 @@ void BM_ViewFilterSession(benchmark::State& state) {
   double gain = 0;
   for (auto _ : state) {
     gain = gain > 2 ? 0 : gain + 0.5;  // a different filter each time
-    view::FilterRequest r;
-    r.gains = {gain, 1, 1};
-    benchmark::DoNotOptimize(v.session->filter(r).data());
+    benchmark::DoNotOptimize(v.session->filter({{"gains", std::vector<double>{gain, 1, 1}}}).data());
   }
   state.counters["vertices"] = v.session->input().num_vertices();
 }

@@ -13,12 +13,14 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "meshemd/meshemd.h"
 #include "meshemd/operations/denoise.h"
+#include "meshemd/operations/filter.h"
 #include "meshemd/operations/parameters.h"
 
 namespace py = pybind11;
@@ -101,17 +103,6 @@ Eigen::VectorXd field(const py::handle& h, Eigen::Index n, const char* what) {
   return v;
 }
 
-std::vector<double> gains_of(const py::handle& h, const char* what) {
-  std::vector<double> g;
-  for (const py::handle x : h) {
-    const double v = py::cast<double>(x);
-    if (!std::isfinite(v)) throw InvalidInput(std::string(what) + " contains NaN or Inf");
-    g.push_back(v);
-  }
-  if (g.empty()) throw InvalidInput(std::string(what) + " is empty");
-  return g;
-}
-
 // ---- NumPy out -----------------------------------------------------------------------------
 
 py::array_t<double> out_positions(const Eigen::MatrixXd& V) {
@@ -150,166 +141,6 @@ ReconstructionOptions reconstruction_options(double mu, double nu, const std::st
 }
 
 // ---- The Decomposition object: results and the state that later filters reuse ------------
-
-class PyDecomposition {
- public:
-  PyDecomposition(Mesh mesh, const std::string& method, const EmdOptions& eo, const FpmdOptions& fo,
-                  const std::optional<std::vector<int>>& given_features, ReconstructionOptions ro,
-                  ReconstructionTarget target, const SignalOptions& so, const py::object& progress)
-      : mesh_(std::move(mesh)), method_(method), ro_(std::move(ro)), target_(target) {
-    ops_ = std::make_unique<SurfaceOperators>(build_surface_operators(mesh_));
-    signal_ = mean_curvature_signal(*ops_, mesh_.V, so);
-    // Progress callbacks run on this thread with the GIL taken for the call.
-    EmdProgress emd_progress;
-    FpmdProgress fpmd_progress;
-    if (!progress.is_none()) {
-      emd_progress = [&progress](int imf, int iteration, double sd) {
-        py::gil_scoped_acquire gil;
-        progress("sift", imf, iteration, sd);
-      };
-      fpmd_progress = [&progress](int level, int maxima, int minima) {
-        py::gil_scoped_acquire gil;
-        progress("level", level, maxima, minima);
-      };
-    }
-    if (method == "emd") {
-      d_ = emd(*ops_, signal_, eo, emd_progress, &context_);
-    } else if (method == "fpmd") {
-      features_ = given_features ? *given_features : detect_features(mesh_, ops_->topology);
-      for (int v : features_)
-        if (v < 0 || v >= mesh_.num_vertices())
-          throw InvalidInput("features: vertex " + std::to_string(v) + " is out of range");
-      d_ = fpmd(*ops_, signal_, features_, fo, fpmd_progress, &context_);
-    } else if (method == "coords") {
-      coords_ = emd_coordinates(*ops_, mesh_.V, eo, emd_progress);
-    } else {
-      throw InvalidInput("method must be 'emd', 'fpmd' or 'coords', not '" + method + "'");
-    }
-  }
-
-  const std::string& method() const { return method_; }
-  int levels() const { return method_ == "coords" ? coords_.levels() : static_cast<int>(d_.imfs.size()); }
-
-  py::array_t<double> signal() const { return out_field(signal_); }
-  py::array_t<double> imfs() const {
-    need_signal_decomposition("imfs");
-    const Eigen::Index n = mesh_.num_vertices();
-    py::array_t<double> a({static_cast<Eigen::Index>(d_.imfs.size()), n});
-    for (size_t k = 0; k < d_.imfs.size(); ++k)
-      Eigen::Map<Eigen::VectorXd>(a.mutable_data() + static_cast<Eigen::Index>(k) * n, n) = d_.imfs[k];
-    return a;
-  }
-  py::array_t<double> residue() const {
-    need_signal_decomposition("residue");
-    return out_field(d_.residue);
-  }
-  py::array_t<std::int64_t> features() const { return out_indices(features_); }
-  py::dict stats() const {
-    py::dict r;
-    r["stop_reason"] = d_.stop_reason;
-    py::list levels;
-    for (const ImfStats& s : d_.stats) {
-      py::dict l;
-      l["sifting_iterations"] = s.sifting_iterations;
-      l["final_sd"] = s.final_sd;
-      l["maxima"] = s.maxima;
-      l["minima"] = s.minima;
-      l["energy"] = s.energy;
-      levels.append(l);
-    }
-    r["levels"] = levels;
-    return r;
-  }
-
-  py::array_t<double> reconstruct(const py::handle& s_new, const std::optional<std::string>& target) {
-    need_signal_decomposition("reconstruct");
-    const Eigen::VectorXd s = field(s_new, mesh_.num_vertices(), "s_new");
-    const ReconstructionTarget t = target ? parse_reconstruction_target(*target) : target_;
-    Eigen::MatrixXd V;
-    {
-      py::gil_scoped_release release;
-      V = reconstructor().reconstruct(s, t);
-    }
-    return out_positions(V);
-  }
-
-  py::array_t<double> filter(const py::handle& gains) {
-    const std::vector<double> g = gains_of(gains, "gains");
-    if (method_ == "coords") return out_positions(apply_gains(coords_, g));
-    const Eigen::VectorXd s = apply_gains(d_, g);
-    Eigen::MatrixXd V;
-    {
-      py::gil_scoped_release release;
-      V = reconstructor().reconstruct(s, target_);
-    }
-    return out_positions(V);
-  }
-
-  py::array_t<double> filter_region(const py::handle& gains, const py::handle& weights,
-                                    const py::object& outside_gains) {
-    const std::vector<double> in = gains_of(gains, "gains");
-    const std::vector<double> out =
-        outside_gains.is_none() ? std::vector<double>(in.size(), 1.0) : gains_of(outside_gains, "outside_gains");
-    const Eigen::VectorXd w = field(weights, mesh_.num_vertices(), "weights");
-    if ((w.array() < 0).any() || (w.array() > 1).any()) throw InvalidInput("weights must lie in [0, 1]");
-    const Eigen::MatrixXd G = blend_gains(w, in, out);
-    if (method_ == "coords") return out_positions(apply_local_gains(coords_, G));
-    const Eigen::VectorXd s = apply_local_gains(d_, G);
-    Eigen::MatrixXd V;
-    {
-      py::gil_scoped_release release;
-      V = reconstructor().reconstruct(s, target_);
-    }
-    return out_positions(V);
-  }
-
-  // Numeric factorisations of the reconstruction's system so far (0 before the first
-  // reconstruction, then 1 however many follow).
-  std::int64_t factorizations() const { return reconstructor_ ? reconstructor_->factorizations() : 0; }
-
- private:
-  void need_signal_decomposition(const char* what) const {
-    if (method_ == "coords")
-      throw InvalidInput(std::string(what) + " is not available for method 'coords' (it decomposes x, y, z)");
-  }
-  SurfaceReconstructor& reconstructor() {
-    if (!reconstructor_) reconstructor_ = std::make_unique<SurfaceReconstructor>(mesh_, *ops_, ro_, &context_);
-    return *reconstructor_;
-  }
-
-  Mesh mesh_;
-  std::string method_;
-  ReconstructionOptions ro_;
-  ReconstructionTarget target_;
-  std::unique_ptr<SurfaceOperators> ops_;
-  Eigen::VectorXd signal_;
-  Decomposition d_;
-  CoordinateDecomposition coords_;
-  DecompositionContext context_;
-  std::vector<int> features_;
-  std::unique_ptr<SurfaceReconstructor> reconstructor_;
-};
-
-std::optional<std::vector<int>> features_argument(const py::object& features, Eigen::Index n) {
-  if (features.is_none()) return std::vector<int>{};
-  if (py::isinstance<py::str>(features)) {
-    const std::string s = py::cast<std::string>(features);
-    if (s == "auto") return std::nullopt;
-    if (s == "none") return std::vector<int>{};
-    throw InvalidInput("features must be 'auto', 'none', None or an array of vertex indices, not '" + s + "'");
-  }
-  py::array a = py::array::ensure(features);
-  if (!a || (a.dtype().kind() != 'i' && a.dtype().kind() != 'u') || a.ndim() != 1)
-    throw InvalidInput("features must be a 1-D integer array of vertex indices");
-  auto d = py::array_t<std::int64_t, py::array::forcecast>::ensure(a);
-  std::vector<int> v;
-  for (py::ssize_t k = 0; k < d.shape(0); ++k) {
-    const std::int64_t x = d.at(k);
-    if (x < 0 || x >= n) throw InvalidInput("features: vertex " + std::to_string(x) + " is out of range");
-    v.push_back(static_cast<int>(x));
-  }
-  return v;
-}
 
 // ---- The front door's parameters (meshemd/operations/parameters.h) -------------------------
 
@@ -387,6 +218,110 @@ std::string parameters_doc(const std::vector<Parameter>& parameters) {
   }
   return doc;
 }
+
+class PyDecomposition {
+ public:
+  PyDecomposition(Mesh mesh, const Arguments& args, const ExecutionPolicy& execution, const py::object& progress)
+      : execution_(execution) {
+    // Progress callbacks run on this thread with the GIL taken for the call.
+    DecompositionProgress report;
+    if (!progress.is_none())
+      report = [&progress](const std::string& stage, int level, int iteration, double value) {
+        if (level == 0) return;
+        py::gil_scoped_acquire gil;
+        if (stage == "emd")
+          progress("sift", level, iteration, value);
+        else
+          progress("level", level, static_cast<int>(value), 0);
+      };
+    py::gil_scoped_release release;
+    const ScopedExecutionPolicy policy(execution_);
+    s_ = std::make_unique<DecomposedSurface>(std::move(mesh), args, report);
+  }
+
+  const DecomposedSurface& surface() const { return *s_; }
+  const std::string& method() const { return s_->method(); }
+  int levels() const {
+    return s_->method() == "coords" ? s_->coordinates().levels() : static_cast<int>(d().imfs.size());
+  }
+  py::array_t<double> signal() const { return out_field(s_->signal()); }
+  py::array_t<double> imfs() const {
+    const Decomposition& dec = d();
+    const Eigen::Index n = s_->mesh().num_vertices();
+    py::array_t<double> a({static_cast<Eigen::Index>(dec.imfs.size()), n});
+    for (size_t k = 0; k < dec.imfs.size(); ++k)
+      Eigen::Map<Eigen::VectorXd>(a.mutable_data() + static_cast<Eigen::Index>(k) * n, n) = dec.imfs[k];
+    return a;
+  }
+  py::array_t<double> residue() const { return out_field(d().residue); }
+  py::array_t<std::int64_t> features() const { return out_indices(s_->features()); }
+  py::array_t<std::int64_t> held_vertices() const { return out_indices(s_->held_vertices()); }
+  py::dict settings() const {
+    py::dict r;
+    for (const auto& [name, value] : s_->settings()) r[python_name(name).c_str()] = value;
+    return r;
+  }
+  py::dict stats() const {
+    const Decomposition& dec = d();
+    py::dict r;
+    r["stop_reason"] = dec.stop_reason;
+    py::list levels;
+    for (const ImfStats& st : dec.stats) {
+      py::dict l;
+      l["sifting_iterations"] = st.sifting_iterations;
+      l["final_sd"] = st.final_sd;
+      l["maxima"] = st.maxima;
+      l["minima"] = st.minima;
+      l["energy"] = st.energy;
+      levels.append(l);
+    }
+    r["levels"] = levels;
+    return r;
+  }
+
+  py::array_t<double> reconstruct(const py::handle& s_new, const std::optional<std::string>& target) {
+    const Eigen::VectorXd s = field(s_new, s_->mesh().num_vertices(), "s_new");
+    std::optional<ReconstructionTarget> t;
+    if (target) t = parse_reconstruction_target(*target);
+    Eigen::MatrixXd out;
+    {
+      py::gil_scoped_release release;
+      const std::lock_guard lock(*solving_);
+      const ScopedExecutionPolicy policy(execution_);
+      out = s_->reconstruct(s, t);
+    }
+    return out_positions(out);
+  }
+  // One filter: gains (or preset=...) and the region's arguments; the positions.
+  py::array_t<double> filter(const py::object& gains, const py::kwargs& kwargs) {
+    Arguments args = arguments_of(kwargs, filter_parameters());
+    if (!gains.is_none()) {
+      py::dict one;
+      one["gains"] = gains;
+      Arguments g = arguments_of(py::kwargs(one), filter_parameters());
+      args.insert(args.begin(), g.begin(), g.end());
+    }
+    Eigen::MatrixXd out;
+    {
+      py::gil_scoped_release release;
+      const std::lock_guard lock(*solving_);
+      const ScopedExecutionPolicy policy(execution_);
+      std::vector<FilterResult> r = s_->filter(args);
+      if (r.size() != 1) throw InvalidArgument("gains", "one filter per call: give gains or one preset");
+      out = std::move(r[0].V);
+    }
+    return out_positions(out);
+  }
+  std::int64_t factorizations() const { return s_->factorizations(); }
+
+ private:
+  const Decomposition& d() const { return s_->decomposition(); }
+  ExecutionPolicy execution_;
+  std::unique_ptr<DecomposedSurface> s_;
+  // One solve at a time on this object (its reconstruction's factorisation and workspace);
+  // other objects solve in parallel, the GIL released.
+  std::unique_ptr<std::mutex> solving_ = std::make_unique<std::mutex>();
+};
 
 }  // namespace
 
@@ -476,68 +411,55 @@ PYBIND11_MODULE(meshemd, m) {
       "sphere of radius r with outward normals. boundary_rows: 'normal-plane', 'normal-line', 'plain'.");
 
   py::class_<PyDecomposition>(m, "Decomposition",
-                              "A decomposition of a mesh's signal and the factorisation its filters reuse. "
-                              "The reconstruction's system is factorised once, at the first reconstruction, "
-                              "and every later reconstruct/filter call on this object only solves.")
+                              "A decomposition of a mesh's signal and the factorisation its filters reuse "
+                              "(meshemd decompose / filter). The reconstruction's system is factorised once, at "
+                              "the first reconstruction, and every later reconstruct/filter call only solves.")
       .def_property_readonly("method", &PyDecomposition::method)
       .def_property_readonly("levels", &PyDecomposition::levels)
       .def_property_readonly("signal", &PyDecomposition::signal, "(n,) the signal s")
       .def_property_readonly("imfs", &PyDecomposition::imfs, "(levels, n): IMFs (emd) or detail levels D_k (fpmd)")
-      .def_property_readonly("residue", &PyDecomposition::residue, "(n,) r = s - sum of the IMFs")
+      .def_property_readonly("residue", &PyDecomposition::residue, "(n,) the residue r_N")
       .def_property_readonly("features", &PyDecomposition::features, "feature vertex indices (fpmd)")
+      .def_property_readonly("held_vertices", &PyDecomposition::held_vertices,
+                             "the vertices filters hold in place (fpmd: the features and hold_rings rings)")
+      .def_property_readonly("settings", &PyDecomposition::settings, "every decomposition parameter as it ran")
       .def_property_readonly("stats", &PyDecomposition::stats)
       .def_property_readonly("factorizations", &PyDecomposition::factorizations,
                              "numeric factorisations of the reconstruction's system so far")
       .def("reconstruct", &PyDecomposition::reconstruct, py::arg("s_new"), py::arg("target") = py::none(),
            "New positions (n, 3) for an edited signal (paper Eq. 16-18).")
-      .def("filter", &PyDecomposition::filter, py::arg("gains"),
-           "Positions for s' = sum_i gains[i] f_i + r (paper Eq. 19); missing gains count as 1.")
-      .def("filter_region", &PyDecomposition::filter_region, py::arg("gains"), py::arg("weights"),
-           py::arg("outside_gains") = py::none(),
-           "Local filtering (Fig. 10): per-vertex gains weights * gains + (1 - weights) * outside_gains "
-           "(default all 1); weights (n,) in [0, 1].");
+      .def("filter", &PyDecomposition::filter, py::arg("gains") = py::none(),
+           ("Positions (n, 3) for s' = sum_i gains[i] f_i + r (paper Eq. 19), one gain per level (as meshemd "
+            "filter; method fpmd holds the features as filter --method fpmd does). Keyword arguments:" +
+            parameters_doc(filter_parameters()))
+               .c_str())
+      .def(
+          "filter_region",
+          [](PyDecomposition& d, const py::object& gains, const py::handle& weights, const py::object& outside_gains) {
+            py::kwargs k;
+            k["region_weights"] = weights;
+            if (!outside_gains.is_none()) k["outside_gains"] = outside_gains;
+            return d.filter(gains, k);
+          },
+          py::arg("gains"), py::arg("weights"), py::arg("outside_gains") = py::none(),
+          "filter(gains, region_weights=weights, outside_gains=outside_gains): local filtering (Fig. 10).");
 
   m.def(
       "decompose",
-      [](const py::handle& V, const py::handle& F, const std::string& method, int levels, double sd, int max_sift,
-         double t, double tau, double lambda_, const py::object& features, double mu, double nu,
-         const std::string& target, const std::string& boundary_rows, const ExecutionPolicy& execution,
-         const py::object& progress) {
+      [](const py::handle& V, const py::handle& F, const ExecutionPolicy& execution, const py::object& progress,
+         const py::kwargs& kwargs) {
         if (!progress.is_none() && !PyCallable_Check(progress.ptr())) throw InvalidInput("progress must be callable");
         Mesh mesh = mesh_of(V, F);
-        EmdOptions eo;
-        eo.levels = levels;
-        eo.sd_threshold = sd;
-        eo.max_sift = max_sift;
-        eo.execution = execution;
-        FpmdOptions fo;
-        fo.levels = levels;
-        fo.t = t;
-        fo.tau = tau;
-        fo.lambda = lambda_;
-        fo.execution = execution;
-        if (const std::string why = method == "fpmd" ? fo.validate() : eo.validate(); !why.empty())
-          throw InvalidInput(why);
-        const std::optional<std::vector<int>> given = features_argument(features, mesh.num_vertices());
-        ReconstructionOptions ro = reconstruction_options(mu, nu, boundary_rows, execution);
-        const ReconstructionTarget rt = parse_reconstruction_target(target);
-        SignalOptions so;
-        so.boundary_rows = ro.boundary_rows;
-        py::gil_scoped_release release;
-        return std::make_unique<PyDecomposition>(std::move(mesh), method, eo, fo, given, std::move(ro), rt, so,
-                                                 progress);
+        const Arguments args = arguments_of(kwargs, decomposition_parameters());
+        return std::make_unique<PyDecomposition>(std::move(mesh), args, execution, progress);
       },
-      py::arg("V"), py::arg("F"), py::arg("method") = "emd", py::arg("levels") = 3, py::arg("sd") = 0.1,
-      py::arg("max_sift") = 10, py::arg("t") = 0.8, py::arg("tau") = 0.6, py::arg("lambda_") = 0.1,
-      py::arg("features") = "auto", py::arg("mu") = 0.1, py::arg("nu") = 1.0, py::arg("target") = "delta",
-      py::arg("boundary_rows") = "normal-plane", py::arg("execution") = ExecutionPolicy{},
+      py::arg("V"), py::arg("F"), py::kw_only(), py::arg("execution") = ExecutionPolicy{},
       py::arg("progress") = py::none(),
-      "Decomposes the signal: method 'emd' (Algorithm 1: levels IMFs, sifting stops at SD < sd or max_sift), "
-      "'fpmd' (Algorithm 2: t the k-ring extremum fraction, tau the feature enforcement, lambda_ the "
-      "feature constraint weight; features 'auto' (detected), None/'none', or indices), or 'coords' (EMD of "
-      "x, y, z, the paper's baseline). mu, nu, target, boundary_rows: the reconstruction of later "
-      "reconstruct/filter calls. progress: called as progress('sift', imf, iteration, sd) after each "
-      "sifting step (emd, coords) or progress('level', level, maxima, minima) after each FPMD level.");
+      ("Decomposes the mesh's signal (meshemd decompose): a Decomposition to filter and reconstruct. progress: "
+       "called as progress('sift', imf, iteration, sd) after each sifting step (emd, coords) or "
+       "progress('level', level, maxima, 0) after each FPMD level. Keyword arguments:" +
+       parameters_doc(decomposition_parameters()))
+          .c_str());
 
   m.def(
       "reconstruct",
@@ -647,43 +569,6 @@ PYBIND11_MODULE(meshemd, m) {
        "(ValueError naming the parameter).\n\nParameters:" +
        parameters_doc(denoise_parameters()))
           .c_str());
-
-  m.def(
-      "filter_features",
-      [](const py::handle& V, const py::handle& F, const py::handle& gains, const py::object& features, double t,
-         double tau, double lambda_, int hold_rings, double held_weight, double taper, double mu, double nu,
-         const std::string& target, const ExecutionPolicy& execution) {
-        const Mesh mesh = mesh_of(V, F);
-        const std::vector<double> g = gains_of(gains, "gains");
-        FeatureFilterOptions o;
-        o.fpmd.levels = static_cast<int>(g.size());
-        o.fpmd.t = t;
-        o.fpmd.tau = tau;
-        o.fpmd.lambda = lambda_;
-        o.fpmd.execution = execution;
-        o.hold_rings = hold_rings;
-        o.held_weight = held_weight;
-        o.taper = taper;
-        o.reconstruction = reconstruction_options(mu, nu, "normal-plane", execution);
-        if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
-        const std::optional<std::vector<int>> given = features_argument(features, mesh.num_vertices());
-        const ReconstructionTarget rt = parse_reconstruction_target(target);
-        Eigen::MatrixXd out;
-        {
-          py::gil_scoped_release release;
-          const SurfaceOperators ops = build_surface_operators(mesh);
-          const std::vector<int> list = given ? *given : detect_features(mesh, ops.topology);
-          out = FeatureFilter(mesh, ops, list, o).apply(g, rt);
-        }
-        return out_positions(out);
-      },
-      py::arg("V"), py::arg("F"), py::arg("gains"), py::arg("features") = "auto", py::arg("t") = 0.8,
-      py::arg("tau") = 0.3, py::arg("lambda_") = 0.1, py::arg("hold_rings") = 1, py::arg("held_weight") = 10.0,
-      py::arg("taper") = 2.0, py::arg("mu") = 0.1, py::arg("nu") = 1.0, py::arg("target") = "delta",
-      py::arg("execution") = ExecutionPolicy{},
-      "Feature-preserving filter (docs/filters.md): one gain per FPMD level (len(gains) levels), the feature "
-      "vertices ('auto': detected, or indices) and hold_rings rings around them held with held_weight, the gains "
-      "fading to 1 over taper mean edge lengths towards them. Returns the positions.");
 
   m.def(
       "add_noise",

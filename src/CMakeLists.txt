@@ -44,6 +44,7 @@ add_library(meshemd
   denoise/detail_gate.cpp
   operations/parameters.cpp
   operations/denoise.cpp
+  operations/filter.cpp
   denoise/vertex_update.cpp
   denoise/denoise.cpp
   denoise/l0.cpp

@@ -41,9 +41,9 @@ check view_assets "index.html is missing" -- "$MESHEMD" view "$out/ok.off" --por
 check view_levels "levels" -- "$MESHEMD" view "$out/ok.off" --port 0 --levels 0
 # EMD commands.
 printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' > "$out/tri.off"
-check bad_gains "bad gain" -- "$MESHEMD" filter "$out/ok.off" -o "$out/x10.off" --gains 1,a,1
-check bad_preset "unknown filter preset" -- "$MESHEMD" filter "$out/ok.off" -o "$out/x11.off" --preset loud
-check no_filter "at least one" -- "$MESHEMD" filter "$out/ok.off" -o "$out/x12.off"
+check bad_gains "--gains: '1,a,1' is not a list of numbers" -- "$MESHEMD" filter "$out/ok.off" -o "$out/x10.off" --gains 1,a,1
+check bad_preset "--preset must be one of low-pass" -- "$MESHEMD" filter "$out/ok.off" -o "$out/x11.off" --preset loud
+check no_filter "--gains is missing: give gains or a preset" -- "$MESHEMD" filter "$out/ok.off" -o "$out/x12.off"
 check bad_levels "levels must be" -- "$MESHEMD" decompose "$out/ok.off" -o "$out/x13.ply" --levels 0
 printf '0 1\n99\n' > "$out/region.txt"
 check bad_region "out of range" -- "$MESHEMD" filter "$out/ok.off" -o "$out/x14.off" --gains 1,2,1 --region-vertices "$out/region.txt"
@@ -95,10 +95,10 @@ printf 'x\n' > "$out/.meshemd-999999-0.off"
 if "$MESHEMD" noise "$out/ok.off" -o "$out/$long" --sigma 0.1 -q && [ -e "$out/$long" ] && [ ! -e "$out/.meshemd-999999-0.off" ]; then
   passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: long output name or stale staged file"; fi
 # Unbounded work refused up front with the documented maxima; non-regular files refused.
-check big_levels "levels must be from 1 to 20" -- "$MESHEMD" decompose "$out/ok.off" -o "$out/x19.ply" --levels 1000
+check big_levels "--levels must be a whole number from 1 to 20" -- "$MESHEMD" decompose "$out/ok.off" -o "$out/x19.ply" --levels 1000
 check big_fpmd_levels "--levels must be a whole number from 1 to 10" -- "$MESHEMD" denoise "$out/ok.off" -o "$out/x20.off" --levels 1000
-check big_sift "max-sift must be from 1 to 1000" -- "$MESHEMD" decompose "$out/ok.off" -o "$out/x21.ply" --max-sift 100000
-check tiny_sd "--sd must be a number >= 1e-15" -- "$MESHEMD" decompose "$out/ok.off" -o "$out/x22.ply" --sd 1e-300
+check big_sift "--max-sift must be a whole number from 1 to 1000" -- "$MESHEMD" decompose "$out/ok.off" -o "$out/x21.ply" --max-sift 100000
+check tiny_sd "--sd must be a number from 1e-15 to 1000" -- "$MESHEMD" decompose "$out/ok.off" -o "$out/x22.ply" --sd 1e-300
 check big_iterations "--iterations must be a whole number from 0 to 1000" -- "$MESHEMD" denoise "$out/ok.off" -o "$out/x23.off" --method bilateral --iterations 100000
 check big_normal_iterations "--normal-iterations must be a whole number from 0 to 1000" -- "$MESHEMD" denoise "$out/ok.off" -o "$out/x24.off" --normal-iterations 100000
 check big_subdivide "would make more than 50,000,000 faces" -- "$MESHEMD" subdivide "$out/ok.off" -o "$out/x25.off" --times 30

@@ -1,7 +1,6 @@
 #include "view/requests.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -25,70 +24,53 @@ void check_keys(const json& j, const std::string& where, const std::vector<std::
       throw RequestError(where + "unknown key '" + item.key() + "'");
 }
 
-std::vector<double> gains_of(const json& j, const std::string& name, int levels) {
+std::vector<double> numbers_of(const json& j, const std::string& name) {
   if (!j.is_array()) throw RequestError(name + " must be an array of numbers");
-  if (j.size() != static_cast<std::size_t>(levels))
-    throw RequestError(name + ": " + std::to_string(j.size()) + " gains for " + std::to_string(levels) +
-                       " IMFs (give one gain per IMF)");
   std::vector<double> g;
   for (const json& x : j) {
     if (!x.is_number()) throw RequestError(name + " must be an array of numbers");
-    const double v = x.get<double>();
-    if (!std::isfinite(v) || std::abs(v) > kMaxGain)
-      throw RequestError(name + ": gains must be finite numbers within +-" + std::to_string(int(kMaxGain)));
-    g.push_back(v);
+    g.push_back(x.get<double>());
   }
   return g;
 }
 
-RegionRequest region_of(const json& j, const FilterLimits& limits) {
-  if (!j.is_object()) throw RequestError("region must be an object");
-  check_keys(j, "region: ", {"vertices", "blend_width", "outside_gains"});
-  RegionRequest r;
-  r.blend_width = limits.default_blend_width;
-  r.outside_gains.assign(static_cast<std::size_t>(limits.levels), 1.0);
-  if (!j.contains("vertices") || !j["vertices"].is_array())
-    throw RequestError("region.vertices must be an array of vertex ids");
-  for (const json& x : j["vertices"]) {
-    if (!x.is_number_integer()) throw RequestError("region.vertices must be an array of integer vertex ids");
-    const auto v = x.get<long long>();
-    if (v < 0 || v >= limits.vertices)
-      throw RequestError("region.vertices: vertex " + std::to_string(v) + " is out of range (the mesh has " +
-                         std::to_string(limits.vertices) + " vertices)");
-    r.vertices.push_back(static_cast<int>(v));
-  }
-  if (r.vertices.empty()) throw RequestError("region.vertices is empty (paint at least one vertex)");
-  std::sort(r.vertices.begin(), r.vertices.end());
-  r.vertices.erase(std::unique(r.vertices.begin(), r.vertices.end()), r.vertices.end());
-  if (j.contains("blend_width")) {
-    const json& w = j["blend_width"];
-    if (!w.is_number() || !std::isfinite(w.get<double>()) || w.get<double>() < 0 || w.get<double>() > kMaxBlendWidth)
-      throw RequestError("region.blend_width must be a number from 0 to " + std::to_string(int(kMaxBlendWidth)) +
-                         " (mean edge lengths)");
-    r.blend_width = w.get<double>();
-  }
-  if (j.contains("outside_gains"))
-    r.outside_gains = gains_of(j["outside_gains"], "region.outside_gains", limits.levels);
-  return r;
-}
-
 }  // namespace
 
-FilterRequest parse_filter_request(const std::string& body, const FilterLimits& limits) {
+Arguments parse_filter_request(const std::string& body) {
   const json j = parse_object(body);
   check_keys(j, "", {"gains", "target", "region"});
-  FilterRequest r;
+  Arguments args;
   if (!j.contains("gains")) throw RequestError("gains is missing (one gain per IMF)");
-  r.gains = gains_of(j["gains"], "gains", limits.levels);
-  r.target = limits.default_target;
+  args.push_back({"gains", numbers_of(j["gains"], "gains")});
   if (j.contains("target")) {
     if (!j["target"].is_string()) throw RequestError("target must be \"delta\" or \"paper\"");
-    const std::string t = j["target"].get<std::string>();
-    if (t != "delta" && t != "paper") throw RequestError("target must be \"delta\" or \"paper\", not \"" + t + "\"");
-    r.target = parse_reconstruction_target(t);
+    args.push_back({"target", j["target"].get<std::string>()});
   }
-  if (j.contains("region") && !j["region"].is_null()) r.region = region_of(j["region"], limits);
-  return r;
+  if (j.contains("region") && !j["region"].is_null()) {
+    const json& r = j["region"];
+    if (!r.is_object()) throw RequestError("region must be an object");
+    check_keys(r, "region: ", {"vertices", "blend_width", "outside_gains"});
+    if (!r.contains("vertices") || !r["vertices"].is_array())
+      throw RequestError("region.vertices must be an array of vertex ids");
+    std::vector<int> vertices;
+    for (const json& x : r["vertices"]) {
+      if (!x.is_number_integer()) throw RequestError("region.vertices must be an array of integer vertex ids");
+      const auto v = x.get<long long>();
+      if (v < 0 || v > std::numeric_limits<int>::max())
+        throw RequestError("region.vertices: vertex " + std::to_string(v) + " is out of range");
+      vertices.push_back(static_cast<int>(v));
+    }
+    if (vertices.empty()) throw RequestError("region.vertices is empty (paint at least one vertex)");
+    std::sort(vertices.begin(), vertices.end());
+    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+    args.push_back({"region_vertices", vertices});
+    if (r.contains("blend_width")) {
+      if (!r["blend_width"].is_number()) throw RequestError("region.blend_width must be a number");
+      args.push_back({"blend_width", r["blend_width"].get<double>()});
+    }
+    if (r.contains("outside_gains")) args.push_back({"outside_gains", numbers_of(r["outside_gains"], "outside_gains")});
+  }
+  return args;
 }
 
 Arguments parse_denoise_request(const std::string& body) {

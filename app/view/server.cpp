@@ -202,6 +202,8 @@ void Server::add_routes() {
     nlohmann::json presets = nlohmann::json::array();
     for (const auto& [name, gains] : s.presets()) presets.push_back({{"name", name}, {"gains", gains}});
     const Eigen::RowVector3d lo = s.input().V.colwise().minCoeff(), hi = s.input().V.colwise().maxCoeff();
+    nlohmann::json settings = nlohmann::json::object();
+    for (const auto& [name, value] : s.settings()) settings[name] = value;
     const nlohmann::json info = {{"name", options_.name},
                                  {"vertices", s.input().num_vertices()},
                                  {"faces", s.input().num_faces()},
@@ -209,8 +211,10 @@ void Server::add_routes() {
                                  {"fields", s.field_names()},
                                  {"presets", presets},
                                  {"denoise_presets", find_parameter(denoise_parameters(), "preset").choices},
-                                 {"target", target_name(s.options().target)},
-                                 {"blend_width", s.options().blend_width},
+                                 {"method", s.surface().method()},
+                                 {"decomposition", settings},
+                                 {"target", settings.value("target", "delta")},
+                                 {"blend_width", s.blend_width()},
                                  {"mean_edge_length", s.mean_edge_length()},
                                  {"bbox_min", {lo[0], lo[1], lo[2]}},
                                  {"bbox_max", {hi[0], hi[1], hi[2]}},
@@ -249,8 +253,8 @@ void Server::add_routes() {
   };
   h.Post("/api/filter", [this, positions_reply](const httplib::Request& req, httplib::Response& res) {
     const std::lock_guard lock(session_mutex_);
-    const FilterRequest request = parse_filter_request(req.body, session_.filter_limits());
-    positions_reply(res, session_.filter(request));
+    const Arguments args = parse_filter_request(req.body);
+    positions_reply(res, session_.filter(args));
   });
   h.Post("/api/denoise", [this, positions_reply](const httplib::Request& req, httplib::Response& res) {
     const Arguments args = parse_denoise_request(req.body);

@@ -87,8 +87,22 @@ def test_filters_reuse_one_factorisation():
     # Gains of one give the mesh back (delta target), and the filters differ from each other.
     assert np.max(np.abs(results[0] - V)) < 1e-9 * np.ptp(V)
     assert np.max(np.abs(results[9] - V)) > 1e-4 * np.ptp(V)
-    region = d.filter_region([1, 2.5, 1], np.zeros(V.shape[0]))
-    assert np.max(np.abs(region - V)) < 1e-9 * np.ptp(V)  # weight 0 everywhere: the outside gains, 1
+    # A region: weight 1 on a few vertices, the outside gains (1) elsewhere; an empty region is
+    # refused, as the command line refuses it.
+    w = np.zeros(V.shape[0])
+    w[:10] = 1
+    region = d.filter_region([1, 2.5, 1], w)
+    assert 0 < np.max(np.abs(region - V)) < np.max(np.abs(results[6] - V))
+    with pytest.raises(ValueError, match="region_weights"):
+        d.filter_region([1, 2.5, 1], np.zeros(V.shape[0]))
+    with pytest.raises(ValueError, match="gains: 2 gains for levels 3"):
+        d.filter([1, 2.5])
+    with pytest.raises(ValueError, match="gains: 5 gains for levels 3"):
+        d.filter([1, 2.5, 1, 7, 7])
+    # Gains as text, as on the command line; a bad list is refused with its parameter's name.
+    assert np.array_equal(d.filter("1,2.5,1"), d.filter([1, 2.5, 1]))
+    with pytest.raises(ValueError, match="gains: '1,2,1,x' is not a list of numbers"):
+        d.filter("1,2,1,x")
     assert d.factorizations == 1
 
 
@@ -259,11 +273,13 @@ def test_feature_filter_and_denoise_methods_equal_the_command_line_tools(tmp_pat
     out = str(tmp_path / "fpmd.off")
     subprocess.run([CLI, "filter", src, "-o", out, "--method", "fpmd", "--gains", "1,2.5,1", "-q"], check=True)
     Vf, _ = meshemd.read_mesh(out)
-    ours = meshemd.filter_features(V0, F0, [1, 2.5, 1])
+    d = meshemd.decompose(V0, F0, method="fpmd")
+    ours = d.filter([1, 2.5, 1])
     assert np.max(np.abs(Vf - ours)) <= 1e-9 * np.ptp(V0)
     assert np.max(np.abs(ours - V0)) > 1e-4 * np.ptp(V0)  # it did filter
-    # Unit gains give the mesh back.
-    assert np.max(np.abs(meshemd.filter_features(V0, F0, [1, 1, 1]) - V0)) <= 1e-9 * np.ptp(V0)
+    # Unit gains give the mesh back; the same decomposition serves both filters.
+    assert np.max(np.abs(d.filter([1, 1, 1]) - V0)) <= 1e-9 * np.ptp(V0)
+    assert d.factorizations == 1
     N = meshemd.add_noise(V0, F0, 0.1, seed=3)
     noisy = str(tmp_path / "noisy.off")
     meshemd.write_mesh(noisy, N, F0)

@@ -27,6 +27,11 @@ def flag(name):
     return "--" + name.replace("_", "-")
 
 
+def number(x):
+    """A float as a user types it (-1, not -1.0; the value is the same)."""
+    return repr(x)[:-2] if repr(x).endswith(".0") else repr(x)
+
+
 def cli_arguments(params, folder):
     """Python keyword arguments as the command line's flags (the CLI spells them itself)."""
     args = []
@@ -45,16 +50,16 @@ def cli_arguments(params, folder):
                 f.write("\n".join(str(v) for v in value) + "\n")
             args += [flag(name), path]
         else:
-            args += [flag(name), repr(value) if isinstance(value, float) else str(value)]
+            args += [flag(name), number(value) if isinstance(value, float) else str(value)]
     return args
 
 
 class Viewer:
-    """`meshemd view` on a mesh, for its POST /api/denoise and /api/download."""
+    """`meshemd view` on a mesh, for its POST /api/denoise and /api/filter and /api/download."""
 
-    def __init__(self, mesh_path):
-        self.proc = subprocess.Popen([CLI, "view", mesh_path, "--port", "0", "--json", "-q"], stdout=subprocess.PIPE,
-                                     stderr=subprocess.PIPE, text=True)
+    def __init__(self, mesh_path, flags=()):
+        self.proc = subprocess.Popen([CLI, "view", mesh_path, "--port", "0", "--json", "-q"] + list(flags),
+                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         self.url = json.loads(self.proc.stdout.readline())["url"]
 
     def post(self, path, body):
@@ -91,11 +96,6 @@ def noisy(name, sigma, seed):
         meshemd.write_mesh(path, N, F)
         MESHES[key] = (path, N, F, Viewer(path), folder)
     return MESHES[key]
-
-
-def teardown_module(module):
-    for path, N, F, viewer, folder in MESHES.values():
-        viewer.close()
 
 
 DENOISE_CASES = [
@@ -169,3 +169,142 @@ def test_a_bad_denoise_argument_gets_the_same_refusal_everywhere(params, tmp_pat
     assert status == 400
     view = problem(reply.decode(), name)
     assert python == cli == view, (python, cli, view)
+
+
+# ---- decompose and filter --------------------------------------------------------------------
+
+FILTER_VIEWERS = {}
+
+
+def filter_viewer(name, decomposition):
+    """`meshemd view` of a clean mesh with these decomposition parameters (one per combination)."""
+    key = (name, json.dumps(decomposition, sort_keys=True))
+    if key not in FILTER_VIEWERS:
+        folder = tempfile.mkdtemp(prefix="meshemd-conformance-")
+        path = os.path.join(DATA, name + ".off")
+        FILTER_VIEWERS[key] = Viewer(path, cli_arguments(decomposition, folder))
+    return FILTER_VIEWERS[key]
+
+
+def filter_body(params):
+    """The filter parameters as the viewer's request body (its region is an object)."""
+    body = {"gains": params["gains"]}
+    if "target" in params:
+        body["target"] = params["target"]
+    if "region_vertices" in params:
+        body["region"] = {"vertices": params["region_vertices"]}
+        for k in ("blend_width", "outside_gains"):
+            if k in params:
+                body["region"][k] = params[k]
+    return body
+
+
+def filter_cli_arguments(params, folder):
+    args = []
+    for name, value in params.items():
+        if name in ("gains", "outside_gains"):
+            args += [flag(name), ",".join(number(float(g)) for g in value)]
+        else:
+            args += cli_arguments({name: value}, folder)
+    return args
+
+
+FILTER_CASES = [
+    ("fandisk", {}, {"gains": [1, 2.5, 1]}),
+    ("fandisk", {"levels": 4, "sd": 0.05, "mu": 0.5}, {"gains": [0, 1, 1, 2], "target": "paper"}),
+    ("fandisk", {"method": "fpmd", "levels": 2}, {"gains": [0, 0]}),
+    ("fandisk", {"method": "fpmd", "levels": 2, "tau": 0.3, "coupling": "one-sided", "hold_rings": 0},
+     {"gains": [2, 1]}),
+    ("camel", {}, {"gains": [2, 2, 1], "region_vertices": [5, 17, 400, 2000], "blend_width": 3.0,
+                   "outside_gains": [0.5, 1, 1]}),
+    ("camel", {"method": "fpmd", "levels": 2}, {"gains": [0, 0.5], "region_vertices": [100, 101, 102]}),
+]
+
+
+@pytest.mark.parametrize("name,decomposition,params", FILTER_CASES)
+def test_filter_is_the_same_through_every_front_door(name, decomposition, params, tmp_path):
+    path = os.path.join(DATA, name + ".off")
+    V, F = meshemd.read_mesh(path)[:2]
+    scale = np.linalg.norm(V.max(0) - V.min(0))
+    python = meshemd.decompose(V, F, **decomposition).filter(**params)
+    out = str(tmp_path / "cli.ply")
+    subprocess.run([CLI, "filter", path, "-o", out, "-q"] + cli_arguments(decomposition, str(tmp_path)) +
+                   filter_cli_arguments(params, str(tmp_path)), check=True)
+    cli = meshemd.read_mesh(out)[0]
+    viewer = filter_viewer(name, decomposition)
+    status, reply = viewer.post("/api/filter", filter_body(params))
+    assert status == 200, reply
+    view = viewer.download(str(tmp_path))
+    # The command-line tool and the viewer solve with the process's threads (owning_process()),
+    # Python with the library's default policy: a direct solve's rounding follows the summation
+    # order (measured: 1.5e-11 of the size on camel's region filter, 0 with the same policy).
+    assert np.max(np.abs(python - cli)) <= 1e-10 * scale, (decomposition, params)
+    assert np.max(np.abs(python - view)) <= 1e-10 * scale, (decomposition, params)
+    assert np.max(np.abs(cli - view)) <= 1e-12 * scale, (decomposition, params)
+    assert np.max(np.abs(python - V)) > 1e-6 * scale, (decomposition, params)
+
+
+BAD_FILTER = [
+    {"gains": [1, 1]},
+    {"gains": [1, 2e6, 1]},
+    {"gains": [1, 1, 1], "region_vertices": [999999]},
+    {"gains": [1, 1, 1], "region_vertices": [3], "blend_width": -1.0},
+    {"gains": [1, 1, 1], "region_vertices": [3], "outside_gains": [1, 1]},
+    {"gains": [1, 1, 1], "target": "up"},
+]
+
+
+@pytest.mark.parametrize("params", BAD_FILTER)
+def test_a_bad_filter_argument_gets_the_same_refusal_everywhere(params, tmp_path):
+    path = os.path.join(DATA, "fandisk.off")
+    V, F = meshemd.read_mesh(path)[:2]
+    name = [k for k in params if k != "gains" and k != "region_vertices"] or [list(params)[-1]]
+    name = name[-1]
+    with pytest.raises((ValueError, TypeError)) as e:
+        meshemd.decompose(V, F).filter(**params)
+    python = problem(str(e.value), name)
+    p = subprocess.run([CLI, "filter", path, "-o", str(tmp_path / "x.ply")] +
+                       filter_cli_arguments(params, str(tmp_path)), capture_output=True, text=True)
+    assert p.returncode == 1 and not (tmp_path / "x.ply").exists()
+    cli = problem(p.stderr, name)
+    status, reply = filter_viewer("fandisk", {}).post("/api/filter", filter_body(params))
+    assert status == 400
+    view = problem(reply.decode(), name)
+    assert python == cli == view, (python, cli, view)
+
+
+BAD_DECOMPOSITION = [
+    {"levels": 0},
+    {"method": "wavelet"},
+    {"tau": -1.0},
+    {"method": "fpmd", "levels": 11},
+    {"features": [999999], "method": "fpmd"},
+    {"levles": 3},
+]
+
+
+@pytest.mark.parametrize("params", BAD_DECOMPOSITION)
+def test_a_bad_decomposition_argument_gets_the_same_refusal_everywhere(params, tmp_path):
+    path = os.path.join(DATA, "fandisk.off")
+    V, F = meshemd.read_mesh(path)[:2]
+    name = [k for k in params if k != "method"] or ["method"]
+    name = name[0]
+    with pytest.raises((ValueError, TypeError)) as e:
+        meshemd.decompose(V, F, **params)
+    python = problem(str(e.value), name)
+    refusals = [python]
+    for command in (["decompose", path, "-o", str(tmp_path / "x.ply")],
+                    ["filter", path, "-o", str(tmp_path / "x.ply"), "--gains", "1,1,1"],
+                    ["view", path, "--port", "0"]):
+        p = subprocess.run([CLI] + command + cli_arguments(params, str(tmp_path)), capture_output=True, text=True,
+                           timeout=120)
+        assert p.returncode == 1 and not (tmp_path / "x.ply").exists(), (command, p.stderr)
+        refusals.append(problem(p.stderr, name))
+    assert len(set(refusals)) == 1, refusals
+
+
+def teardown_module(module):
+    for path, N, F, viewer, folder in MESHES.values():
+        viewer.close()
+    for viewer in FILTER_VIEWERS.values():
+        viewer.close()

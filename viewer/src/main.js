@@ -173,6 +173,10 @@ function bindControls(info) {
     $('view').classList.toggle('painting', brush.active);
   });
   $('clear-region').addEventListener('click', () => { brush.reset(info.vertices); requestFilter(); });
+  // The blend starts at the session's (view --blend-width, else the library's default).
+  const blend = $('blend-width');
+  blend.max = String(Math.max(Number(blend.max), Math.ceil(info.blend_width)));
+  blend.value = String(info.blend_width);
   for (const [id, unit] of [['brush-radius', ''], ['blend-width', '']]) {
     const input = $(id), out = $(`${id}-value`);
     out.value = input.value + unit;

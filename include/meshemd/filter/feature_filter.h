@@ -15,12 +15,8 @@
 namespace meshemd {
 
 struct FeatureFilterOptions {
-  /// FPMD levels; τ 0.3 (the paper's value for CAD models), the rest FPMD's defaults.
-  FpmdOptions fpmd = [] {
-    FpmdOptions o;
-    o.tau = 0.3;
-    return o;
-  }();
+  /// FPMD's levels, with FPMD's defaults (as `decompose --method fpmd`: one meaning of τ).
+  FpmdOptions fpmd;
   ReconstructionOptions reconstruction;  ///< held_vertices is filled in by the filter
   /// The feature vertices and the vertices within this many rings of them are held with weight
   /// `held_weight` (one ring: every face touching a feature keeps its vertices).
