@@ -86,53 +86,6 @@ std::string default_max_memory() {
   return buf;
 }
 
-void check_valid(const std::string& why) {
-  if (why.empty()) return;
-  static const std::pair<const char*, const char*> kFlags[] = {
-      {"levels", "--levels"},
-      {"sd_threshold", "--sd"},
-      {"max_sift", "--max-sift"},
-      {"mu", "--mu"},
-      {"nu", "--nu"},
-      {"t", "--t"},
-      {"tau", "--tau"},
-      {"lambda", "--lambda"},
-      {"weight_floor", "--weight-floor"},
-      {"detail_gate.rings", "--detail-gate-rings"},
-      {"detail_gate.low", "--detail-gate-low"},
-      {"detail_gate.high", "--detail-gate-high"},
-      {"passes", "--passes"},
-      {"high_noise_passes", "--high-noise-passes"},
-      {"high_noise_sigma", "--high-noise-sigma"},
-      {"vertex_update_iterations", "--vertex-update"},
-      {"vertex_update_normal_iterations", "--vertex-update-normals"},
-      {"vertex_update_normal_sigma", "--vertex-update-sigma"},
-      {"vertex_update_sigma_scale", "--vertex-update-sigma-scale"},
-      {"vertex_update_sigma_floor", "--vertex-update-sigma-floor"},
-      {"guide_iterations", "--guide-iterations"},
-      {"tangential_iterations", "--tangential"},
-      {"tangential_step", "--tangential-step"},
-      {"tangential_max_move", "--tangential-max-move"},
-      {"noise_bound_factor", "--noise-factor"},
-      {"noise_bound_vertex_factor", "--noise-vertex-factor"},
-      {"lambda_scale", "--l0-lambda"},
-      {"alpha_scale", "--l0-alpha"},
-      {"max_iterations", "--l0-iterations"},
-      {"hold_rings", "--hold-rings"},
-      {"held_weight", "--held-weight"},
-      {"taper", "--taper"},
-      {"dihedral_degrees", "--angle"},
-      {"normal_iterations", "--normal-iterations"},
-      {"normal_sigma", "--normal-sigma"},
-      {"min_support", "--min-support"},
-      {"max_distance", "--max-misfit"},
-      {"max_opposed_share", "--max-opposed"}};
-  const std::string field = why.substr(0, why.find(' '));
-  for (const auto& [name, flag] : kFlags)
-    if (field == name) throw InvalidInput(flag + why.substr(field.size()));
-  throw InvalidInput(why);
-}
-
 MeshFile read_input(const std::string& path, bool needs_faces) {
   if (run_context().input.empty()) run_context().input = path;
   MeshFile file = read_mesh(path);
@@ -262,10 +215,6 @@ void require_ply_output(const std::string& output) {
     throw IOError(output + ": this command writes per-vertex fields, so the output must be .ply");
 }
 
-std::string features_file(const std::string& features) {
-  return features == "auto" || features == "none" ? std::string() : features;
-}
-
 void check_output(const std::string& output, const std::vector<std::string>& inputs, bool require_ply) {
   check_outputs({output}, inputs, require_ply);
 }
@@ -315,36 +264,6 @@ StageTimer make_timer(const CommonOptions& common) {
 
 namespace meshemd::cli {
 
-void add_emd_options(CLI::App* cmd, EmdOptions& emd) {
-  cmd->add_option("--levels", emd.levels, "Number of IMFs to extract")->capture_default_str();
-  cmd->add_option("--sd", emd.sd_threshold, "SD: sifting stops when SD falls below this")->capture_default_str();
-  cmd->add_option("--max-sift", emd.max_sift, "Cap on sifting iterations per IMF")->capture_default_str();
-}
-
-ReconstructionTarget ReconstructionFlags::parsed_target() const { return parse_reconstruction_target(target); }
-
-ReconstructionOptions ReconstructionFlags::parsed_options() const {
-  ReconstructionOptions o = options;
-  o.boundary_rows = parse_boundary_rows(boundary_rows);
-  check_valid(o.validate());
-  return o;
-}
-
-nlohmann::json ReconstructionFlags::json() const {
-  return {{"target", target}, {"mu", options.mu}, {"nu", options.nu}, {"boundary_rows", boundary_rows}};
-}
-
-void add_reconstruction_options(CLI::App* cmd, ReconstructionFlags& f) {
-  cmd->add_option("--target", f.target, "Laplacian target: delta = Δv + (s'-s)n (exact for s'=s), paper = s'n (Eq. 16)")
-      ->check(CLI::IsMember({"paper", "delta"}))
-      ->capture_default_str();
-  cmd->add_option("--mu", f.options.mu, "μ: weight of interior vertex positions")->capture_default_str();
-  cmd->add_option("--nu", f.options.nu, "ν: weight of boundary vertex positions")->capture_default_str();
-  cmd->add_option("--boundary-rows", f.boundary_rows, "Boundary Laplacian rows: normal-plane (§3), normal-line, plain")
-      ->check(CLI::IsMember({"plain", "normal-plane", "normal-line"}))
-      ->capture_default_str();
-}
-
 nlohmann::json decomposition_json(const Decomposition& d) {
   nlohmann::json imfs = nlohmann::json::array();
   for (size_t k = 0; k < d.stats.size(); ++k) {
@@ -364,62 +283,6 @@ EmdProgress emd_progress(const StageTimer& timer, const std::string& label) {
   return [&timer, label](int k, int j, double sd) {
     timer.note(label + "IMF " + std::to_string(k) + ", sifting " + std::to_string(j) + ", SD " + std::to_string(sd));
   };
-}
-
-FpmdProgress fpmd_progress(const StageTimer& timer) {
-  if (!timer.showing()) return {};
-  return [&timer](int k, int mx, int mn) {
-    timer.note("level " + std::to_string(k) + ": " + std::to_string(mx) + " maxima, " + std::to_string(mn) + " minima");
-  };
-}
-
-void add_fpmd_readings(CLI::App* cmd, FpmdOptions& fpmd) {
-  const std::vector<std::pair<std::string, FpmdSignal>> signals{{"original", FpmdSignal::Original},
-                                                                {"level", FpmdSignal::Level}};
-  add_choice(cmd, "--feature-target", fpmd.feature_target, signals,
-             "fpmd: what the feature soft constraints pull towards: original (g, Eq. 15) or level (r_{k-1})");
-  add_choice(cmd, "--sigma-signal", fpmd.sigma_signal, signals,
-             "fpmd: where σ_s of the weights (Eq. 13-14) comes from: original (g) or level (r_{k-1})");
-  add_choice(cmd, "--difference-signal", fpmd.difference_signal, signals,
-             "fpmd: where the differences of the weights (Eq. 13-14) come from: level (r_{k-1}) or original (g)");
-  add_choice(cmd, "--coupling", fpmd.coupling,
-             {{"separate", FeatureCoupling::Separate}, {"one-sided", FeatureCoupling::OneSided}},
-             "fpmd: separate (0 between feature and non-feature vertices in both rows) or one-sided (Eq. 13: "
-             "non-feature rows weigh feature neighbours)");
-  add_choice(cmd, "--ring-features", fpmd.features_in_rings, {{"out", false}, {"in", true}},
-             "fpmd: whether feature vertices count in the k-rings of the extremum test: out or in");
-  add_choice(cmd, "--sigma-ring", fpmd.sigma_over_coupled, {{"all", false}, {"coupled", true}},
-             "fpmd: σ_s over the whole 1-ring (all) or over the neighbours the row weighs (coupled)");
-}
-
-nlohmann::json fpmd_readings_json(const FpmdOptions& f) {
-  return {{"feature_target", fpmd_signal_name(f.feature_target)},
-          {"sigma_signal", fpmd_signal_name(f.sigma_signal)},
-          {"difference_signal", fpmd_signal_name(f.difference_signal)},
-          {"coupling", feature_coupling_name(f.coupling)},
-          {"ring_features", f.features_in_rings ? "in" : "out"},
-          {"sigma_ring", f.sigma_over_coupled ? "coupled" : "all"},
-          {"weight_floor", f.weight_floor}};
-}
-
-void add_fpmd_options(CLI::App* cmd, FpmdOptions& fpmd, std::string& features) {
-  cmd->add_option("--t", fpmd.t, "fpmd: t, extremum fraction of the k-ring")->capture_default_str();
-  cmd->add_option("--tau", fpmd.tau, "fpmd: τ, feature enforcement of the edge-aware weights")->capture_default_str();
-  cmd->add_option("--lambda", fpmd.lambda, "fpmd: λ, weight of the feature soft constraints")->capture_default_str();
-  cmd->add_option("--features", features, "fpmd: auto (detect), none, or a vertex-list FILE")->capture_default_str();
-  add_fpmd_readings(cmd, fpmd);
-  cmd->add_option("--weight-floor", fpmd.weight_floor, "fpmd: lower bound of the edge-aware weights (0: none)")
-      ->capture_default_str();
-}
-
-std::vector<int> feature_vertices(const Mesh& mesh, const MeshTopology& topology, const std::string& features) {
-  if (features == "auto") return detect_features(mesh, topology);
-  if (features == "none") return {};
-  std::vector<int> list = read_vertex_list(features);
-  for (int v : list)
-    if (v < 0 || v >= mesh.num_vertices())
-      throw InvalidInput(features + ": feature vertex " + std::to_string(v) + " is out of range");
-  return list;
 }
 
 std::string stem_of(const std::string& path) { return std::filesystem::path(path).stem().string(); }

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "meshemd/decompose/emd.h"
 #include "meshemd/execution_policy.h"
 #include "meshemd/io/mesh_io.h"
 #include "meshemd/util/diagnostics.h"
@@ -43,11 +44,6 @@ std::string default_max_memory();
 // The whole of `text` as a finite number (no leading space, nothing after it), or NaN.
 double parse_number(const std::string& text);
 
-// Throws InvalidInput(why) unless why is empty, with a library options field that leads the
-// message (validate()'s "mu must be ...") replaced by the command-line option that sets it
-// ("--mu must be ...").
-void check_valid(const std::string& why);
-
 // read_mesh, with the reader's warnings on stderr ("meshemd: warning: PATH: ...", --quiet or
 // not: they are no progress; also in the report's "read" object), and a mesh without faces refused when
 // the command processes a surface.
@@ -69,8 +65,6 @@ void check_outputs(const std::vector<std::string>& outputs, const std::vector<st
 void check_output(const std::string& output, const std::vector<std::string>& inputs, bool require_ply = false);
 // Throws unless the output is a PLY file (commands that write per-vertex fields).
 void require_ply_output(const std::string& output);
-// The file a --features value names, or "" for the keywords auto and none (an input path).
-std::string features_file(const std::string& features);
 // The same checks without the format's (outputs that are not meshes: vertex lists).
 void check_output_paths(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs);
 
@@ -97,63 +91,9 @@ class StagedOutputs {
 
 StageTimer make_timer(const CommonOptions& common);
 
-}  // namespace meshemd::cli
-
-#include "meshemd/decompose/emd.h"
-#include "meshemd/decompose/fpmd.h"
-#include "meshemd/reconstruct/reconstruct.h"
-
-namespace meshemd::cli {
-
-// EMD flags: --levels, --sd, --max-sift.
-void add_emd_options(CLI::App* cmd, EmdOptions& emd);
-
-// Reconstruction flags: --target, --mu, --nu, --boundary-rows.
-struct ReconstructionFlags {
-  std::string target = "delta";
-  std::string boundary_rows = "normal-plane";
-  ReconstructionOptions options;
-  ReconstructionTarget parsed_target() const;
-  ReconstructionOptions parsed_options() const;
-  nlohmann::json json() const;
-};
-void add_reconstruction_options(CLI::App* cmd, ReconstructionFlags& flags);
-
+// A decomposition's figures for reports, and the sifting's progress for the timer's line.
 nlohmann::json decomposition_json(const Decomposition& d);
 EmdProgress emd_progress(const StageTimer& timer, const std::string& label = "");
-FpmdProgress fpmd_progress(const StageTimer& timer);
-
-// FPMD flags: --t, --tau, --lambda and --features (auto, none or a vertex-list FILE).
-void add_fpmd_options(CLI::App* cmd, FpmdOptions& fpmd, std::string& features);
-/// FPMD's readings of Eq. 12-15 (docs/fpmd.md): --feature-target, --sigma-signal,
-/// --difference-signal, --coupling, --ring-features, --sigma-ring, bound to `fpmd`.
-void add_fpmd_readings(CLI::App* cmd, FpmdOptions& fpmd);
-/// The readings and the weight floor, for --json reports.
-nlohmann::json fpmd_readings_json(const FpmdOptions& fpmd);
-
-/// An option taking one of `names`, stored into `target` when given; its help shows the
-/// current value of `target` as the default.
-template <class T>
-CLI::Option* add_choice(CLI::App* cmd, const std::string& flag, T& target,
-                        const std::vector<std::pair<std::string, T>>& names, const std::string& help) {
-  std::vector<std::string> keys;
-  std::string shown;
-  for (const auto& [name, value] : names) {
-    keys.push_back(name);
-    if (value == target) shown = name;
-  }
-  return cmd->add_option(flag, help)
-      ->check(CLI::IsMember(keys))
-      ->each([&target, names](const std::string& v) {
-        for (const auto& [name, value] : names)
-          if (name == v) target = value;
-      })
-      ->default_str(shown);
-}
-// The feature vertices a --features value asks for: detected (auto), none, or read from the
-// file (checked against the mesh's vertex count).
-std::vector<int> feature_vertices(const Mesh& mesh, const MeshTopology& topology, const std::string& features);
-
 // "dir/name.ext" -> "name"
 std::string stem_of(const std::string& path);
 

@@ -161,14 +161,14 @@ Runner register_filter(CLI::App& app) {
   cmd->add_option("-o,--output", o->output,
                   "Output mesh; with several filters, OUT's stem gets _1, _2, ... in the order given")
       ->required();
-  o->decomposition = add_parameters(cmd, decomposition_parameters(), {"target"});
+  o->decomposition = add_parameters(cmd, decomposition_parameters(), {"laplacian_target"});
   o->filter = add_parameters(cmd, filter_parameters(), {"region_weights"});
   cmd->add_option("--region-field", o->region_field, "Region weights in [0,1] from a PLY field: FILE.ply:NAME");
   add_common_options(cmd, o->common, true);
   return [o]() {
     const Arguments dargs = arguments_of(*o->decomposition);
     Arguments fargs = arguments_of(*o->filter);
-    // (the filter's --target is the decomposition's too: its reconstruction's)
+    // (the filter's --laplacian-target is the decomposition's too: its reconstruction's)
     int filters = 0;
     for (const Argument& a : fargs) filters += a.name == "gains" || a.name == "preset";
     std::vector<std::string> outputs;

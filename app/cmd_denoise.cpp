@@ -16,30 +16,25 @@
 #include "meshemd/errors.h"
 #include "meshemd/metrics/compare.h"
 #include "meshemd/metrics/noise.h"
+#include "meshemd/operations/compare.h"
 #include "meshemd/operations/denoise.h"
+#include "meshemd/operations/features.h"
 
 namespace meshemd::cli {
 
+// Translates: the flags of feature_parameters() to the library's features().
 Runner register_features(CLI::App& app) {
   struct Opts {
-    std::string input, output, method = "voting";
-    FeatureOptions f;
+    std::string input, output;
     CommonOptions common;
+    std::shared_ptr<ParameterFlags> flags;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd =
       app.add_subcommand("features", "Detect sharp-feature vertices (normal voting + neighbour supporting)");
   cmd->add_option("input", o->input, "Input mesh")->required();
   cmd->add_option("-o,--output", o->output, "FEATURES.txt (vertex indices) or X.ply (0/1 field 'feature')")->required();
-  cmd->add_option("--method", o->method, "voting or dihedral")
-      ->check(CLI::IsMember({"voting", "dihedral"}))
-      ->capture_default_str();
-  cmd->add_option("--angle", o->f.dihedral_degrees, "Edge angle (degrees between face normals) that counts as sharp")
-      ->capture_default_str();
-  cmd->add_option("--normal-iterations", o->f.normal_iterations, "Bilateral normal filtering passes (voting)")
-      ->capture_default_str();
-  cmd->add_option("--min-support", o->f.min_support, "Candidate neighbours needed to keep a candidate")
-      ->capture_default_str();
+  o->flags = add_parameters(cmd, feature_parameters());
   add_common_options(cmd, o->common, true);
   return [o]() {
     const bool ply = o->output.size() > 4 && o->output.substr(o->output.size() - 4) == ".ply";
@@ -47,34 +42,31 @@ Runner register_features(CLI::App& app) {
       check_output(o->output, {o->input});
     else
       check_output_paths({o->output}, {o->input});
-    o->f.method = parse_feature_method(o->method);
-    check_valid(o->f.validate());
+    const Arguments args = arguments_of(*o->flags);
     StageTimer timer = make_timer(o->common);
     timer.start("read");
     const MeshFile file = read_input(o->input);
     timer.start("features");
-    const MeshTopology t = build_topology(file.mesh);
-    const std::vector<int> feat = detect_features(file.mesh, t, o->f);
+    const FeaturesOutcome out = features(file.mesh, args);
     timer.start("write");
     if (ply) {
       Eigen::VectorXd mark = Eigen::VectorXd::Zero(file.mesh.num_vertices());
-      for (int v : feat) mark[v] = 1;
+      for (int v : out.vertices) mark[v] = 1;
       WriteOptions wo;
       wo.binary = !o->common.ascii;
       wo.fields = {{"feature", mark}};
       show_field(wo, o->common, "feature");
       write_mesh(o->output, file.mesh, wo);
     } else {
-      write_vertex_list(o->output, feat);
+      write_vertex_list(o->output, out.vertices);
     }
     timer.stop();
     nlohmann::json r = start_report("features", o->input, file);
     r["output"] = o->output;
-    r["parameters"] = {{"method", o->method},
-                       {"angle", o->f.dihedral_degrees},
-                       {"normal_iterations", o->f.normal_iterations},
-                       {"min_support", o->f.min_support}};
-    r["feature_vertices"] = feat.size();
+    nlohmann::json params = nlohmann::json::object();
+    for (const auto& [name, value] : out.settings) params[name] = value;
+    r["parameters"] = params;
+    r["feature_vertices"] = out.vertices.size();
     add_timings(r, timer);
     if (o->common.json) emit(r);
     return 0;
@@ -119,34 +111,37 @@ Runner register_noise(CLI::App& app) {
   };
 }
 
+// Translates: the flags of compare_parameters() to the library's compare(), its outcome to the
+// report or a summary on stdout.
 Runner register_compare(CLI::App& app) {
   struct Opts {
-    std::string result, reference, features_result, features_reference;
-    double sharp_degrees = 30.0;
+    std::string result, reference;
     CommonOptions common;
+    std::shared_ptr<ParameterFlags> flags;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = app.add_subcommand("compare", "Ea, Ev and max distance of RESULT against REFERENCE");
   cmd->add_option("result", o->result, "Result mesh")->required();
   cmd->add_option("reference", o->reference, "Ground truth with the same connectivity")->required();
-  cmd->add_option("--features", o->features_result, "Detected feature vertices (list) for precision/recall");
-  cmd->add_option("--reference-features", o->features_reference, "Reference feature vertices (list)");
-  cmd->add_option("--sharp-angle", o->sharp_degrees,
-                  "Edges of REFERENCE whose face normals differ by more than this (degrees) are sharp: their "
-                  "turn and the corners' (>= 3 sharp edges) position and angle defect are compared")
-      ->capture_default_str();
+  o->flags = add_parameters(cmd, compare_parameters());
   add_common_options(cmd, o->common, false);
   return [o]() {
+    const Arguments args = arguments_of(*o->flags);
     StageTimer timer = make_timer(o->common);
     timer.start("read");
     const MeshFile a = read_input(o->result);
     const MeshFile b = read_input(o->reference);
-    if (a.mesh.num_vertices() != b.mesh.num_vertices() || a.mesh.F != b.mesh.F)
-      throw InvalidInput(o->result + ": connectivity differs from " + o->reference);
-    if (!(o->sharp_degrees > 0 && o->sharp_degrees < 180))
-      throw InvalidInput("--sharp-angle must be a number of degrees in (0, 180)");
     timer.start("compare");
-    const QualityMetrics q = compare_meshes(a.mesh, b.mesh);
+    CompareOutcome out;
+    try {
+      out = compare(a.mesh, b.mesh, args);
+    } catch (const InvalidArgument&) {
+      throw;
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(o->result + " against " + o->reference + ": " + e.what());
+    }
+    const QualityMetrics& q = out.quality;
+    const SharpFeatureFidelity& sf = out.sharp;
     nlohmann::json r = start_report("compare", o->result, a);
     r["reference"] = o->reference;
     r["ea_degrees"] = q.ea_degrees;
@@ -154,8 +149,7 @@ Runner register_compare(CLI::App& app) {
     r["max_distance"] = q.max_distance;
     r["flipped_faces"] = q.flipped_faces;
     r["reference_diagonal"] = q.diagonal;
-    const SharpFeatureFidelity sf = compare_sharp_features(a.mesh, b.mesh, o->sharp_degrees);
-    r["sharp_features"] = {{"angle_degrees", o->sharp_degrees},
+    r["sharp_features"] = {{"angle_degrees", out.sharp_angle},
                            {"edges", sf.edges},
                            {"reference_turn_degrees", sf.reference_turn},
                            {"result_turn_degrees", sf.result_turn},
@@ -164,11 +158,8 @@ Runner register_compare(CLI::App& app) {
                            {"corner_distance", sf.corner_distance},
                            {"reference_corner_defect_degrees", sf.reference_defect},
                            {"result_corner_defect_degrees", sf.result_defect}};
-    if (!o->features_result.empty() || !o->features_reference.empty()) {
-      if (o->features_result.empty() || o->features_reference.empty())
-        throw InvalidInput("give both --features and --reference-features");
-      const FeatureScores fs =
-          compare_features(read_vertex_list(o->features_result), read_vertex_list(o->features_reference));
+    if (out.features) {
+      const FeatureScores& fs = *out.features;
       r["features"] = {{"precision", fs.precision},
                        {"recall", fs.recall},
                        {"detected", fs.detected},

@@ -160,7 +160,20 @@ Runner register_render(CLI::App& app) {
     else
       for (std::size_t k = 0; k < n; ++k) title_of[k] = stem_of(o->inputs[k]);
     if (!o->captions.empty()) caption_of = per_input("--captions", o->captions, n);
-    check_valid(ro.validate());
+    if (const std::string why = ro.validate(); !why.empty()) {
+      // The options' names as the flags that set them.
+      static const std::pair<const char*, const char*> kFlags[] = {{"width", "--size"},
+                                                                   {"azimuth", "--view"},
+                                                                   {"elevation", "--view"},
+                                                                   {"zoom", "--zoom"},
+                                                                   {"range", "--range"},
+                                                                   {"colormap", "--colormap"},
+                                                                   {"feature_angle", "--feature-edges"}};
+      const std::string field = why.substr(0, why.find(' '));
+      for (const auto& [name, flag] : kFlags)
+        if (field == name) throw InvalidInput(flag + (": " + why));
+      throw InvalidInput(why);
+    }
 
     StageTimer timer = make_timer(o->common);
     timer.start("read");

@@ -7,8 +7,9 @@
 
 #include "cli_common.h"
 #include "commands.h"
+#include "front_door.h"
 #include "meshemd/errors.h"
-#include "meshemd/transfer/transfer.h"
+#include "meshemd/operations/transfer.h"
 
 namespace meshemd::cli {
 
@@ -33,14 +34,13 @@ nlohmann::json misfit_json(const MisfitReport& m, const TransferResult& r, const
 
 }  // namespace
 
+// Translates: the flags of transfer_parameters() to the library's transfer(), its outcome to the
+// output file and the report.
 Runner register_transfer(CLI::App& app) {
   struct Opts {
     std::string source, target, output;
-    std::string mapping = "auto", scaling = "resolution";
-    EmdOptions emd;
-    MisfitOptions misfit;
-    ReconstructionFlags rec;
     CommonOptions common;
+    std::shared_ptr<ParameterFlags> flags;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = app.add_subcommand("transfer", "Transfer the detail IMFs of SOURCE onto TARGET (Eq. 20-21)");
@@ -48,38 +48,11 @@ Runner register_transfer(CLI::App& app) {
   cmd->add_option("target", o->target, "Mesh that receives it: the same connectivity, or any other aligned with SOURCE")
       ->required();
   cmd->add_option("-o,--output", o->output, "Output mesh")->required();
-  cmd->add_option("--mapping", o->mapping,
-                  "auto: by vertex index for the same connectivity, else closest points on SOURCE's base; "
-                  "closest-point: always")
-      ->check(CLI::IsMember({"auto", "closest-point"}))
-      ->capture_default_str();
-  cmd->add_option("--max-misfit", o->misfit.max_distance,
-                  "Closest points: largest distance of 99% of TARGET's vertices to SOURCE or its base (SOURCE "
-                  "rebuilt without the detail), whichever is nearer, in SOURCE's bounding-box diagonals")
-      ->capture_default_str();
-  cmd->add_option("--max-opposed", o->misfit.max_opposed_share,
-                  "Closest points: largest share of TARGET's vertices whose normal is more than 90 degrees from "
-                  "that surface's at the closest point")
-      ->capture_default_str();
-  cmd->add_option("--detail-scaling", o->scaling,
-                  "Closest points: resolution scales the detail and --mu, --nu by the ratio of mean vertex areas "
-                  "(target over base, or source if nearer), none keeps them")
-      ->check(CLI::IsMember({"resolution", "none"}))
-      ->capture_default_str();
-  add_emd_options(cmd, o->emd);
-  add_reconstruction_options(cmd, o->rec);
+  o->flags = add_parameters(cmd, transfer_parameters());
   add_common_options(cmd, o->common, true);
   return [o]() {
     check_output(o->output, {o->source, o->target});
-    check_valid(o->emd.validate());
-    check_valid(o->misfit.validate());
-    TransferOptions to;
-    to.emd = o->emd;
-    to.misfit = o->misfit;
-    to.reconstruction = o->rec.parsed_options();
-    to.target = o->rec.parsed_target();
-    to.scaling = parse_detail_scaling(o->scaling);
-    to.mapping = o->mapping == "auto" ? TransferMapping::Auto : TransferMapping::ClosestPoint;
+    const Arguments args = arguments_of(*o->flags);
     StageTimer timer = make_timer(o->common);
     timer.start("read");
     const MeshFile src = read_input(o->source);
@@ -87,19 +60,19 @@ Runner register_transfer(CLI::App& app) {
     TransferProgress progress;
     progress.stage = [&timer](const std::string& stage) { timer.start(stage); };
     progress.emd = emd_progress(timer);
-    TransferResult r;
+    TransferOutcome out;
     try {
-      r = transfer_detail(src.mesh, dst.mesh, to, progress);
-    } catch (const MisfitError& e) {
-      const bool far = e.report().quantile_distance > o->misfit.max_distance;
-      throw InvalidInput(o->target + ": not aligned with " + o->source + ": " + e.report().problem + "; " +
-                         (far ? "--max-misfit" : "--max-opposed") + " sets the threshold");
+      out = transfer(src.mesh, dst.mesh, args, progress);
+    } catch (const TargetNotAligned& e) {
+      throw InvalidInput(o->target + " (with " + o->source + "): " + cli_message(e));
     }
+    const TransferResult& r = out.result;
+    const MisfitOptions& mo = out.options.misfit;
     if (!r.same_connectivity && !o->common.quiet)
       std::fprintf(stderr,
                    "meshemd: transfer: closest points on the base of %s; misfit %.3g diagonals (99th percentile, "
                    "threshold %.3g), mean %.3g, max %.3g; opposed normals %.3g%%; vertex area ratio %.3g\n",
-                   o->source.c_str(), r.misfit.quantile_distance, o->misfit.max_distance, r.misfit.mean_distance,
+                   o->source.c_str(), r.misfit.quantile_distance, mo.max_distance, r.misfit.mean_distance,
                    r.misfit.max_distance, 100 * r.misfit.opposed_share, r.area_ratio);
     timer.start("write");
     WriteOptions wo;
@@ -115,11 +88,11 @@ Runner register_transfer(CLI::App& app) {
     report["target_vertices"] = dst.mesh.num_vertices();
     report["target_faces"] = dst.mesh.num_faces();
     report["output"] = o->output;
-    report["parameters"] = {{"levels", o->emd.levels},      {"sd", o->emd.sd_threshold},
-                            {"max_sift", o->emd.max_sift},  {"mapping", o->mapping},
-                            {"detail_scaling", o->scaling}, {"reconstruction", o->rec.json()}};
+    nlohmann::json params = nlohmann::json::object();
+    for (const auto& [name, value] : out.settings) params[name] = value;
+    report["parameters"] = params;
     report["correspondence"] = r.same_connectivity ? "vertex-index" : "closest-point";
-    if (!r.same_connectivity) report["misfit"] = misfit_json(r.misfit, r, o->misfit);
+    if (!r.same_connectivity) report["misfit"] = misfit_json(r.misfit, r, mo);
     report["decomposition"] = decomposition_json(r.decomposition);
     add_timings(report, timer);
     if (o->common.json) emit(report);

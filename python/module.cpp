@@ -19,9 +19,13 @@
 #include <vector>
 
 #include "meshemd/meshemd.h"
+#include "meshemd/operations/compare.h"
 #include "meshemd/operations/denoise.h"
+#include "meshemd/operations/features.h"
 #include "meshemd/operations/filter.h"
 #include "meshemd/operations/parameters.h"
+#include "meshemd/operations/reconstruct.h"
+#include "meshemd/operations/transfer.h"
 
 namespace py = pybind11;
 using namespace meshemd;
@@ -128,17 +132,6 @@ py::array_t<std::int64_t> out_indices(const std::vector<int>& idx) {
 }
 
 BoundaryRows boundary_rows_of(const std::string& s) { return parse_boundary_rows(s); }
-
-ReconstructionOptions reconstruction_options(double mu, double nu, const std::string& boundary_rows,
-                                             const ExecutionPolicy& execution) {
-  ReconstructionOptions o;
-  o.mu = mu;
-  o.nu = nu;
-  o.boundary_rows = boundary_rows_of(boundary_rows);
-  o.execution = execution;
-  if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
-  return o;
-}
 
 // ---- The Decomposition object: results and the state that later filters reuse ------------
 
@@ -282,7 +275,9 @@ class PyDecomposition {
   py::array_t<double> reconstruct(const py::handle& s_new, const std::optional<std::string>& target) {
     const Eigen::VectorXd s = field(s_new, s_->mesh().num_vertices(), "s_new");
     std::optional<ReconstructionTarget> t;
-    if (target) t = parse_reconstruction_target(*target);
+    if (target)
+      t = parse_reconstruction_target(
+          choice_value(find_parameter(reconstruction_parameters(), "laplacian_target"), *target));
     Eigen::MatrixXd out;
     {
       py::gil_scoped_release release;
@@ -426,7 +421,7 @@ PYBIND11_MODULE(meshemd, m) {
       .def_property_readonly("stats", &PyDecomposition::stats)
       .def_property_readonly("factorizations", &PyDecomposition::factorizations,
                              "numeric factorisations of the reconstruction's system so far")
-      .def("reconstruct", &PyDecomposition::reconstruct, py::arg("s_new"), py::arg("target") = py::none(),
+      .def("reconstruct", &PyDecomposition::reconstruct, py::arg("s_new"), py::arg("laplacian_target") = py::none(),
            "New positions (n, 3) for an edited signal (paper Eq. 16-18).")
       .def("filter", &PyDecomposition::filter, py::arg("gains") = py::none(),
            ("Positions (n, 3) for s' = sum_i gains[i] f_i + r (paper Eq. 19), one gain per level (as meshemd "
@@ -463,30 +458,29 @@ PYBIND11_MODULE(meshemd, m) {
 
   m.def(
       "reconstruct",
-      [](const py::handle& V, const py::handle& F, const py::handle& s_new, const std::string& target, double mu,
-         double nu, const std::string& boundary_rows, const ExecutionPolicy& execution) {
+      [](const py::handle& V, const py::handle& F, const py::handle& s_new, const ExecutionPolicy& execution,
+         const py::kwargs& kwargs) {
         const Mesh mesh = mesh_of(V, F);
         const Eigen::VectorXd s = field(s_new, mesh.num_vertices(), "s_new");
-        const ReconstructionOptions ro = reconstruction_options(mu, nu, boundary_rows, execution);
-        const ReconstructionTarget rt = parse_reconstruction_target(target);
+        const Arguments args = arguments_of(kwargs, reconstruction_parameters());
         Eigen::MatrixXd out;
         {
           py::gil_scoped_release release;
-          const SurfaceOperators ops = build_surface_operators(mesh);
-          out = SurfaceReconstructor(mesh, ops, ro).reconstruct(s, rt);
+          const ScopedExecutionPolicy policy(execution);
+          out = reconstruct(mesh, s, args).mesh.V;
         }
         return out_positions(out);
       },
-      py::arg("V"), py::arg("F"), py::arg("s_new"), py::arg("target") = "delta", py::arg("mu") = 0.1,
-      py::arg("nu") = 1.0, py::arg("boundary_rows") = "normal-plane", py::arg("execution") = ExecutionPolicy{},
-      "Positions whose signal is s_new (paper Eq. 16-18). target 'delta' gives the mesh back for its own "
-      "signal; 'paper' is Eq. 16 as printed. mu, nu: weights of interior and boundary positions.");
+      py::arg("V"), py::arg("F"), py::arg("s_new"), py::kw_only(), py::arg("execution") = ExecutionPolicy{},
+      ("Positions whose signal is s_new (paper Eq. 16-18), as meshemd reconstruct rebuilds them; laplacian_target "
+       "'delta' gives the mesh back for its own signal, 'paper' is Eq. 16 as printed.\n\nParameters:" +
+       parameters_doc(reconstruction_parameters()))
+          .c_str());
 
   m.def(
       "transfer",
-      [](const py::handle& V_source, const py::handle& V_target, const py::handle& F, int levels, double mu, double nu,
-         const std::string& target, const ExecutionPolicy& execution, const py::handle& F_target, double max_misfit,
-         double max_opposed, const std::string& detail_scaling, const std::string& mapping) {
+      [](const py::handle& V_source, const py::handle& V_target, const py::handle& F, const py::handle& F_target,
+         const ExecutionPolicy& execution, const py::kwargs& kwargs) {
         const Mesh src = mesh_of(V_source, F);
         Mesh dst;
         try {
@@ -497,58 +491,43 @@ PYBIND11_MODULE(meshemd, m) {
         }
         if (F_target.is_none() && src.num_vertices() != dst.num_vertices())
           throw InvalidInput("V_source and V_target must have the same number of vertices (or give F_target)");
-        TransferOptions o;
-        o.emd.levels = levels;
-        o.emd.execution = execution;
-        o.reconstruction = reconstruction_options(mu, nu, "normal-plane", execution);
-        o.target = parse_reconstruction_target(target);
-        o.misfit.max_distance = max_misfit;
-        o.misfit.max_opposed_share = max_opposed;
-        o.scaling = parse_detail_scaling(detail_scaling);
-        if (mapping != "auto" && mapping != "closest-point")
-          throw InvalidInput("mapping must be 'auto' or 'closest-point', not '" + mapping + "'");
-        o.mapping = mapping == "auto" ? TransferMapping::Auto : TransferMapping::ClosestPoint;
-        if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
+        const Arguments args = arguments_of(kwargs, transfer_parameters());
         Eigen::MatrixXd out;
         {
           py::gil_scoped_release release;
-          out = transfer_detail(src, dst, o).mesh.V;
+          const ScopedExecutionPolicy policy(execution);
+          out = transfer(src, dst, args).result.mesh.V;
         }
         return out_positions(out);
       },
-      py::arg("V_source"), py::arg("V_target"), py::arg("F"), py::arg("levels") = 3, py::arg("mu") = 0.1,
-      py::arg("nu") = 1.0, py::arg("target") = "delta", py::arg("execution") = ExecutionPolicy{},
-      py::arg("F_target") = py::none(), py::arg("max_misfit") = 0.02, py::arg("max_opposed") = 0.05,
-      py::arg("detail_scaling") = "resolution", py::arg("mapping") = "auto",
-      "Detail transfer (paper Eq. 20-21): the target's signal plus the source's first `levels` IMFs, "
-      "reconstructed. F: the source's faces, also the target's unless F_target is given. Meshes of the same "
-      "connectivity correspond by vertex index; others, which must be aligned, through the closest points on "
-      "the source's base, the source rebuilt without the detail (ValueError naming the misfit when 1% of the "
-      "target's vertices are farther than max_misfit source diagonals from both the source and the base, or more "
-      "than max_opposed of them face the other way). detail_scaling 'resolution' multiplies the detail, mu and nu by "
-      "the ratio of the "
-      "meshes' mean vertex areas, 'none' keeps them; mapping 'closest-point' uses the correspondence always.");
+      py::arg("V_source"), py::arg("V_target"), py::arg("F"), py::kw_only(), py::arg("F_target") = py::none(),
+      py::arg("execution") = ExecutionPolicy{},
+      ("Detail transfer (paper Eq. 20-21, docs/transfer.md): the target's signal plus the source's first `levels` "
+       "IMFs, reconstructed; the target's new positions (n, 3). F: the source's faces, also the target's unless "
+       "F_target is given. Meshes of the same connectivity correspond by vertex index; others, which must be "
+       "aligned, through the closest points on the source's base, the source rebuilt without the detail "
+       "(ValueError naming max_misfit or max_opposed when the target does not fit). meshemd transfer's "
+       "parameters as keyword arguments (ValueError naming the parameter).\n\nParameters:" +
+       parameters_doc(transfer_parameters()))
+          .c_str());
 
   m.def(
       "features",
-      [](const py::handle& V, const py::handle& F, const std::string& method, double angle) {
+      [](const py::handle& V, const py::handle& F, const py::kwargs& kwargs) {
         const Mesh mesh = mesh_of(V, F);
-        FeatureOptions o;
-        o.method = parse_feature_method(method);
-        o.dihedral_degrees = angle;
-        if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
+        const Arguments args = arguments_of(kwargs, feature_parameters());
         std::vector<int> idx;
         {
           py::gil_scoped_release release;
-          const SurfaceOperators ops = build_surface_operators(mesh);
-          idx = detect_features(mesh, ops.topology, o);
+          idx = features(mesh, args).vertices;
         }
         return out_indices(idx);
       },
-      py::arg("V"), py::arg("F"), py::arg("method") = "voting", py::arg("angle") = 30.0,
-      "Sharp-feature vertex indices (ascending): 'voting' (normal voting tensor with neighbour support, the "
-      "paper's ref. [37]) or 'dihedral' (both ends of every edge whose face normals differ by more than "
-      "`angle` degrees).");
+      py::arg("V"), py::arg("F"),
+      ("Sharp-feature vertex indices (ascending), as meshemd features finds them; its parameters as keyword "
+       "arguments.\n\nParameters:" +
+       parameters_doc(feature_parameters()))
+          .c_str());
 
   m.def(
       "denoise",
@@ -607,24 +586,51 @@ PYBIND11_MODULE(meshemd, m) {
 
   m.def(
       "compare",
-      [](const py::handle& V, const py::handle& F, const py::handle& V_ref, const py::handle& F_ref) {
+      [](const py::handle& V, const py::handle& F, const py::handle& V_ref, const py::handle& F_ref,
+         const py::kwargs& kwargs) {
         const Mesh a = mesh_of(V, F), b = mesh_of(V_ref, F_ref);
-        QualityMetrics q;
+        const Arguments args = arguments_of(kwargs, compare_parameters());
+        CompareOutcome q;
         {
           py::gil_scoped_release release;
-          q = compare_meshes(a, b);
+          q = compare(a, b, args);
         }
         py::dict r;
-        r["Ea"] = q.ea_degrees;
-        r["Ev"] = q.ev;
-        r["max"] = q.max_distance;
-        r["flipped"] = q.flipped_faces;
+        r["Ea"] = q.quality.ea_degrees;
+        r["Ev"] = q.quality.ev;
+        r["max"] = q.quality.max_distance;
+        r["flipped"] = q.quality.flipped_faces;
+        r["diagonal"] = q.quality.diagonal;
+        py::dict sharp;
+        sharp["angle_degrees"] = q.sharp_angle;
+        sharp["edges"] = q.sharp.edges;
+        sharp["reference_turn_degrees"] = q.sharp.reference_turn;
+        sharp["result_turn_degrees"] = q.sharp.result_turn;
+        sharp["turn_error_degrees"] = q.sharp.turn_error;
+        sharp["corners"] = q.sharp.corners;
+        sharp["corner_distance"] = q.sharp.corner_distance;
+        sharp["reference_corner_defect_degrees"] = q.sharp.reference_defect;
+        sharp["result_corner_defect_degrees"] = q.sharp.result_defect;
+        r["sharp_features"] = sharp;
+        if (q.features) {
+          py::dict f;
+          f["precision"] = q.features->precision;
+          f["recall"] = q.features->recall;
+          f["detected"] = q.features->detected;
+          f["reference"] = q.features->reference;
+          f["true_positives"] = q.features->true_positives;
+          r["features"] = f;
+        }
         return r;
       },
       py::arg("V"), py::arg("F"), py::arg("V_ref"), py::arg("F_ref"),
-      "Quality against a reference of the same faces: Ea (mean face-normal angle, degrees), Ev and max "
-      "(mean and largest vertex distance to the reference surface / its bounding-box diagonal), flipped "
-      "(share of faces turned by more than 90 degrees).");
+      ("Quality against a reference of the same faces, as meshemd compare reports it: Ea (mean face-normal angle, "
+       "degrees), Ev and max (mean and largest vertex distance to the reference surface / its bounding-box "
+       "diagonal), flipped (share of faces turned by more than 90 degrees), sharp_features (the reference's sharp "
+       "edges' turn, the corners' distance and angle defect) and, given features and reference_features, their "
+       "precision and recall.\n\nParameters:" +
+       parameters_doc(compare_parameters()))
+          .c_str());
 
   m.def(
       "generate",

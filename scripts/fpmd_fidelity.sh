@@ -84,14 +84,14 @@ for row in "${rows[@]}"; do
         noisy) res=$noisy ;;
         clean)
           res=$w/clean_$s.off
-          "$M" reconstruct "$noisy" "$w/${m}_clean_signal.ply" --target paper --mu "$mu" -o "$res" -q ;;
+          "$M" reconstruct "$noisy" "$w/${m}_clean_signal.ply" --laplacian-target paper --mu "$mu" -o "$res" -q ;;
         fpmd)
           # shellcheck disable=SC2086
-          "$M" decompose "$noisy" "${paper[@]}" $args --target paper --mu "$mu" -o "$w/d.ply" --meshes "$w/d" -q
+          "$M" decompose "$noisy" "${paper[@]}" $args --laplacian-target paper --mu "$mu" -o "$w/d.ply" --meshes "$w/d" -q
           res=$w/d/${m}_n${s}_residue.ply ;;
         cleanfpmd)
           # shellcheck disable=SC2086
-          "$M" decompose "$w/$m.off" "${paper[@]}" $args --target paper --mu "$mu" -o "$w/d.ply" --meshes "$w/d" -q
+          "$M" decompose "$w/$m.off" "${paper[@]}" $args --laplacian-target paper --mu "$mu" -o "$w/d.ply" --meshes "$w/d" -q
           res=$w/d/${m}_residue.ply ;;
         paper)
           res=$w/p.off

@@ -47,7 +47,7 @@ fpmd_figure() {  # fpmd_figure NAME VIEW FIG
   "$M" noise "$work/$m.off" -o "$w/noisy.off" --sigma 0.05 --seed 1 -q
   "$M" signal "$work/$m.off" -o "$w/clean.ply" -q
   "$M" signal "$w/noisy.off" -o "$w/noisy.ply" -q
-  local fp=(--method fpmd --t 0.8 --tau 0.3 --lambda 0.1 --target paper -q)
+  local fp=(--method fpmd --t 0.8 --tau 0.3 --lambda 0.1 --laplacian-target paper -q)
   "$M" decompose "$w/noisy.off" "${fp[@]}" --features none --mu 2 -o "$w/nf.ply" --meshes "$w/nf"
   "$M" decompose "$w/noisy.off" "${fp[@]}" --mu 2 -o "$w/f.ply" --meshes "$w/f"
   "$M" decompose "$w/noisy.off" "${fp[@]}" --mu 0.1 -o "$w/f01.ply" --meshes "$w/f01"

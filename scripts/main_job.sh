@@ -12,9 +12,9 @@ mkdir -p "$out"
 "$bin" signal "$mesh" -o "$out/fandisk_signal.ply" --json > "$out/signal.json"
 # Rebuild the surface from the signal (s' = s): the delta target gives the mesh back.
 "$bin" reconstruct "$mesh" "$out/fandisk_signal.ply" --field signal -o "$out/fandisk_rebuilt.off" \
-  --target delta --json > "$out/reconstruct_delta.json"
+  --laplacian-target delta --json > "$out/reconstruct_delta.json"
 "$bin" reconstruct "$mesh" "$out/fandisk_signal.ply" --field signal -o "$out/fandisk_rebuilt_paper.off" \
-  --target paper --json > "$out/reconstruct_paper.json"
+  --laplacian-target paper --json > "$out/reconstruct_paper.json"
 # EMD of the signal into 3 IMFs + residue, with the meshes of each IMF + residue (Fig. 3).
 mkdir -p "$out/fandisk_levels"
 "$bin" decompose "$mesh" -o "$out/fandisk_emd.ply" --meshes "$out/fandisk_levels" --json > "$out/decompose.json"

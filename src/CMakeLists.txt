@@ -45,6 +45,11 @@ add_library(meshemd
   operations/parameters.cpp
   operations/denoise.cpp
   operations/filter.cpp
+  operations/shared_parameters.cpp
+  operations/transfer.cpp
+  operations/features.cpp
+  operations/compare.cpp
+  operations/reconstruct.cpp
   denoise/vertex_update.cpp
   denoise/denoise.cpp
   denoise/l0.cpp

@@ -55,17 +55,17 @@ flat=$("$MESHEMD" transfer "$out/noisy.off" "$out/ico.off" -o "$out/ico_cp.off" 
 [[ "$flat" == *'"correspondence":"closest-point"'* ]] && ok || fail "--mapping closest-point: <$flat>"
 
 # Not aligned: one line naming the target, the misfit and the option; nothing written.
-check moved "uv_moved.off: not aligned with" "noisy.off" "misfit 0." "threshold 0.02" "--max-misfit" -- \
+check moved "uv_moved.off (with" "noisy.off" "not aligned" "misfit 0." "threshold 0.02" "--max-misfit" -- \
   "$MESHEMD" transfer "$out/noisy.off" "$out/uv_moved.off" -o "$out/x1.off"
 [ -e "$out/x1.off" ] && fail "x1.off written although refused" || ok
-check inverted "uv_inverted.off: not aligned with" "opposed normals at 100%" "--max-opposed" -- \
+check inverted "uv_inverted.off (with" "not aligned" "opposed normals at 100%" "--max-opposed" -- \
   "$MESHEMD" transfer "$out/noisy.off" "$out/uv_inverted.off" -o "$out/x2.off"
 # A threshold above the measured misfit accepts the moved target.
 "$MESHEMD" transfer "$out/noisy.off" "$out/uv_moved.off" -o "$out/x3.off" --max-misfit 0.5 -q && ok ||
   fail "--max-misfit 0.5 refused the moved target"
-check bad_misfit "--max-misfit must be a finite number >= 0" -- \
+check bad_misfit "--max-misfit must be a number from 0 to 100, not '-1'" -- \
   "$MESHEMD" transfer "$out/noisy.off" "$out/uv.off" -o "$out/x4.off" --max-misfit -1
-check bad_opposed "--max-opposed must be from 0 to 1" -- \
+check bad_opposed "--max-opposed must be a number from 0 to 1, not '2'" -- \
   "$MESHEMD" transfer "$out/noisy.off" "$out/uv.off" -o "$out/x5.off" --max-opposed 2
 check over_target "refusing to overwrite" -- "$MESHEMD" transfer "$out/noisy.off" "$out/uv.off" -o "$out/uv.off"
 

@@ -38,13 +38,13 @@ std::vector<double> numbers_of(const json& j, const std::string& name) {
 
 Arguments parse_filter_request(const std::string& body) {
   const json j = parse_object(body);
-  check_keys(j, "", {"gains", "target", "region"});
+  check_keys(j, "", {"gains", "laplacian_target", "region"});
   Arguments args;
   if (!j.contains("gains")) throw RequestError("gains is missing (one gain per IMF)");
   args.push_back({"gains", numbers_of(j["gains"], "gains")});
-  if (j.contains("target")) {
-    if (!j["target"].is_string()) throw RequestError("target must be \"delta\" or \"paper\"");
-    args.push_back({"target", j["target"].get<std::string>()});
+  if (j.contains("laplacian_target")) {
+    if (!j["laplacian_target"].is_string()) throw RequestError("laplacian_target must be \"delta\" or \"paper\"");
+    args.push_back({"laplacian_target", j["laplacian_target"].get<std::string>()});
   }
   if (j.contains("region") && !j["region"].is_null()) {
     const json& r = j["region"];

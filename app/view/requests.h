@@ -16,9 +16,9 @@ class RequestError : public std::runtime_error {
   explicit RequestError(const std::string& what) : std::runtime_error(what) {}
 };
 
-// POST /api/filter: {"gains": [g1..gK], "target": "delta"|"paper",
+// POST /api/filter: {"gains": [g1..gK], "laplacian_target": "delta"|"paper",
 //                    "region": {"vertices": [...], "blend_width": W, "outside_gains": [...]}}
-// as the filter parameters of meshemd/operations/filter.h (gains, target, region_vertices,
+// as the filter parameters of meshemd/operations/filter.h (gains, laplacian_target, region_vertices,
 // blend_width, outside_gains), which the library checks: the gain count, ranges, vertex ids.
 // \throw RequestError for a body that is not JSON, wrong types or unknown keys.
 Arguments parse_filter_request(const std::string& body);

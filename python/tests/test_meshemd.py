@@ -109,7 +109,7 @@ def test_filters_reuse_one_factorisation():
 def test_reconstruct_gives_the_mesh_back_for_its_own_signal():
     V, F = meshemd.read_mesh(os.path.join(DATA, "lion.off"))
     s = meshemd.signal(V, F)
-    W = meshemd.reconstruct(V, F, s, target="delta")
+    W = meshemd.reconstruct(V, F, s, laplacian_target="delta")
     assert np.max(np.abs(W - V)) < 1e-9 * np.ptp(V)
 
 
@@ -133,7 +133,7 @@ def test_transfer_onto_another_connectivity_needs_an_aligned_target():
     assert np.all(np.isfinite(meshemd.transfer(N, U + 0.2, F, F_target=G, max_misfit=0.5)))
     with pytest.raises(ValueError, match="needs F_target"):
         meshemd.transfer(N, U, F)
-    with pytest.raises(ValueError, match="max_distance"):
+    with pytest.raises(ValueError, match="max_misfit must be a number from 0 to 100"):
         meshemd.transfer(N, U, F, F_target=G, max_misfit=-1)
 
 

@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "meshemd/operations/filter.h"
 #include "meshemd/operators/topology.h"
 
 namespace meshemd {
@@ -185,11 +186,12 @@ std::vector<Entry> make_entries() {
   e.push_back(
       pipeline<double>(spec("nu", ValueKind::Real, "ν: weight of boundary positions", 0, kMaxPositionWeight, true),
                        [](DenoiseOptions& d) -> double& { return d.reconstruction.nu; }));
-  e.push_back(pipeline_choice(
-      spec("target", ValueKind::Choice, "Reconstruction target: paper (r n', Eq. 16) or delta (Δv - s n + r n')"),
-      std::vector<std::pair<std::string, ReconstructionTarget>>{{"paper", ReconstructionTarget::Paper},
-                                                                {"delta", ReconstructionTarget::Delta}},
-      [](DenoiseOptions& d) -> ReconstructionTarget& { return d.target; }));
+  e.push_back(
+      pipeline_choice(spec("laplacian_target", ValueKind::Choice,
+                           "The reconstruction's Laplacian target: paper (r n', Eq. 16) or delta (Δv - s n + r n')"),
+                      std::vector<std::pair<std::string, ReconstructionTarget>>{{"paper", ReconstructionTarget::Paper},
+                                                                                {"delta", ReconstructionTarget::Delta}},
+                      [](DenoiseOptions& d) -> ReconstructionTarget& { return d.target; }));
   e.push_back(pipeline<bool>(
       spec("normal_update", ValueKind::Flag, "The feature-aware normal update before the reconstruction (Eq. 22)"),
       [](DenoiseOptions& d) -> bool& { return d.update_normals; }));
@@ -318,10 +320,18 @@ std::vector<Entry> make_entries() {
   // The preset's values in the help of the parameters a preset sets.
   const DenoiseOptions cad = denoise_preset(DenoisePreset::Cad), flat = denoise_preset(DenoisePreset::Flat),
                        scan = denoise_preset(DenoisePreset::Scan);
+  // A value all presets share is shown as it is, unless the decomposition declares the same name
+  // with another default (mu, laplacian_target): then it too says where it comes from.
+  auto differs_elsewhere = [](const std::string& name, const std::string& value) {
+    for (const Parameter& p : decomposition_parameters())
+      if (p.name == name) return !p.default_text.empty() && p.default_text != value;
+    return false;
+  };
   for (Entry& x : e)
     if (x.read) {
       const std::string a = x.read(cad), b = x.read(flat), c = x.read(scan);
-      x.p.default_text = a == b && b == c ? a : "from the preset (cad " + a + ", flat " + b + ", scan " + c + ")";
+      x.p.default_text = a == b && b == c ? (differs_elsewhere(x.p.name, a) ? "from the preset (" + a + " in each)" : a)
+                                          : "from the preset (cad " + a + ", flat " + b + ", scan " + c + ")";
     }
   return e;
 }

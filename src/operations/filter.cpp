@@ -12,6 +12,7 @@
 #include "meshemd/filter/filter.h"
 #include "meshemd/operators/signal.h"
 #include "meshemd/operators/surface_operators.h"
+#include "shared_parameters.h"
 
 namespace meshemd {
 
@@ -19,30 +20,14 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string text(double x) {
-  std::ostringstream o;
-  o << x;
-  return o.str();
-}
-
+std::string text(double x) { return number_text(x); }
 Parameter spec(std::string name, ValueKind kind, std::string help, std::string default_text, double min = -kInf,
                double max = kInf, bool min_open = false, bool max_open = false) {
-  Parameter p;
-  p.name = std::move(name);
-  p.kind = kind;
-  p.help = std::move(help);
-  p.default_text = std::move(default_text);
-  p.min = min;
-  p.max = max;
-  p.min_open = min_open;
-  p.max_open = max_open;
-  return p;
+  return number_parameter(std::move(name), kind, std::move(help), std::move(default_text), min, max, min_open,
+                          max_open);
 }
-
 Parameter choice(std::string name, std::string help, std::vector<std::string> choices, std::string default_text) {
-  Parameter p = spec(std::move(name), ValueKind::Choice, std::move(help), std::move(default_text));
-  p.choices = std::move(choices);
-  return p;
+  return choice_parameter(std::move(name), std::move(help), std::move(choices), std::move(default_text));
 }
 
 // Every decomposition parameter's value: given, or the default.
@@ -69,22 +54,14 @@ const char* name_of(const std::vector<std::pair<std::string, T>>& names, const T
 
 const std::vector<Parameter>& decomposition_parameters() {
   static const std::vector<Parameter> p = [] {
-    const EmdOptions e;
     const FeatureFilterOptions f;
     const FpmdOptions& fp = f.fpmd;
-    const ReconstructionOptions& r = f.reconstruction;
     std::vector<Parameter> v{
         choice("method",
                "emd: EMD of the signal s (Algorithm 1); fpmd: its feature-preserving decomposition "
                "(Algorithm 2), the sharp features held in filters (docs/filters.md); coords: EMD of x, y, z "
                "(ref. [34])",
                {"emd", "fpmd", "coords"}, "emd"),
-        spec("levels", ValueKind::Integer, "Number of IMFs (emd, coords; up to 20) or detail levels (fpmd; up to 10)",
-             text(e.levels), 1, EmdOptions::kMaxLevels),
-        spec("sd", ValueKind::Real, "SD: sifting stops when SD falls below this (emd, coords)", text(e.sd_threshold),
-             1e-15, 1e3),
-        spec("max_sift", ValueKind::Integer, "Cap on sifting iterations per IMF (emd, coords)", text(e.max_sift), 1,
-             EmdOptions::kMaxSift),
         spec("t", ValueKind::Real, "fpmd: t, extremum fraction of the k-ring", text(fp.t), 0, 1, true),
         spec("tau", ValueKind::Real, "fpmd: τ, feature enforcement of the edge-aware weights (the paper's 0.3 for CAD)",
              text(fp.tau), 0, kInf, true),
@@ -120,13 +97,14 @@ const std::vector<Parameter>& decomposition_parameters() {
              "fpmd: the gains fade to 1 over this many mean edge lengths towards the held "
              "vertices",
              text(f.taper), 0, 1e6),
-        choice("target", "Laplacian target: delta = Δv + (s'-s)n (exact for s' = s), paper = s'n (Eq. 16)",
-               {"delta", "paper"}, "delta"),
-        spec("mu", ValueKind::Real, "μ: weight of interior vertex positions", text(r.mu), 0, kMaxPositionWeight, true),
-        spec("nu", ValueKind::Real, "ν: weight of boundary vertex positions", text(r.nu), 0, kMaxPositionWeight, true),
-        choice("boundary_rows", "Boundary Laplacian rows: normal-plane (§3), normal-line, plain",
-               {"normal-plane", "normal-line", "plain"}, boundary_rows_name(r.boundary_rows)),
     };
+    std::vector<Parameter> sifting =
+        detail::emd_parameters("Number of IMFs (emd, coords; up to 20) or detail levels (fpmd; up to 10)");
+    sifting[1].help += " (emd, coords)";
+    sifting[2].help += " (emd, coords)";
+    v.insert(v.begin() + 1, sifting.begin(), sifting.end());
+    const std::vector<Parameter> rec = detail::reconstruction_parameters();
+    v.insert(v.end(), rec.begin(), rec.end());
     return v;
   }();
   return p;
@@ -151,7 +129,8 @@ const std::vector<Parameter>& filter_parameters() {
         choice("outside_preset", "A named gain tuple outside the region", preset_names(), ""),
         spec("blend_width", ValueKind::Real, "Width of the smooth blend at the region's edge, in mean edge lengths",
              "5", 0, 1e6),
-        choice("target", "Laplacian target of these filters (default: the decomposition's, delta unless it says)",
+        choice("laplacian_target",
+               "The reconstruction's Laplacian target for these filters (default: the decomposition's)",
                {"delta", "paper"}, ""),
     };
   }();
@@ -194,9 +173,7 @@ DecomposedSurface::DecomposedSurface(Mesh mesh, const Arguments& args, const Dec
     const Value& v = a.value;
     const std::string& n = p.name;
     if (n == "method") s.method = choice_value(p, v);
-    if (n == "levels") s.emd.levels = static_cast<int>(integer_value(p, v));
-    if (n == "sd") s.emd.sd_threshold = real_value(p, v);
-    if (n == "max_sift") s.emd.max_sift = static_cast<int>(integer_value(p, v));
+    if (detail::apply_emd_argument(p, v, s.emd) || detail::apply_reconstruction_argument(p, v, ro, s.target)) continue;
     if (n == "t") fp.t = real_value(p, v);
     if (n == "tau") fp.tau = real_value(p, v);
     if (n == "lambda") fp.lambda = real_value(p, v);
@@ -222,10 +199,6 @@ DecomposedSurface::DecomposedSurface(Mesh mesh, const Arguments& args, const Dec
     if (n == "hold_rings") s.fpmd_filter.hold_rings = static_cast<int>(integer_value(p, v));
     if (n == "held_weight") s.fpmd_filter.held_weight = real_value(p, v);
     if (n == "taper") s.fpmd_filter.taper = real_value(p, v);
-    if (n == "target") s.target = parse_reconstruction_target(choice_value(p, v));
-    if (n == "mu") ro.mu = real_value(p, v);
-    if (n == "nu") ro.nu = real_value(p, v);
-    if (n == "boundary_rows") ro.boundary_rows = parse_boundary_rows(choice_value(p, v));
   }
   if (s.method == "fpmd" && s.emd.levels > FpmdOptions::kMaxLevels)
     throw InvalidArgument("levels", "must be a whole number from 1 to " + std::to_string(FpmdOptions::kMaxLevels) +
@@ -283,11 +256,10 @@ DecomposedSurface::DecomposedSurface(Mesh mesh, const Arguments& args, const Dec
                            {"hold_rings", std::to_string(s.fpmd_filter.hold_rings)},
                            {"held_weight", text(s.fpmd_filter.held_weight)},
                            {"taper", text(s.fpmd_filter.taper)}});
-  if (s.method != "coords")
-    out.insert(out.end(), {{"target", target_name(s.target)},
-                           {"mu", text(ro.mu)},
-                           {"nu", text(ro.nu)},
-                           {"boundary_rows", boundary_rows_name(ro.boundary_rows)}});
+  if (s.method != "coords") {
+    const auto rec = detail::reconstruction_settings(ro, s.target);
+    out.insert(out.end(), rec.begin(), rec.end());
+  }
 }
 
 DecomposedSurface::~DecomposedSurface() = default;
@@ -391,7 +363,7 @@ std::vector<FilterResult> DecomposedSurface::filter(const Arguments& args) const
                          }(),
                          gains_of(a)});
     if (a.name == "outside_gains" || a.name == "outside_preset") outside = gains_of(a);
-    if (a.name == "target") target = parse_reconstruction_target(choice_value(p, a.value));
+    if (a.name == "laplacian_target") target = parse_reconstruction_target(choice_value(p, a.value));
     if (a.name == "blend_width") blend = real_value(p, a.value);
     if (a.name == "region_vertices") vertices = &a;
     if (a.name == "region_sphere") sphere = &a;

@@ -44,12 +44,6 @@ std::string shown(const Value& v) {
   return "a list";
 }
 
-std::string number_text(double x) {
-  std::ostringstream o;
-  o << x;
-  return o.str();
-}
-
 void check_range(const Parameter& p, double x, const Value& v) {
   const bool low = p.min_open ? x > p.min : x >= p.min;
   const bool high = p.max_open ? x < p.max : x <= p.max;
@@ -57,6 +51,33 @@ void check_range(const Parameter& p, double x, const Value& v) {
 }
 
 }  // namespace
+
+std::string number_text(double x) {
+  std::ostringstream o;
+  o << x;
+  return o.str();
+}
+
+Parameter number_parameter(std::string name, ValueKind kind, std::string help, std::string default_text, double min,
+                           double max, bool min_open, bool max_open) {
+  Parameter p;
+  p.name = std::move(name);
+  p.kind = kind;
+  p.help = std::move(help);
+  p.default_text = std::move(default_text);
+  p.min = min;
+  p.max = max;
+  p.min_open = min_open;
+  p.max_open = max_open;
+  return p;
+}
+
+Parameter choice_parameter(std::string name, std::string help, std::vector<std::string> choices,
+                           std::string default_text) {
+  Parameter p = number_parameter(std::move(name), ValueKind::Choice, std::move(help), std::move(default_text));
+  p.choices = std::move(choices);
+  return p;
+}
 
 std::string range_text(const Parameter& p) {
   const std::string what = p.kind == ValueKind::Integer ? "a whole number" : "a number";

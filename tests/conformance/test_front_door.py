@@ -151,6 +151,7 @@ def problem(message, spelling):
     m = re.sub(r"^meshemd: error: ", "", m)
     m = re.sub(r" \(see meshemd \w+ --help\)$", "", m)
     m = m.replace("'", "").replace("--", "").replace("no such option", "no such parameter")
+    m = re.sub(r"did you mean (\S+)", lambda d: "did you mean " + d.group(1).replace("-", "_"), m)
     return m.replace(spelling.replace("_", "-"), spelling)
 
 
@@ -189,8 +190,8 @@ def filter_viewer(name, decomposition):
 def filter_body(params):
     """The filter parameters as the viewer's request body (its region is an object)."""
     body = {"gains": params["gains"]}
-    if "target" in params:
-        body["target"] = params["target"]
+    if "laplacian_target" in params:
+        body["laplacian_target"] = params["laplacian_target"]
     if "region_vertices" in params:
         body["region"] = {"vertices": params["region_vertices"]}
         for k in ("blend_width", "outside_gains"):
@@ -211,7 +212,7 @@ def filter_cli_arguments(params, folder):
 
 FILTER_CASES = [
     ("fandisk", {}, {"gains": [1, 2.5, 1]}),
-    ("fandisk", {"levels": 4, "sd": 0.05, "mu": 0.5}, {"gains": [0, 1, 1, 2], "target": "paper"}),
+    ("fandisk", {"levels": 4, "sd": 0.05, "mu": 0.5}, {"gains": [0, 1, 1, 2], "laplacian_target": "paper"}),
     ("fandisk", {"method": "fpmd", "levels": 2}, {"gains": [0, 0]}),
     ("fandisk", {"method": "fpmd", "levels": 2, "tau": 0.3, "coupling": "one-sided", "hold_rings": 0},
      {"gains": [2, 1]}),
@@ -250,7 +251,7 @@ BAD_FILTER = [
     {"gains": [1, 1, 1], "region_vertices": [999999]},
     {"gains": [1, 1, 1], "region_vertices": [3], "blend_width": -1.0},
     {"gains": [1, 1, 1], "region_vertices": [3], "outside_gains": [1, 1]},
-    {"gains": [1, 1, 1], "target": "up"},
+    {"gains": [1, 1, 1], "laplacian_target": "up"},
 ]
 
 
@@ -301,6 +302,156 @@ def test_a_bad_decomposition_argument_gets_the_same_refusal_everywhere(params, t
         assert p.returncode == 1 and not (tmp_path / "x.ply").exists(), (command, p.stderr)
         refusals.append(problem(p.stderr, name))
     assert len(set(refusals)) == 1, refusals
+
+
+# ---- transfer, features, compare, reconstruct (the CLI and Python; the viewer has none) -------
+
+def generated(name, subdivide, folder):
+    V, F = meshemd.generate(name, subdivide)
+    path = os.path.join(folder, name + str(subdivide) + ".off")
+    meshemd.write_mesh(path, V, F)
+    return path, V, F
+
+
+TRANSFER_CASES = [
+    ("same", {}),
+    ("same", {"levels": 2, "mu": 0.5, "laplacian_target": "paper", "sd": 0.05}),
+    ("other", {}),
+    ("other", {"detail_scaling": "none", "max_misfit": 0.05, "boundary_rows": "plain"}),
+    ("same", {"mapping": "closest-point"}),
+]
+
+
+@pytest.mark.parametrize("kind,params", TRANSFER_CASES)
+def test_transfer_is_the_same_through_every_front_door(kind, params, tmp_path):
+    folder = str(tmp_path)
+    src_path, S, G = generated("icosphere", 3, folder)
+    S = meshemd.add_noise(S, G, 0.1, seed=3)
+    meshemd.write_mesh(src_path, S, G)
+    if kind == "same":  # the noisy sphere's detail onto the clean one
+        T = meshemd.generate("icosphere", 3)[0]
+        dst_path = os.path.join(folder, "target.off")
+        meshemd.write_mesh(dst_path, T, G)
+        python = meshemd.transfer(S, T, G, **params)
+    else:
+        dst_path, T, F = generated("uv-sphere", 0, folder)
+        python = meshemd.transfer(S, T, G, F_target=F, **params)
+    out = os.path.join(folder, "cli.ply")
+    subprocess.run([CLI, "transfer", src_path, dst_path, "-o", out, "-q"] + cli_arguments(params, folder),
+                   check=True)
+    cli = meshemd.read_mesh(out)[0]
+    scale = np.linalg.norm(T.max(0) - T.min(0))
+    assert np.max(np.abs(python - cli)) <= 1e-10 * scale, params
+    assert np.max(np.abs(python - T)) > 1e-6 * scale, params
+
+
+BAD_TRANSFER = [{"levels": 0}, {"max_misfit": -1.0}, {"max_opposed": 2}, {"mapping": "nearest"},
+                {"laplacian_target": "up"}, {"leves": 2}]
+
+
+@pytest.mark.parametrize("params", BAD_TRANSFER)
+def test_a_bad_transfer_argument_gets_the_same_refusal_everywhere(params, tmp_path):
+    folder = str(tmp_path)
+    path, V, F = generated("icosphere", 2, folder)
+    (name, _), = params.items()
+    with pytest.raises((ValueError, TypeError)) as e:
+        meshemd.transfer(V, V, F, **params)
+    p = subprocess.run([CLI, "transfer", path, path, "-o", os.path.join(folder, "x.ply")] +
+                       cli_arguments(params, folder), capture_output=True, text=True)
+    assert p.returncode == 1 and not os.path.exists(os.path.join(folder, "x.ply"))
+    assert problem(str(e.value), name) == problem(p.stderr, name)
+
+
+def test_a_misaligned_transfer_names_the_threshold_everywhere(tmp_path):
+    folder = str(tmp_path)
+    src_path, S, G = generated("icosphere", 3, folder)
+    dst_path, T, F = generated("uv-sphere", 0, folder)
+    moved = os.path.join(folder, "moved.off")
+    meshemd.write_mesh(moved, T + 0.3, F)
+    with pytest.raises(ValueError) as e:
+        meshemd.transfer(S, T + 0.3, G, F_target=F)
+    p = subprocess.run([CLI, "transfer", src_path, moved, "-o", os.path.join(folder, "x.ply")],
+                       capture_output=True, text=True)
+    assert p.returncode == 1
+    assert str(e.value).startswith("max_misfit is exceeded: the target is not aligned with the source: misfit ")
+    assert "--max-misfit is exceeded: the target is not aligned with the source: misfit " in p.stderr
+
+
+FEATURE_CASES = [{}, {"method": "dihedral", "angle": 40.0}, {"normal_iterations": 3, "normal_sigma": 0.2},
+                 {"min_support": 0}]
+
+
+@pytest.mark.parametrize("params", FEATURE_CASES)
+def test_features_are_the_same_through_every_front_door(params, tmp_path):
+    path, N, F, _, _ = noisy("fandisk", 0.1, 1)
+    python = meshemd.features(N, F, **params)
+    out = str(tmp_path / "f.txt")
+    subprocess.run([CLI, "features", path, "-o", out, "-q"] + cli_arguments(params, str(tmp_path)), check=True)
+    cli = np.loadtxt(out, dtype=np.int64, comments="#", ndmin=1)
+    assert len(python) > 50 and np.array_equal(python, cli), params
+
+
+@pytest.mark.parametrize("params", [{"angle": 180.0}, {"method": "tensor"}, {"min_support": -1},
+                                    {"normal_sigma": 0}, {"angel": 20}])
+def test_a_bad_features_argument_gets_the_same_refusal_everywhere(params, tmp_path):
+    path, N, F, _, _ = noisy("fandisk", 0.1, 1)
+    (name, _), = params.items()
+    with pytest.raises((ValueError, TypeError)) as e:
+        meshemd.features(N, F, **params)
+    p = subprocess.run([CLI, "features", path, "-o", str(tmp_path / "f.txt")] +
+                       cli_arguments(params, str(tmp_path)), capture_output=True, text=True)
+    assert p.returncode == 1 and not (tmp_path / "f.txt").exists()
+    assert problem(str(e.value), name) == problem(p.stderr, name)
+
+
+@pytest.mark.parametrize("params", [{}, {"sharp_angle": 45.0},
+                                    {"features": [0, 1, 2, 3, 50], "reference_features": [1, 2, 3, 4]}])
+def test_compare_is_the_same_through_every_front_door(params, tmp_path):
+    path, N, F, _, _ = noisy("fandisk", 0.1, 1)
+    clean = os.path.join(DATA, "fandisk.off")
+    V = meshemd.read_mesh(clean)[0]
+    python = meshemd.compare(N, F, V, F, **params)
+    p = subprocess.run([CLI, "compare", path, clean, "--json"] + cli_arguments(params, str(tmp_path)),
+                       capture_output=True, text=True, check=True)
+    cli = json.loads(p.stdout)
+    assert python["Ea"] == cli["ea_degrees"] and python["Ev"] == cli["ev"] and python["max"] == cli["max_distance"]
+    assert python["flipped"] == cli["flipped_faces"]
+    assert python["sharp_features"] == cli["sharp_features"]
+    assert python.get("features") == cli.get("features")
+    assert python["sharp_features"]["edges"] > 100
+
+
+@pytest.mark.parametrize("params,name", [({"sharp_angle": 0}, "sharp_angle"),
+                                         ({"features": [1, 2]}, "reference_features"),
+                                         ({"features": [1], "reference_features": [10 ** 8]}, "reference_features"),
+                                         ({"sharp_angel": 3}, "sharp_angel")])
+def test_a_bad_compare_argument_gets_the_same_refusal_everywhere(params, name, tmp_path):
+    path, N, F, _, _ = noisy("fandisk", 0.1, 1)
+    clean = os.path.join(DATA, "fandisk.off")
+    V = meshemd.read_mesh(clean)[0]
+    with pytest.raises((ValueError, TypeError)) as e:
+        meshemd.compare(N, F, V, F, **params)
+    p = subprocess.run([CLI, "compare", path, clean] + cli_arguments(params, str(tmp_path)),
+                       capture_output=True, text=True)
+    assert p.returncode == 1
+    assert problem(str(e.value), name) == problem(p.stderr, name)
+
+
+@pytest.mark.parametrize("params", [{}, {"laplacian_target": "paper", "mu": 2.0}, {"boundary_rows": "normal-line"}])
+def test_reconstruct_is_the_same_through_every_front_door(params, tmp_path):
+    path = os.path.join(DATA, "camel.off")
+    V, F = meshemd.read_mesh(path)[:2]
+    s = meshemd.signal(V, F) * 1.5
+    fields = str(tmp_path / "s.ply")
+    meshemd.write_mesh(fields, V, F, {"signal": s})
+    python = meshemd.reconstruct(V, F, s, **params)
+    out = str(tmp_path / "r.ply")
+    subprocess.run([CLI, "reconstruct", path, fields, "-o", out, "-q"] + cli_arguments(params, str(tmp_path)),
+                   check=True)
+    cli = meshemd.read_mesh(out)[0]
+    scale = np.linalg.norm(V.max(0) - V.min(0))
+    assert np.max(np.abs(python - cli)) <= 1e-10 * scale, params
+    assert np.max(np.abs(python - V)) > 1e-6 * scale
 
 
 def teardown_module(module):

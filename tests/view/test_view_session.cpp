@@ -161,10 +161,10 @@ TEST(ViewSession, RequestsParseToWhatTheySay) {
   ASSERT_EQ(a.size(), 1u);
   EXPECT_EQ(std::get<std::vector<double>>(*find_argument(a, "gains")), (std::vector<double>{0, 0.5, 1}));
   const Arguments b = view::parse_filter_request(
-      "{\"gains\":[1,2,3],\"target\":\"paper\",\"region\":{\"vertices\":[5,3,5,99],\"blend_width\":2,"
+      "{\"gains\":[1,2,3],\"laplacian_target\":\"paper\",\"region\":{\"vertices\":[5,3,5,99],\"blend_width\":2,"
       "\"outside_gains\":[0,0,0]}}");
   ASSERT_EQ(b.size(), 5u);
-  EXPECT_EQ(std::get<std::string>(*find_argument(b, "target")), "paper");
+  EXPECT_EQ(std::get<std::string>(*find_argument(b, "laplacian_target")), "paper");
   EXPECT_EQ(std::get<std::vector<int>>(*find_argument(b, "region_vertices")), (std::vector<int>{3, 5, 99}));
   EXPECT_EQ(std::get<double>(*find_argument(b, "blend_width")), 2);
   EXPECT_EQ(std::get<std::vector<double>>(*find_argument(b, "outside_gains")), (std::vector<double>{0, 0, 0}));

@@ -88,6 +88,17 @@ std::string text_value(const Parameter& p, const Value& v);
 std::vector<double> reals_value(const Parameter& p, const Value& v);  ///< text: "1,2.5,1"
 std::vector<int> indices_value(const Parameter& p, const Value& v);
 
+/// A number as the declarations show it (the shortest text that reads back, "0.6", "1e-05").
+std::string number_text(double x);
+/// A declaration of any kind but Choice (Integer and Real: the accepted range).
+Parameter number_parameter(std::string name, ValueKind kind, std::string help, std::string default_text,
+                           double min = -std::numeric_limits<double>::infinity(),
+                           double max = std::numeric_limits<double>::infinity(), bool min_open = false,
+                           bool max_open = false);
+/// A declaration of a Choice among `choices`.
+Parameter choice_parameter(std::string name, std::string help, std::vector<std::string> choices,
+                           std::string default_text);
+
 /// The range of a number as words ("a number > 0 and at most 1000").
 std::string range_text(const Parameter& p);
 
