@@ -51,6 +51,8 @@ struct NoisyFandisk {
 
 }  // namespace
 
+// The residue is Algorithm 2's last envelope mean r_N = m_N, and each level d_k = r_{k-1} - m_k:
+// the sum telescopes to g only if every level and the residue come from the same means.
 TEST(Fpmd, LevelsPlusResidueSumToTheInput) {
   const NoisyFandisk fandisk;
   const SurfaceOperators& ops = fandisk.ops;

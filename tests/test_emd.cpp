@@ -3,6 +3,7 @@
 #include "linalg/constrained_quadratic_solver.h"
 #include "linalg/ordering.h"
 #include "linalg/sparse_cholesky.h"
+#include "meshemd/decompose/extrema.h"
 // solve, scale separation on a strip, coarsening of the IMFs on real meshes.
 #include <gtest/gtest.h>
 
@@ -27,6 +28,9 @@ double correlation(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 
 }  // namespace
 
+// The residue is what Algorithm 1's recurrence r_k = r_{k-1} - f_k leaves, not g - sum f_k, so
+// the sum is a check of the decomposition, not an identity; and the residue, the slowest part,
+// has fewer extrema than any IMF.
 TEST(Emd, ImfsPlusResidueSumToTheInput) {
   for (const char* name : {"lion.off", "fandisk.off"}) {
     const Mesh m = test::load(name);
@@ -37,6 +41,11 @@ TEST(Emd, ImfsPlusResidueSumToTheInput) {
     Eigen::VectorXd sum = d.residue;
     for (const auto& f : d.imfs) sum += f;
     EXPECT_LT((sum - s).norm() / s.norm(), 1e-12) << name;
+    const Extrema er = find_extrema(ops.topology, d.residue);
+    for (const auto& f : d.imfs) {
+      const Extrema ef = find_extrema(ops.topology, f);
+      EXPECT_LT(er.maxima.size() + er.minima.size(), ef.maxima.size() + ef.minima.size()) << name;
+    }
     for (const auto& st : d.stats) {
       EXPECT_GE(st.sifting_iterations, 1);
       EXPECT_LE(st.sifting_iterations, EmdOptions{}.max_sift);

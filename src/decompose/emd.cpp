@@ -92,9 +92,8 @@ Decomposition emd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const E
     r = r - h;
   }
   if (d.stop_reason.empty()) d.stop_reason = "extracted the requested " + std::to_string(options.levels) + " IMFs";
-  // Residue as g - sum f_k, so that the decomposition sums back to g up to rounding.
-  d.residue = g;
-  for (const auto& f : d.imfs) d.residue -= f;
+  // The residue as Algorithm 1 defines it: r_K = r_{K-1} - f_K, what the last sifting left.
+  d.residue = std::move(r);
   detail::warn_if_unstable(d, g, "IMF");
   std::shared_ptr<const SharedAnalysis> analysis = envelopes.release_analysis();  // (frees the factors)
   if (context) context->impl().analysis = std::move(analysis);

@@ -257,8 +257,8 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
     r = m;
   }
   d.stop_reason = "extracted the requested " + std::to_string(o.levels) + " levels";
-  d.residue = g;
-  for (const auto& f : d.imfs) d.residue -= f;
+  // The residue as Algorithm 2 defines it: the last level's envelope mean r_N = m_N.
+  d.residue = std::move(r);
   detail::warn_if_unstable(d, g, "FPMD level");
   if (envelopes) {
     std::shared_ptr<const SharedAnalysis> analysis = envelopes->release_analysis();  // (frees the factors)
