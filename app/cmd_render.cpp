@@ -71,8 +71,7 @@ std::vector<std::string> per_input(const std::string& option, const std::string&
 Runner register_render(CLI::App& app) {
   struct Opts {
     std::vector<std::string> inputs;
-    std::string output, field, colormap = "coolwarm", range, view = "30,20", size = "800x600", titles, captions,
-                               up = "y";
+    std::string output, field, colormap = "coolwarm", range, view = "30,20", size, titles, captions, up = "y";
     std::string font = RenderOptions().font;
     double zoom = 1, feature_edges = 0;
     int columns = 0, antialias = RenderOptions().antialias;
@@ -98,9 +97,10 @@ Runner register_render(CLI::App& app) {
       ->check(CLI::IsMember({"y", "z"}))
       ->capture_default_str();
   cmd->add_option("--zoom", o->zoom, "Magnification over the fitted view (> 0)")->type_name("Z")->capture_default_str();
-  cmd->add_option("--size", o->size, "WIDTHxHEIGHT of the whole image in pixels (16 to 8192 each)")
-      ->type_name("WxH")
-      ->capture_default_str();
+  cmd->add_option("--size", o->size,
+                  "WIDTHxHEIGHT of the whole image in pixels (16 to 8192 each; default 800x600 for one panel, "
+                  "480 pixels a panel for more)")
+      ->type_name("WxH");
   CLI::Option* columns =
       cmd->add_option("--columns", o->columns, "Panels per row (default: all in one row)")->type_name("N");
   CLI::Option* titles =
@@ -123,7 +123,12 @@ Runner register_render(CLI::App& app) {
     check_output_paths({o->output}, o->inputs);
 
     RenderOptions ro;
-    const std::array<int, 2> size = image_size(o->size);
+    const std::size_t n = o->inputs.size();
+    if (columns->count() > 0 && (o->columns < 1 || static_cast<std::size_t>(o->columns) > n))
+      throw InvalidInput("--columns must be from 1 to the number of inputs (" + std::to_string(n) + ")");
+    const int grid_columns = columns->count() > 0 ? o->columns : static_cast<int>(n);
+    const std::array<int, 2> size =
+        o->size.empty() ? default_image_size(static_cast<int>(n), grid_columns) : image_size(o->size);
     ro.width = size[0];
     ro.height = size[1];
     const std::array<double, 2> view =
@@ -151,9 +156,6 @@ Runner register_render(CLI::App& app) {
     if (o->antialias < 1 || o->antialias > 4) throw InvalidInput("--antialias must be from 1 to 4");
     ro.antialias = o->antialias;
     ro.font = o->font;
-    const std::size_t n = o->inputs.size();
-    if (columns->count() > 0 && (o->columns < 1 || static_cast<std::size_t>(o->columns) > n))
-      throw InvalidInput("--columns must be from 1 to the number of inputs (" + std::to_string(n) + ")");
     std::vector<std::string> title_of(n), caption_of(n);
     if (titles->count() > 0)
       title_of = per_input("--titles", o->titles, n);
@@ -203,7 +205,7 @@ Runner register_render(CLI::App& app) {
     // pixels either way.
     ::setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
     RenderInfo info;
-    const Image image = render_panels(panels, columns->count() > 0 ? o->columns : static_cast<int>(n), ro, &info);
+    const Image image = render_panels(panels, grid_columns, ro, &info);
     timer.start("write");
     write_png(o->output, image);
     timer.stop();
@@ -229,7 +231,7 @@ Runner register_render(CLI::App& app) {
                                  {"wireframe", ro.wireframe},
                                  {"feature_edges", ro.feature_angle},
                                  {"colorbar", ro.colorbar},
-                                 {"columns", columns->count() > 0 ? o->columns : static_cast<int>(n)},
+                                 {"columns", grid_columns},
                                  {"antialias", info.antialias}};
     if (info.has_field) {
       parameters["range"] = {info.range_min, info.range_max};

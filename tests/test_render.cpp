@@ -422,5 +422,25 @@ TEST(RenderCli, DrawsAFieldAndRefusesBadArguments) {
   }
 }
 
+// Four panels in a row get 480 pixels each, not a quarter of 800; one panel keeps 800 x 600.
+TEST(Render, TheDefaultSizeGivesEachPanelItsRoom) {
+  EXPECT_EQ(default_image_size(1, 1), (std::array<int, 2>{800, 600}));
+  EXPECT_EQ(default_image_size(4, 4), (std::array<int, 2>{1920, 600}));
+  EXPECT_EQ(default_image_size(4, 2), (std::array<int, 2>{960, 1050}));
+  EXPECT_EQ(default_image_size(200, 200)[0], RenderOptions::kMaxSize);
+  const Mesh sphere = icosphere(2);
+  Panel one;
+  one.mesh = &sphere;
+  const std::vector<Panel> panels(4, one);
+  const std::array<int, 2> size = default_image_size(4, 2);
+  RenderOptions o;
+  o.width = size[0];
+  o.height = size[1];
+  o.antialias = 1;
+  const Image img = render_panels(panels, 2, o);
+  EXPECT_EQ(img.width, 960);
+  EXPECT_EQ(img.height, 1050);
+}
+
 }  // namespace
 }  // namespace meshemd

@@ -2,11 +2,14 @@
 
 #include <arpa/inet.h>
 #include <httplib.h>
+#include <netdb.h>
 #include <netinet/in.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <array>
 #include <atomic>
+#include <cerrno>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -18,6 +21,7 @@
 #include "meshemd/errors.h"
 #include "meshemd/io/mesh_io.h"
 #include "meshemd/operations/denoise.h"
+#include "meshemd/render/render.h"
 #include "meshemd/util/colormap.h"
 
 namespace meshemd::view {
@@ -82,6 +86,25 @@ void error(httplib::Response& res, int status, const std::string& message) {
   res.set_content(line + "\n", "text/plain; charset=utf-8");
 }
 
+// Whether a listening socket could be made on host:port now (false: the port is in use there).
+bool port_is_free(const std::string& host, int port) {
+  addrinfo hints{}, *found = nullptr;
+  hints.ai_socktype = SOCK_STREAM;
+  hints.ai_flags = AI_NUMERICSERV;
+  if (getaddrinfo(host.c_str(), std::to_string(port).c_str(), &hints, &found) != 0 || !found) return true;
+  bool in_use = false;
+  for (addrinfo* a = found; a && !in_use; a = a->ai_next) {
+    const int s = socket(a->ai_family, a->ai_socktype | SOCK_CLOEXEC, a->ai_protocol);
+    if (s < 0) continue;
+    const int yes = 1;
+    setsockopt(s, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+    if (::bind(s, a->ai_addr, a->ai_addrlen) != 0 && errno == EADDRINUSE) in_use = true;
+    close(s);
+  }
+  freeaddrinfo(found);
+  return !in_use;
+}
+
 std::string read_file(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream s;
@@ -123,14 +146,24 @@ int Server::bind() {
   http_->set_payload_max_length(options_.max_body_bytes);
   http_->set_keep_alive_max_count(1000);
   http_->set_tcp_nodelay(true);
+  // SO_REUSEADDR only: cpp-httplib's default adds SO_REUSEPORT, with which a second server on a
+  // port in use binds too and the kernel splits the connections between the two.
+  http_->set_socket_options([](socket_t sock) {
+    const int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+  });
   if (options_.port == 0) {
     port_ = http_->bind_to_any_port(options_.host);
   } else {
     port_ = http_->bind_to_port(options_.host, options_.port) ? options_.port : -1;
   }
-  if (port_ < 0)
-    throw IOError("cannot listen on " + options_.host + ":" + std::to_string(options_.port) +
-                  " (address in use or not of this machine)");
+  if (port_ < 0) {
+    if (options_.port != 0 && !port_is_free(options_.host, options_.port))
+      throw IOError("--port " + std::to_string(options_.port) + ": the port is in use on " + options_.host +
+                    " (another server listens there; --port 0 picks a free one)");
+    throw IOError("--host " + options_.host + ": cannot listen on " + options_.host + ":" +
+                  std::to_string(options_.port) + " (not an address of this machine?)");
+  }
   return port_;
 }
 
@@ -151,6 +184,19 @@ void Server::add_routes() {
   h.set_file_extension_and_mimetype_mapping("css", "text/css");
   h.set_mount_point("/static", (assets / "src").string(), no_cache);
   h.set_mount_point("/vendor/three", (assets / "node_modules/three").string(), no_cache);
+
+  // Replies that cpp-httplib makes itself (413 for a body above max_body_bytes, 404, ...) get a
+  // one-line body too.
+  h.set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
+    if (!res.body.empty()) return;
+    if (res.status == 413)
+      error(res, 413,
+            "the request body is larger than " + std::to_string(options_.max_body_bytes) + " bytes, the largest taken");
+    else if (res.status == 404)
+      error(res, 404, "no such page: " + req.path);
+    else
+      error(res, res.status, "HTTP status " + std::to_string(res.status) + " for " + req.method + " " + req.path);
+  });
 
   // Before any route: a Host header that names another machine is a page of another site
   // that resolved its name to this address (DNS rebinding); a POST without a JSON body type
@@ -204,22 +250,34 @@ void Server::add_routes() {
     const Eigen::RowVector3d lo = s.input().V.colwise().minCoeff(), hi = s.input().V.colwise().maxCoeff();
     nlohmann::json settings = nlohmann::json::object();
     for (const auto& [name, value] : s.settings()) settings[name] = value;
-    const nlohmann::json info = {{"name", options_.name},
-                                 {"vertices", s.input().num_vertices()},
-                                 {"faces", s.input().num_faces()},
-                                 {"levels", s.levels()},
-                                 {"fields", s.field_names()},
-                                 {"presets", presets},
-                                 {"denoise_presets", find_parameter(denoise_parameters(), "preset").choices},
-                                 {"method", s.surface().method()},
-                                 {"decomposition", settings},
-                                 {"laplacian_target", settings.value("laplacian_target", "delta")},
-                                 {"blend_width", s.blend_width()},
-                                 {"mean_edge_length", s.mean_edge_length()},
-                                 {"bbox_min", {lo[0], lo[1], lo[2]}},
-                                 {"bbox_max", {hi[0], hi[1], hi[2]}},
-                                 {"stop_reason", s.decomposition().stop_reason},
-                                 {"download_formats", {"ply", "off", "obj", "stl"}}};
+    // The first view is render's default camera (RenderOptions); the legend's colours are the
+    // colour map's own, sampled at 33 values from -range to +range.
+    const RenderOptions view;
+    nlohmann::json colormap = nlohmann::json::array();
+    for (int k = 0; k <= 32; ++k) {
+      const std::array<unsigned char, 3> c = coolwarm(k / 16.0 - 1.0);
+      colormap.push_back({c[0], c[1], c[2]});
+    }
+    const nlohmann::json info = {
+        {"name", options_.name},
+        {"camera",
+         {{"azimuth", view.azimuth}, {"elevation", view.elevation}, {"up", view.up == UpAxis::Z ? "z" : "y"}}},
+        {"colormap", colormap},
+        {"vertices", s.input().num_vertices()},
+        {"faces", s.input().num_faces()},
+        {"levels", s.levels()},
+        {"fields", s.field_names()},
+        {"presets", presets},
+        {"denoise_presets", find_parameter(denoise_parameters(), "preset").choices},
+        {"method", s.surface().method()},
+        {"decomposition", settings},
+        {"laplacian_target", settings.value("laplacian_target", "delta")},
+        {"blend_width", s.blend_width()},
+        {"mean_edge_length", s.mean_edge_length()},
+        {"bbox_min", {lo[0], lo[1], lo[2]}},
+        {"bbox_max", {hi[0], hi[1], hi[2]}},
+        {"stop_reason", s.decomposition().stop_reason},
+        {"download_formats", {"ply", "off", "obj", "stl"}}};
     res.set_content(info.dump(), "application/json");
   });
 
@@ -237,8 +295,9 @@ void Server::add_routes() {
   });
   h.Get("/api/colors", [this](const httplib::Request& req, httplib::Response& res) {
     const std::lock_guard lock(session_mutex_);
-    const std::vector<std::array<unsigned char, 3>> colors =
-        coolwarm_colors(session_.field(req.get_param_value("name")));
+    const Eigen::VectorXd& values = session_.field(req.get_param_value("name"));
+    const std::vector<std::array<unsigned char, 3>> colors = coolwarm_colors(values);
+    res.set_header("X-Meshemd-Range", number_text(coolwarm_range(values)));
     std::string bytes(colors.size() * 3, '\0');
     for (std::size_t i = 0; i < colors.size(); ++i) std::memcpy(bytes.data() + 3 * i, colors[i].data(), 3);
     res.set_content(bytes, "application/octet-stream");

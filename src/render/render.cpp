@@ -359,6 +359,14 @@ void draw_colorbar(Image& img, TextRenderer& text, int top, int font, const Rang
 
 }  // namespace
 
+std::array<int, 2> default_image_size(int panels, int columns) {
+  const RenderOptions one;
+  if (panels <= 1) return {one.width, one.height};
+  const int cols = std::clamp(columns, 1, panels), rows = (panels + cols - 1) / cols;
+  return {std::clamp(480 * cols, one.width, RenderOptions::kMaxSize),
+          std::clamp(480 * rows + 90, one.height, RenderOptions::kMaxSize)};
+}
+
 Image render_panels(const std::vector<Panel>& panels, int columns, const RenderOptions& o, RenderInfo* info) {
   if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);
   if (panels.empty()) throw InvalidInput("render: no panel to draw");

@@ -18,7 +18,7 @@ std::array<unsigned char, 3> coolwarm(double t) {
   return c;
 }
 
-std::vector<std::array<unsigned char, 3>> coolwarm_colors(const Eigen::VectorXd& values) {
+double coolwarm_range(const Eigen::VectorXd& values) {
   std::vector<double> mags(static_cast<size_t>(values.size()));
   for (Eigen::Index i = 0; i < values.size(); ++i)
     mags[static_cast<size_t>(i)] = std::isfinite(values[i]) ? std::abs(values[i]) : 0.0;
@@ -28,6 +28,11 @@ std::vector<std::array<unsigned char, 3>> coolwarm_colors(const Eigen::VectorXd&
     std::nth_element(mags.begin(), mags.begin() + static_cast<long>(k), mags.end());
     range = mags[k];
   }
+  return range;
+}
+
+std::vector<std::array<unsigned char, 3>> coolwarm_colors(const Eigen::VectorXd& values) {
+  const double range = coolwarm_range(values);
   std::vector<std::array<unsigned char, 3>> out(static_cast<size_t>(values.size()));
   for (Eigen::Index i = 0; i < values.size(); ++i)
     out[static_cast<size_t>(i)] = coolwarm(range > 0 ? values[i] / range : 0.0);

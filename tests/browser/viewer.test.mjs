@@ -3,7 +3,9 @@
 // keyboard and the positions the page drew are compared with `meshemd filter` for the same
 // gains; a region is painted with the mouse and compared with `meshemd filter
 // --region-vertices`; a bad request gets 400 and the session stays; a screenshot is not blank;
-// the download is the mesh shown; a non-loopback --host is refused; SIGTERM stops the server.
+// the download is the mesh shown; a non-loopback --host and a port in use are refused; the first
+// view is render's camera, the legend names the field, the wireframe lies over the surface, an
+// oversized body gets 413 with a line, Denoise resets the controls; SIGTERM stops the server.
 // Prints the round trip (request -> solve -> redraw) median. Usage: viewer.test.mjs DATA TMP
 import {spawn, spawnSync} from 'node:child_process';
 import fs from 'node:fs';
@@ -126,6 +128,14 @@ const {url, vertices} = JSON.parse(line);
 check(/^http:\/\/127\.0\.0\.1:\d+\/$/.test(url) && serverErr.includes(`meshemd view: ${url}`),
       `--port 0 --json gives the URL ${url} (stderr too)`);
 
+// ---- a second server on the port in use is refused (not a second listener) -----------------
+{
+  const port = new URL(url).port;
+  const r = spawnSync(meshemd, ['view', mesh, '--port', port], {encoding: 'utf8', timeout: 120000});
+  check(r.status === 1 && /--port \d+: the port is in use/.test(r.stderr) && r.stderr.trim().split('\n').length === 1,
+        `a second view on port ${port} refused with one line (exit ${r.status}: ${r.stderr.trim()})`);
+}
+
 const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'meshemd-chromium-'));
 const context = await chromium.launchPersistentContext(profile, {
   executablePath: '/usr/bin/chromium',
@@ -147,6 +157,32 @@ try {
   const info = await page.evaluate(() => window.meshemdViewer.info());
   check(info.vertices === vertices && info.levels === 3, `page loaded ${info.vertices} vertices, ${info.levels} IMFs`);
   check(requests.every((u) => u.startsWith(url)), 'every request of the page goes to the local server (no CDN)');
+
+  // ---- the first view is render's default camera -------------------------------------------
+  {
+    const {azimuth, elevation, up} = info.camera;
+    const rad = Math.PI / 180, t = [Math.sin(azimuth * rad) * Math.cos(elevation * rad), Math.sin(elevation * rad),
+                                     Math.cos(azimuth * rad) * Math.cos(elevation * rad)];
+    const want = up === 'z' ? [t[0], -t[2], t[1]] : t, wantUp = up === 'z' ? [0, 0, 1] : [0, 1, 0];
+    const view = await page.evaluate(() => window.meshemdViewer.view());
+    const off = Math.max(...view.direction.map((x, k) => Math.abs(x - want[k])), ...view.up.map((x, k) => Math.abs(x - wantUp[k])));
+    check(off < 1e-6, `first view from azimuth ${azimuth}, elevation ${elevation}, ${up} up, as render's (${off.toExponential(1)})`);
+  }
+
+  // ---- the colour legend names the field and its range --------------------------------------
+  {
+    const legend = await page.evaluate(() => ({hidden: document.querySelector('#legend').hidden,
+                                               name: document.querySelector('#legend-name').textContent,
+                                               low: document.querySelector('#legend-low').textContent,
+                                               high: document.querySelector('#legend-high').textContent,
+                                               bar: document.querySelector('#legend-bar').style.background}));
+    check(!legend.hidden && legend.name === info.fields[0] && Number(legend.low) === -Number(legend.high) &&
+          Number(legend.high) > 0 && /linear-gradient/.test(legend.bar),
+          `legend shows ${legend.name} from ${legend.low} to ${legend.high}`);
+    await page.selectOption('#field', 'none');
+    check(await page.evaluate(() => document.querySelector('#legend').hidden), 'no legend without a field');
+    await page.selectOption('#field', info.fields[0]);
+  }
 
   // ---- a slider moved with the keyboard: one request per step, coalesced --------------------
   await page.focus('#gain-2');
@@ -248,12 +284,53 @@ try {
         `screenshot not blank: ${(100 * covered / total).toFixed(1)} % of the canvas covered, ${colours.size} colours ` +
         `(${tmp('viewer.png')})`);
 
+  // ---- the wireframe is drawn over the surface, which stays -----------------------------------
+  {
+    const shot = async () => {
+      await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+      const im = decodePng(await page.screenshot());
+      let coveredPixels = 0, dark = 0;
+      for (let y = y0; y < y1; ++y)
+        for (let x = x0; x < x1; ++x) {
+          const at = (y * im.width + x) * im.channels;
+          const [r, g, b] = [im.pixels[at], im.pixels[at + 1], im.pixels[at + 2]];
+          if (r < 250 || g < 250 || b < 250) ++coveredPixels;
+          if (r + g + b < 240) ++dark;
+        }
+      return {coveredPixels, dark};
+    };
+    const plain = await shot();
+    await page.check('#wireframe');
+    const wire = await shot();
+    await page.uncheck('#wireframe');
+    check(wire.coveredPixels > 0.95 * plain.coveredPixels && wire.dark > plain.dark + 0.01 * plain.coveredPixels,
+          `wireframe over the surface: ${wire.coveredPixels} covered pixels (${plain.coveredPixels} without), ` +
+          `${wire.dark} dark (${plain.dark})`);
+  }
+
+  // ---- a body above the limit: 413 with a line saying so -------------------------------------
+  {
+    const big = await page.evaluate(async () => {
+      const r = await fetch('/api/filter', {method: 'POST', headers: {'Content-Type': 'application/json'},
+                                             body: '{"gains": [' + '1,'.repeat(9e6) + '1]}'});
+      return {status: r.status, text: await r.text()};
+    });
+    check(big.status === 413 && /larger than \d+ bytes/.test(big.text) && big.text.trim().split('\n').length === 1,
+          `a 18 MB body gets 413: ${big.text.trim()}`);
+  }
+
   // ---- denoising with a preset ---------------------------------------------------------------
   await page.click('#denoise button:text("scan")');
   await page.waitForFunction(() => !document.querySelector('#reset').disabled, null, {timeout: 60000});
   const status = await page.textContent('#status');
   const denoised = await page.evaluate(() => window.meshemdViewer.positions());
-  check(/denoise \(scan\): [\d.]+ s/.test(status), `denoise preset scan: "${status}"`);
+  check(/denoise \(scan\): [\d.]+ s/.test(status) && !/--/.test(status), `denoise preset scan: "${status}"`);
+  // The controls show the surface drawn: no gain applied, no region painted.
+  const after = await page.evaluate(() => ({gains: window.meshemdViewer.gains(), region: window.meshemdViewer.region(),
+                                            slider: document.querySelector('#gain-2').value,
+                                            count: document.querySelector('#region-count').textContent}));
+  check(after.gains.every((g) => g === 1) && after.region.length === 0 && after.slider === '1' &&
+        /no region/.test(after.count), `after Denoise the gains are ${after.gains} and no region is painted`);
   // The mesh is clean: the noise bound and the detail gate give (nearly) all of the move back, as
   // meshemd denoise does.
   run(['denoise', mesh, '--preset', 'scan', '-o', tmp('cli_denoise.off'), '-q']);
@@ -261,8 +338,8 @@ try {
   check(/the input measures little noise: \d+ % of the move kept/.test(status) && dn < 1e-5,
         `denoised positions = meshemd denoise --preset scan (${dn.toExponential(2)}), the bound said on the page`);
   // The one error expected: the browser's note of the deliberate 400 above.
-  const unexpected = pageErrors.filter((e) => !/status of 400/.test(e));
-  check(unexpected.length === 0 && pageErrors.length - unexpected.length <= 1,
+  const unexpected = pageErrors.filter((e) => !/status of 4(00|13)/.test(e));
+  check(unexpected.length === 0 && pageErrors.length - unexpected.length <= 2,
         `no other error in the page's console (${pageErrors.join('; ')})`);
 } finally {
   await context.close();

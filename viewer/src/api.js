@@ -20,9 +20,10 @@ export async function positions() {
   return new Float32Array(await (await check(await fetch('/api/positions'))).arrayBuffer());
 }
 
+// A field's colours (sRGB bytes, 3 per vertex) and the value the colour map saturates at.
 export async function colors(field) {
   const r = await check(await fetch(`/api/colors?name=${encodeURIComponent(field)}`));
-  return new Uint8Array(await r.arrayBuffer());
+  return {bytes: new Uint8Array(await r.arrayBuffer()), range: Number(r.headers.get('X-Meshemd-Range'))};
 }
 
 // POST a JSON body; the reply is new positions (Float32, x y z per vertex) and what the

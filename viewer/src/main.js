@@ -111,10 +111,30 @@ function buildPresets(presets) {
   box.append(one);
 }
 
+// The legend: the colour map's samples (/api/info) from -range to +range of the field shown.
+function showLegend(name, range) {
+  const legend = $('legend');
+  legend.hidden = name === 'none';
+  if (legend.hidden) return;
+  const stops = state.info.colormap.map(([r, g, b], k, all) => `rgb(${r},${g},${b}) ${(100 * k / (all.length - 1)).toFixed(1)}%`);
+  $('legend-bar').style.background = `linear-gradient(to right, ${stops.join(', ')})`;
+  $('legend-name').textContent = name;
+  const text = (x) => (Math.abs(x) >= 1e4 || (x !== 0 && Math.abs(x) < 1e-2) ? x.toExponential(2) : x.toPrecision(3));
+  $('legend-low').textContent = text(-range);
+  $('legend-high').textContent = text(range);
+}
+
 async function showField(name) {
-  if (name === 'none') return scene.setFieldColors(null);
-  if (!state.colorCache.has(name)) state.colorCache.set(name, await api.colors(name));
-  scene.setFieldColors(state.colorCache.get(name));
+  if (name !== 'none' && !state.colorCache.has(name)) state.colorCache.set(name, await api.colors(name));
+  const colors = name === 'none' ? null : state.colorCache.get(name);
+  scene.setFieldColors(colors ? colors.bytes : null);
+  showLegend(name, colors ? colors.range : 0);
+}
+
+// The controls as the surface now shown is: no gain applied, no region (after Denoise, Reset).
+function resetControls() {
+  setGains(state.gains.map(() => 1));
+  brush.reset(state.info.vertices);
 }
 
 function setBusy(busy) {
@@ -130,6 +150,7 @@ async function positionsRequest(label, call) {
     await inFlight;
     const reply = await call();
     const t1 = await scene.setPositions(reply.positions);
+    resetControls();
     // The noise bound held the denoising back (a clean mesh: nearly all of it).
     const held = reply.noiseKept < 1 ? ` (the input measures little noise: ${Math.round(100 * reply.noiseKept)} % of ` +
                                        'the move kept, so that a clean surface stays as it is)' : '';
@@ -150,11 +171,7 @@ function buildDenoise(presets) {
     b.addEventListener('click', () => positionsRequest(`denoise (${p})`, () => api.denoise(p)));
     $('denoise').append(b);
   }
-  $('reset').addEventListener('click', () => {
-    setGains(state.gains.map(() => 1));
-    brush.reset(state.info.vertices);
-    positionsRequest('reset', api.reset);
-  });
+  $('reset').addEventListener('click', () => positionsRequest('reset', api.reset));
 }
 
 function bindControls(info) {
@@ -192,7 +209,7 @@ async function start() {
   $('mesh-name').textContent = `${info.name}: ${info.vertices.toLocaleString('en')} vertices, ${info.levels} IMFs`;
   document.title = `meshemd view: ${info.name}`;
   const [faces, positions] = await Promise.all([api.faces(), api.positions()]);
-  scene.setMesh(faces, positions, info.bbox_min, info.bbox_max);
+  scene.setMesh(faces, positions, info.bbox_min, info.bbox_max, info.camera);
   buildGains(info.levels);
   buildPresets(info.presets);
   buildDenoise(info.denoise_presets);
@@ -212,6 +229,7 @@ window.meshemdViewer = {
   gains: () => state.gains.slice(),
   positions: () => Array.from(scene.positions()),
   region: () => brush.vertices(),
+  view: () => scene.view(),
   roundTrips: () => state.roundTrips.slice(),
   timings: () => state.timings.slice(),
   lastError: () => state.lastError,

@@ -31,7 +31,8 @@ export class MeshScene {
   }
 
   // faces: Uint32Array (3 per face); positions: Float32Array (3 per vertex).
-  setMesh(faces, positions, bboxMin, bboxMax) {
+  // camera: {azimuth, elevation, up: 'y' | 'z'} (the server's /api/info).
+  setMesh(faces, positions, bboxMin, bboxMax, camera) {
     const n = positions.length / 3;
     this.geometry = new THREE.BufferGeometry();
     this.geometry.setIndex(new THREE.BufferAttribute(faces, 1));
@@ -39,24 +40,30 @@ export class MeshScene {
     this.colorAttribute = new THREE.BufferAttribute(new Float32Array(3 * n).fill(0.7), 3);
     this.geometry.setAttribute('color', this.colorAttribute);
     this.geometry.computeVertexNormals();
+    // The surface is pushed back a little in depth so that the wireframe's lines lie on it.
     this.material = new THREE.MeshStandardMaterial({vertexColors: true, roughness: 0.75, metalness: 0.0,
-                                                    side: THREE.DoubleSide});
+                                                    side: THREE.DoubleSide, polygonOffset: true,
+                                                    polygonOffsetFactor: 1, polygonOffsetUnits: 1});
     this.mesh = new THREE.Mesh(this.geometry, this.material);
     this.scene.add(this.mesh);
+    // The wireframe: the same geometry's edges drawn over the surface (hidden until asked for).
+    this.wireframe = new THREE.Mesh(this.geometry, new THREE.MeshBasicMaterial(
+        {color: 0x202020, wireframe: true, transparent: true, opacity: 0.45}));
+    this.wireframe.visible = false;
+    this.scene.add(this.wireframe);
     this.fieldColors = null;
     this.regionMask = new Uint8Array(n);
-    // Mostly along the box's shortest side, a little from above and from the side, its longest
-    // side up: a wide, three-quarter view of the shape whatever the file's up axis.
+    // The first view is render's default camera (docs/render.md, "Camera"): `camera.azimuth`
+    // about the up axis from +z (y up) or -y (z up), `camera.elevation` above the horizontal.
     const lo = new THREE.Vector3(...bboxMin), hi = new THREE.Vector3(...bboxMax);
     const centre = lo.clone().add(hi).multiplyScalar(0.5), diagonal = hi.distanceTo(lo);
-    const extent = hi.clone().sub(lo).toArray();
-    const order = [0, 1, 2].sort((a, b) => extent[a] - extent[b]);
-    const axis = (k) => new THREE.Vector3().setComponent(k, 1);
-    this.camera.up.copy(axis(order[2]));
+    const az = THREE.MathUtils.degToRad(camera.azimuth), el = THREE.MathUtils.degToRad(camera.elevation);
+    const t = [Math.sin(az) * Math.cos(el), Math.sin(el), Math.cos(az) * Math.cos(el)];
+    const zUp = camera.up === 'z';
+    const direction = zUp ? new THREE.Vector3(t[0], -t[2], t[1]) : new THREE.Vector3(...t);
+    this.camera.up.set(0, zUp ? 0 : 1, zUp ? 1 : 0);
     this.camera.near = diagonal / 100;
     this.camera.far = diagonal * 10;
-    const direction = axis(order[0]).multiplyScalar(0.85).addScaledVector(axis(order[1]), -0.45)
-                                   .addScaledVector(axis(order[2]), 0.3).normalize();
     // At 1.75 diagonals the bounding sphere fits the 35° vertical field of view.
     this.camera.position.copy(centre).addScaledVector(direction, 1.75 * diagonal);
     this.camera.updateProjectionMatrix();
@@ -113,8 +120,14 @@ export class MeshScene {
   }
 
   setWireframe(on) {
-    this.material.wireframe = on;
+    this.wireframe.visible = on;
     this.requestRender();
+  }
+
+  // For the browser tests: where the camera looks from (unit vector from the target) and its up.
+  view() {
+    const d = this.camera.position.clone().sub(this.controls.target).normalize();
+    return {direction: d.toArray(), up: this.camera.up.toArray()};
   }
 
   // The surface point under a pixel of the canvas, or null.

@@ -72,6 +72,11 @@ struct RenderOptions {
   std::string validate() const;
 };
 
+/// The image size for `panels` panels in `columns` columns when none is asked for: 800 x 600
+/// for one panel (RenderOptions' default); for more, 480 x 480 pixels a panel and room for the
+/// colour bar (at least 800 x 600, at most kMaxSize).
+std::array<int, 2> default_image_size(int panels, int columns);
+
 /// One picture of the grid: a mesh, optionally coloured by a per-vertex field. The pointers
 /// must stay valid for the call.
 struct Panel {
