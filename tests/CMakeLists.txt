@@ -50,6 +50,10 @@ add_test(NAME cli_errors
 add_test(NAME cli_transfer
   COMMAND ${CMAKE_COMMAND} -E env MESHEMD=$<TARGET_FILE:meshemd_cli>
           bash ${PROJECT_SOURCE_DIR}/tests/cli_transfer.sh ${CMAKE_CURRENT_BINARY_DIR}/tmp/clitransfer)
+# The README's quick start and Python block, run as written from a clone's layout.
+add_test(NAME readme_commands
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/readme_commands.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/tmp/readme "$<$<BOOL:${MESHEMD_BUILD_PYTHON}>:${MESHEMD_PYTHON_EXECUTABLE}>")
 
 # Install into a scratch prefix and build a downstream project against it (find_package).
 add_test(NAME install_and_find_package
