@@ -5,7 +5,7 @@ target_link_libraries(meshemd_app_environment PUBLIC meshemd::runtime PRIVATE me
 
 # The CLI: meshemd, and meshemd-visual for render and view (OSMesa and cpp-httplib, whose
 # loading takes 0.1 s that no other command should pay); meshemd hands those two over to it.
-add_library(meshemd_cli_common STATIC cli_common.cpp front_door.cpp)
+add_library(meshemd_cli_common STATIC cli_common.cpp front_door.cpp stage_timer.cpp)
 target_include_directories(meshemd_cli_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshemd_cli_common PUBLIC meshemd::meshemd meshemd::runtime meshemd_app_environment CLI11::CLI11
   nlohmann_json::nlohmann_json PRIVATE meshemd_warnings)

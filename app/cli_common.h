@@ -8,7 +8,7 @@
 #include "meshemd/execution_policy.h"
 #include "meshemd/io/mesh_io.h"
 #include "meshemd/util/diagnostics.h"
-#include "meshemd/util/progress.h"
+#include "stage_timer.h"
 
 namespace meshemd::cli {
 

@@ -14,6 +14,7 @@
 #include "meshemd/denoise/denoise.h"
 #include "meshemd/denoise/l0.h"
 #include "meshemd/errors.h"
+#include "meshemd/io/vertex_list.h"
 #include "meshemd/metrics/compare.h"
 #include "meshemd/metrics/noise.h"
 #include "meshemd/operations/compare.h"

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "meshemd/denoise/features.h"
+#include "meshemd/io/vertex_list.h"
 
 namespace meshemd::cli {
 

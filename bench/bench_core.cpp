@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "bench_main.h"
+#include "decompose/fpmd_envelope.h"
 #include "environment.h"
 #include "linalg/constrained_quadratic_solver.h"
 #include "linalg/sparse_cholesky.h"

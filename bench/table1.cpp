@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "decompose/envelope.h"
+#include "decompose/fpmd_envelope.h"
 #include "meshemd/decompose/extrema.h"
 #include "meshemd/denoise/denoise.h"
 #include "meshemd/meshemd.h"
@@ -113,7 +114,7 @@ int main(int argc, char** argv) {
 #else
   std::string mode = "library";
 #endif
-  bool share_analysis = true;
+  bool share_analysis = true, reduced = true;
   // --policy owning|default|blas|openmp: the ExecutionPolicy's two switches (both, neither, one);
   // default: owning with the process runtime, default without.
   std::string policy_name;
@@ -124,7 +125,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (s == "--no-reduced") {  // every envelope on the full fixed pattern (for A/B runs)
-      eo.reduced_systems = fo.reduced_systems = false;
+      reduced = false;
       continue;
     }
     if (a + 1 >= argc) break;
@@ -156,8 +157,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "meshemd_table1: unknown mode %s\n", mode.c_str());
     return 2;
   }
-  if (mode != "optimised") eo.parallel_envelopes = fo.parallel_envelopes = false;
-  if (mode == "naive") eo.reuse_analysis = fo.reuse_analysis = false;
   cli::ProcessSetup setup;
   try {
     setup = cli::setup_from_environment();
@@ -165,6 +164,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "meshemd_table1: error: %s\n", e.what());
     return 2;
   }
+  setup.policy.parallel_envelopes = mode == "optimised";
+  setup.policy.reuse_analysis = mode != "naive";
+  setup.policy.reduced_systems = reduced;
   if (mode == "naive") {
     // Orderings, loops and the BLAS on one thread; CHOLMOD's own supernodal amalgamation
     // (cholesky.h): the library's wider one up to 200k rows pays for two factorisations at once
@@ -188,6 +190,7 @@ int main(int argc, char** argv) {
   const std::size_t huge_heap = 0;
   const bool retained = false;
   ExecutionPolicy library_policy;
+  library_policy.reduced_systems = reduced;
   if (!policy_name.empty() && !apply_policy(policy_name, library_policy)) return 2;
   const ScopedExecutionPolicy policy(library_policy);
 #endif
@@ -220,7 +223,7 @@ int main(int argc, char** argv) {
       t_rec.push_back(t4 - t3);
       t_total.push_back(t4 - t0);
       if (!V.allFinite()) throw SolverError("non-finite reconstruction");
-      t_floor.push_back(floor_seconds(mesh, ops, s, method, fo, eo.reduced_systems));
+      t_floor.push_back(floor_seconds(mesh, ops, s, method, fo, reduced));
     }
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);

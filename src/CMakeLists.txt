@@ -2,6 +2,7 @@ add_library(meshemd
   errors.cpp
   mesh.cpp
   io/mesh_io.cpp
+  io/vertex_list.cpp
   io/format_off.cpp
   io/format_obj.cpp
   io/format_ply.cpp
@@ -59,7 +60,6 @@ add_library(meshemd
   transfer/correspondence.cpp
   transfer/transfer.cpp
   util/colormap.cpp
-  util/progress.cpp
   util/parallel.cpp
   util/spatial_order.cpp
   util/vector_exp.cpp

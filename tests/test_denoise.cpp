@@ -13,6 +13,7 @@
 #include <string>
 #include <utility>
 
+#include "decompose/fpmd_envelope.h"
 #include "meshemd/decompose/fpmd.h"
 #include "meshemd/denoise/auto_preset.h"
 #include "meshemd/denoise/denoise.h"
@@ -136,9 +137,9 @@ TEST(Fpmd, FasterEnvelopeSolversDoNotChangeTheLevels) {
   // And the envelopes with many fixed vertices on the reduced path (the default; fandisk's
   // levels fix 16-45 % of the vertices) vs every envelope on the full fixed pattern.
   FpmdOptions serial, naive, full;
-  serial.parallel_envelopes = naive.parallel_envelopes = false;
-  naive.reuse_analysis = false;
-  full.reduced_systems = false;
+  serial.execution.parallel_envelopes = naive.execution.parallel_envelopes = false;
+  naive.execution.reuse_analysis = false;
+  full.execution.reduced_systems = false;
   const Decomposition a = fpmd(ops, s, feat), b = fpmd(ops, s, feat, serial), c = fpmd(ops, s, feat, naive),
                       f = fpmd(ops, s, feat, full);
   ASSERT_EQ(a.imfs.size(), 3u);

@@ -266,9 +266,9 @@ TEST(Emd, FasterEnvelopeSolversDoNotChangeTheImfs) {
     const SurfaceOperators ops = build_surface_operators(m);
     const Eigen::VectorXd s = mean_curvature_signal(ops, m.V);
     EmdOptions serial, naive;
-    serial.parallel_envelopes = false;
-    naive.parallel_envelopes = false;
-    naive.reuse_analysis = false;
+    serial.execution.parallel_envelopes = false;
+    naive.execution.parallel_envelopes = false;
+    naive.execution.reuse_analysis = false;
     const Decomposition a = emd(ops, s), b = emd(ops, s, serial), c = emd(ops, s, naive);
     ASSERT_EQ(a.imfs.size(), b.imfs.size()) << name;
     ASSERT_EQ(a.imfs.size(), c.imfs.size()) << name;

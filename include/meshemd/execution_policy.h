@@ -23,7 +23,7 @@ class Diagnostics;
 enum class Ordering {
   Default,       ///< CHOLMOD's default strategy (AMD, METIS tried if AMD fills badly)
   Amd,           ///< approximate minimum degree
-  Metis,         ///< nested dissection by the library (solver/ordering.h) when this build links
+  Metis,         ///< nested dissection by the library (src/linalg/ordering.h) when this build links
                  ///< METIS, else through CHOLMOD
   MetisCholmod,  ///< METIS nested dissection called by CHOLMOD (one thread)
 };
@@ -35,13 +35,12 @@ struct ExecutionPolicy {
   /// May set OpenBLAS's thread count (a process-wide setting) around each factorisation and
   /// solve: one BLAS thread where two solves run at once or a factor is small (below 1e10
   /// flops, where more do not pay), restored afterwards. Without it two factorisations run at
-  /// once only if the BLAS already runs on one thread (else they would oversubscribe the cores:
-  /// EMD of lion-30k 7.4 s in parallel against 3.7 s one after the other), and one after the
-  /// other otherwise.
+  /// once only if the BLAS already runs on one thread (else they would oversubscribe the cores,
+  /// twice as slow as one after the other), and one after the other otherwise.
   bool configure_blas_threads = false;
   /// May set the calling thread's OpenMP max-active-levels to 0 around CHOLMOD's calls, so that
   /// the OpenMP regions of CHOLMOD's supernodal factorisation run as teams of one (on two cores
-  /// they cost more than they give: EMD of lion-30k 2.9 s with them, 1.8 s without). With the
+  /// they cost more than they give: docs/performance.md, "Before and after"). With the
   /// process runtime installed those teams of one also run inline, without libgomp's team
   /// start. Without it CHOLMOD uses OpenMP as it would in any program, and two factorisations
   /// run at once only where there is no OpenMP runtime.
@@ -51,6 +50,18 @@ struct ExecutionPolicy {
   /// (its rand() keeps a state per thread) is this done, so that the ordering stays the same
   /// from run to run. Otherwise the halves are ordered one after the other: the same ordering.
   bool parallel_ordering = true;
+  /// EMD's and FPMD's upper and lower envelopes factorised at once in two threads, one BLAS
+  /// thread each, the second solver on a copy of the first one's symbolic analysis, where the
+  /// policy allows two factorisations at once (docs/performance.md, "What bounds each stage").
+  /// The result does not depend on this beyond round-off.
+  bool parallel_envelopes = true;
+  /// One symbolic analysis of the envelope pattern for a whole decomposition. false analyses
+  /// every envelope system afresh: the naive baseline of the benchmarks (same result).
+  bool reuse_analysis = true;
+  /// Envelopes whose fixed vertices are many factorise the free vertices' system alone, in the
+  /// order of the one analysis. false: every envelope on the full fixed pattern (same result
+  /// beyond round-off).
+  bool reduced_systems = true;
   /// The envelopes' symbolic analysis finished on a helper thread while the first
   /// factorisations run (same analysis; needs threads >= 2).
   bool background_analysis = true;
@@ -58,8 +69,7 @@ struct ExecutionPolicy {
   /// that compare orderings).
   std::optional<Ordering> ordering;
   /// Systems of up to 200,000 rows analysed with wider supernodes than CHOLMOD's default
-  /// (fewer, larger BLAS calls: EMD of mannequin-devil 27 % faster, FPMD of mannequin-52k 9 %;
-  /// docs/performance.md). false: CHOLMOD's own amalgamation everywhere.
+  /// (fewer, larger BLAS calls; docs/performance.md). false: CHOLMOD's own amalgamation everywhere.
   bool wide_supernodes = true;
   /// Bytes a single Cholesky factor may take (0: no limit). The symbolic analysis knows the
   /// factor's size before its numeric values are allocated: beyond the limit the factorisation

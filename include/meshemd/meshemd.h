@@ -23,6 +23,7 @@
 #include "meshemd/filter/filter.h"
 #include "meshemd/generators/generators.h"
 #include "meshemd/io/mesh_io.h"
+#include "meshemd/io/vertex_list.h"
 #include "meshemd/linalg/cholesky_solver.h"
 #include "meshemd/linalg/constrained_quadratic.h"
 #include "meshemd/mesh.h"
@@ -41,4 +42,3 @@
 #include "meshemd/transfer/correspondence.h"
 #include "meshemd/transfer/transfer.h"
 #include "meshemd/util/colormap.h"
-#include "meshemd/util/progress.h"

@@ -11,4 +11,11 @@ struct DecompositionContext::Impl {
   std::shared_ptr<const SharedAnalysis> analysis;  ///< of the envelopes' 2-ring pattern, or null
 };
 
+namespace detail {
+struct ContextAccess {
+  static DecompositionContext::Impl& of(DecompositionContext& c) { return *c.impl_; }
+  static const DecompositionContext::Impl& of(const DecompositionContext& c) { return *c.impl_; }
+};
+}  // namespace detail
+
 }  // namespace meshemd

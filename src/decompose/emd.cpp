@@ -54,8 +54,8 @@ Decomposition emd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const E
   d.method = "emd";
   d.input = g;
   // One interpolator, one symbolic analysis, for both envelopes and every sifting iteration.
-  ThinPlateInterpolator envelopes(ops, options.reuse_analysis);
-  envelopes.set_reduced_systems(options.reduced_systems);
+  ThinPlateInterpolator envelopes(ops, detail::execution().reuse_analysis);
+  envelopes.set_reduced_systems(detail::execution().reduced_systems);
   const double tol = options.tie_tolerance * (g.size() ? g.cwiseAbs().maxCoeff() : 0.0);
   Eigen::VectorXd r = g;
   for (int k = 1; k <= options.levels; ++k) {
@@ -73,7 +73,7 @@ Decomposition emd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const E
       if (count_interior_extrema(t, e) == 0) break;  // h is already monotonic: nothing to sift
       const std::vector<char> cmax = mask_of(e.maxima, n), cmin = mask_of(e.minima, n);
       const std::vector<double> fmax = component_extreme(t, h, true), fmin = component_extreme(t, h, false);
-      const auto [U, D] = envelopes.interpolate_pair(h, cmax, fmax, cmin, fmin, options.parallel_envelopes);
+      const auto [U, D] = envelopes.interpolate_pair(h, cmax, fmax, cmin, fmin, detail::execution().parallel_envelopes);
       const Eigen::VectorXd m = 0.5 * (U + D);
       const double denom = h.squaredNorm();
       const double sd = denom > 0 ? m.squaredNorm() / denom : 0.0;  // sum(h_j - h_{j-1})^2 / sum h_{j-1}^2
@@ -96,7 +96,7 @@ Decomposition emd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const E
   d.residue = std::move(r);
   detail::warn_if_unstable(d, g, "IMF");
   std::shared_ptr<const SharedAnalysis> analysis = envelopes.release_analysis();  // (frees the factors)
-  if (context) context->impl().analysis = std::move(analysis);
+  if (context) detail::ContextAccess::of(*context).analysis = std::move(analysis);
   return d;
 }
 

@@ -6,6 +6,7 @@
 
 #include "decompose/context.h"
 #include "decompose/envelope.h"
+#include "decompose/fpmd_envelope.h"
 #include "decompose/stability.h"
 #include "linalg/gram.h"
 #include "meshemd/decompose/extrema.h"
@@ -221,8 +222,8 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
     const Eigen::VectorXd& b = sys.b;
     if (!envelopes) {
       envelopes = std::make_unique<ConstrainedQuadraticSolver>(std::move(sys.A), &t);  // swapped in
-      envelopes->set_reuse_analysis(o.reuse_analysis);
-      envelopes->set_reduced_systems(o.reduced_systems);
+      envelopes->set_reuse_analysis(detail::execution().reuse_analysis);
+      envelopes->set_reduced_systems(detail::execution().reduced_systems);
     } else {
       envelopes->set_matrix(std::move(sys.A));    // swapped in, no copy of the 2-ring matrix
       Eigen::SparseMatrix<double>().swap(sys.A);  // the previous level's, freed before the pair
@@ -240,7 +241,7 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
     Eigen::VectorXd vmax = r, vmin = r;
     pin_free_regions(region, cmax, vmax, fmax, anchored);
     pin_free_regions(region, cmin, vmin, fmin, anchored);
-    const auto [U, D] = envelopes->solve_pair(b, cmax, vmax, cmin, vmin, o.parallel_envelopes);
+    const auto [U, D] = envelopes->solve_pair(b, cmax, vmax, cmin, vmin, detail::execution().parallel_envelopes);
     const Eigen::VectorXd m = 0.5 * (U + D);
     const Eigen::VectorXd detail = r - m;
     ImfStats st;
@@ -262,7 +263,7 @@ Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const 
   detail::warn_if_unstable(d, g, "FPMD level");
   if (envelopes) {
     std::shared_ptr<const SharedAnalysis> analysis = envelopes->release_analysis();  // (frees the factors)
-    if (context) context->impl().analysis = std::move(analysis);
+    if (context) detail::ContextAccess::of(*context).analysis = std::move(analysis);
   }
   return d;
 }

@@ -1,5 +1,6 @@
 #include "meshemd/reconstruct/reconstruct.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -39,8 +40,36 @@ std::string ReconstructionOptions::validate() const {
   return {};
 }
 
-SurfaceReconstructor::SurfaceReconstructor(const Mesh& mesh, const SurfaceOperators& ops,
-                                           const ReconstructionOptions& options, const DecompositionContext* context)
+struct SurfaceReconstructor::Impl {
+  Impl(const Mesh& mesh, const SurfaceOperators& ops, const ReconstructionOptions& options,
+       const DecompositionContext* context);
+  Eigen::MatrixXd reconstruct(const Eigen::VectorXd& s_new, ReconstructionTarget target) const;
+  Eigen::MatrixXd solve_targets(const Eigen::MatrixXd& targets) const;
+  Eigen::MatrixXd apply_system(const Eigen::MatrixXd& X) const;
+  void project(Eigen::MatrixXd& rows) const;
+  Eigen::MatrixXd precondition(const Eigen::MatrixXd& R) const;  // A^{-1} (Woodbury) or M^{-1}
+
+  ReconstructionOptions options_;
+  Eigen::MatrixXd V_;          // original positions
+  Eigen::MatrixXd N_;          // original normals
+  Eigen::MatrixXd laplacian_;  // Delta(v_i) of the original mesh (projected rows if enabled)
+  Eigen::VectorXd signal_;
+  Eigen::SparseMatrix<double> L_, Lt_;
+  Eigen::VectorXd D_;                        // mu^2 / nu^2 per vertex
+  std::vector<int> boundary_;                // boundary vertices whose rows are projected
+  std::vector<Eigen::Matrix3d> projectors_;  // P_i of those vertices
+  void build_capacitance() const;
+  std::vector<int> dir_vertex_;                      // Woodbury: vertex of each removed direction
+  Eigen::MatrixXd dir_;                              // ... and the direction (rows)
+  mutable Eigen::LLT<Eigen::MatrixXd> capacitance_;  // C = I - U^T M^{-1} U, built lazily
+  mutable bool woodbury_ = false;
+  mutable bool capacitance_tried_ = false;
+  std::unique_ptr<SparseCholesky> solver_;
+  mutable ReconstructionStats stats_;
+};
+
+SurfaceReconstructor::Impl::Impl(const Mesh& mesh, const SurfaceOperators& ops, const ReconstructionOptions& options,
+                                 const DecompositionContext* context)
     : options_(options), V_(mesh.V), N_(ops.normals), L_(ops.L) {
   if (const std::string why = options.validate(); !why.empty()) throw InvalidInput(why);
   const detail::ExecutionScope execution(options.execution);
@@ -83,7 +112,7 @@ SurfaceReconstructor::SurfaceReconstructor(const Mesh& mesh, const SurfaceOperat
     Eigen::SparseMatrix<double> sum = M + Dm;
     M.swap(sum);
   }
-  const SharedAnalysis* shared = context ? context->impl().analysis.get() : nullptr;
+  const SharedAnalysis* shared = context ? detail::ContextAccess::of(*context).analysis.get() : nullptr;
   if (shared && shared->matches(M) && SparseCholesky::can_copy_analysis()) {
     solver_->copy_analysis(shared->solver);
     if (shared->permuted && solver_->accepts_permuted()) {
@@ -116,7 +145,7 @@ SurfaceReconstructor::SurfaceReconstructor(const Mesh& mesh, const SurfaceOperat
   for (size_t k = 0; k < dirs.size(); ++k) dir_.row(static_cast<Eigen::Index>(k)) = dirs[k];
 }
 
-void SurfaceReconstructor::build_capacitance() const {
+void SurfaceReconstructor::Impl::build_capacitance() const {
   const Eigen::Index n = V_.rows();
   const Eigen::Index m = static_cast<Eigen::Index>(dir_vertex_.size());
   {
@@ -134,14 +163,26 @@ void SurfaceReconstructor::build_capacitance() const {
   }
 }
 
+SurfaceReconstructor::SurfaceReconstructor(const Mesh& mesh, const SurfaceOperators& ops,
+                                           const ReconstructionOptions& options, const DecompositionContext* context)
+    : impl_(std::make_unique<Impl>(mesh, ops, options, context)) {}
 SurfaceReconstructor::~SurfaceReconstructor() = default;
 SurfaceReconstructor::SurfaceReconstructor(SurfaceReconstructor&&) noexcept = default;
 SurfaceReconstructor& SurfaceReconstructor::operator=(SurfaceReconstructor&&) noexcept = default;
-std::int64_t SurfaceReconstructor::factorizations() const { return solver_->factorizations(); }
-std::int64_t SurfaceReconstructor::analyses() const { return solver_->analyses(); }
-std::int64_t SurfaceReconstructor::solves() const { return solver_->solves(); }
+const Eigen::VectorXd& SurfaceReconstructor::signal() const { return impl_->signal_; }
+const ReconstructionOptions& SurfaceReconstructor::options() const { return impl_->options_; }
+const ReconstructionStats& SurfaceReconstructor::last_stats() const { return impl_->stats_; }
+std::int64_t SurfaceReconstructor::factorizations() const { return impl_->solver_->factorizations(); }
+std::int64_t SurfaceReconstructor::analyses() const { return impl_->solver_->analyses(); }
+std::int64_t SurfaceReconstructor::solves() const { return impl_->solver_->solves(); }
+Eigen::MatrixXd SurfaceReconstructor::reconstruct(const Eigen::VectorXd& s_new, ReconstructionTarget target) const {
+  return impl_->reconstruct(s_new, target);
+}
+Eigen::MatrixXd SurfaceReconstructor::solve_targets(const Eigen::MatrixXd& targets) const {
+  return impl_->solve_targets(targets);
+}
 
-Eigen::MatrixXd SurfaceReconstructor::precondition(const Eigen::MatrixXd& R) const {
+Eigen::MatrixXd SurfaceReconstructor::Impl::precondition(const Eigen::MatrixXd& R) const {
   Eigen::MatrixXd X0 = solver_->solve_parallel(R);
   if (!woodbury_) return X0;
   const Eigen::MatrixXd LX = L_ * X0;
@@ -154,11 +195,11 @@ Eigen::MatrixXd SurfaceReconstructor::precondition(const Eigen::MatrixXd& R) con
   return X0 + solver_->solve_parallel(Lt_ * Y);
 }
 
-void SurfaceReconstructor::project(Eigen::MatrixXd& rows) const {
+void SurfaceReconstructor::Impl::project(Eigen::MatrixXd& rows) const {
   for (size_t b = 0; b < boundary_.size(); ++b) rows.row(boundary_[b]) = rows.row(boundary_[b]) * projectors_[b];
 }
 
-Eigen::MatrixXd SurfaceReconstructor::apply_system(const Eigen::MatrixXd& X) const {
+Eigen::MatrixXd SurfaceReconstructor::Impl::apply_system(const Eigen::MatrixXd& X) const {
   Eigen::MatrixXd LX = L_ * X;
   project(LX);
   Eigen::MatrixXd Y = Lt_ * LX;
@@ -166,7 +207,7 @@ Eigen::MatrixXd SurfaceReconstructor::apply_system(const Eigen::MatrixXd& X) con
   return Y;
 }
 
-Eigen::MatrixXd SurfaceReconstructor::solve_targets(const Eigen::MatrixXd& targets) const {
+Eigen::MatrixXd SurfaceReconstructor::Impl::solve_targets(const Eigen::MatrixXd& targets) const {
   const detail::ExecutionScope execution(options_.execution);
   if (targets.rows() != V_.rows() || targets.cols() != 3) throw InvalidInput("reconstruction targets must be #V by 3");
   if (!targets.allFinite()) throw InvalidInput("reconstruction targets are not finite");
@@ -233,7 +274,8 @@ Eigen::MatrixXd SurfaceReconstructor::solve_targets(const Eigen::MatrixXd& targe
   return X;
 }
 
-Eigen::MatrixXd SurfaceReconstructor::reconstruct(const Eigen::VectorXd& s_new, ReconstructionTarget target) const {
+Eigen::MatrixXd SurfaceReconstructor::Impl::reconstruct(const Eigen::VectorXd& s_new,
+                                                        ReconstructionTarget target) const {
   const detail::ExecutionScope execution(options_.execution);
   if (s_new.size() != V_.rows())
     throw InvalidInput("signal has " + std::to_string(s_new.size()) + " values for " + std::to_string(V_.rows()) +

@@ -1,5 +1,5 @@
 #pragma once
-/// \file coordinates.h
+/// \file decompose/coordinate_emd.h
 /// The baseline the paper compares against (Wang et al. 2012, ref. [34]; docs/method.md §8): EMD of the
 /// three coordinate functions x, y, z separately. Filters act on each coordinate and the
 /// results are positions directly (no reconstruction). Pose-dependent by construction.

@@ -22,7 +22,7 @@ struct Decomposition {
   std::string method;                 ///< "emd" or "fpmd"
   Eigen::VectorXd input;              ///< g
   std::vector<Eigen::VectorXd> imfs;  ///< f_1 (finest) .. f_K
-  Eigen::VectorXd residue;            ///< r_K = g - sum f_k
+  Eigen::VectorXd residue;            ///< r_K: what the last level leaves (emd: r_{K-1} - f_K; fpmd: the last mean)
   std::vector<ImfStats> stats;        ///< one per IMF
   std::string stop_reason;            ///< why extraction stopped
 };
@@ -32,6 +32,10 @@ struct Decomposition {
 /// system M = L^T L + D (paper Eq. 16-18), so that a SurfaceReconstructor given this context
 /// copies it instead of analysing M again (the precompute of libigl's *_precompute/*_solve).
 /// Holds no numbers of the result; empty until a decomposition fills it. Copies share it.
+namespace detail {
+struct ContextAccess;  ///< the library's access to what a context holds (src/decompose/context.h)
+}
+
 class DecompositionContext {
  public:
   DecompositionContext();
@@ -41,11 +45,10 @@ class DecompositionContext {
   /// Whether a decomposition has left an analysis here (CHOLMOD builds).
   bool has_analysis() const;
 
-  struct Impl;  ///< (src/decompose/context.h)
-  Impl& impl() { return *impl_; }
-  const Impl& impl() const { return *impl_; }
+  struct Impl;
 
  private:
+  friend struct detail::ContextAccess;
   std::shared_ptr<Impl> impl_;
 };
 

@@ -17,22 +17,6 @@ struct EmdOptions {
   int levels = 3;             ///< N: number of IMFs to extract (default 3, paper §6.4)
   double sd_threshold = 0.1;  ///< SD: sifting stops when SD < threshold (§4.1.3)
   int max_sift = 10;          ///< cap on sifting iterations per IMF
-  /// Upper and lower envelopes factorised at once in two threads, one BLAS thread each, the
-  /// second solver on a copy of the first one's symbolic analysis
-  /// (ConstrainedQuadraticSolver::solve_pair), where the execution policy allows two
-  /// factorisations at once. Measured (docs/performance.md, "What bounds each stage"): EMD of
-  /// lion-30k 2.00 s in parallel against 3.22 s one after the other, bunny-150k 11.1 s against
-  /// 16.9 s; two threads whose BLAS each used both cores were 2x slower than serial. The
-  /// result does not depend on this beyond round-off.
-  bool parallel_envelopes = true;
-  /// One symbolic analysis of the envelope pattern for the whole decomposition. false analyses
-  /// every envelope system afresh: the naive baseline of the benchmarks (same result).
-  bool reuse_analysis = true;
-  /// Envelopes whose fixed vertices are many (ConstrainedQuadraticSolver::kReducedMinFixed)
-  /// factorise the free vertices' system alone, in the order of the one analysis
-  /// (ConstrainedQuadraticSolver::set_reduced_min_fixed). false: every envelope on the full
-  /// fixed pattern. The result does not depend on this beyond round-off.
-  bool reduced_systems = true;
   /// Values closer than tie_tolerance * max|g| count as equal when extrema are located
   /// (find_extrema), which makes the decomposition independent of round-off on flat regions.
   double tie_tolerance = 1e-9;

@@ -92,10 +92,7 @@ struct FpmdOptions {
   /// (docs/fpmd.md, "The weight floor").
   double weight_floor = 1e-2;
   double tie_tolerance = 1e-9;
-  bool parallel_envelopes = true;  ///< see EmdOptions::parallel_envelopes
-  bool reuse_analysis = true;      ///< see EmdOptions::reuse_analysis
-  bool reduced_systems = true;     ///< see EmdOptions::reduced_systems
-  ExecutionPolicy execution;       ///< see EmdOptions::execution
+  ExecutionPolicy execution;  ///< see EmdOptions::execution
   /// Level k works on the k-ring: 10 rings already span a large share of any mesh's vertices.
   static constexpr int kMaxLevels = 10;
   std::string validate() const;
@@ -114,19 +111,6 @@ using FpmdProgress = std::function<void(int, int, int)>;
 Decomposition fpmd(const SurfaceOperators& ops, const Eigen::VectorXd& g, const std::vector<int>& features,
                    const FpmdOptions& options = {}, const FpmdProgress& progress = {},
                    DecompositionContext* context = nullptr);
-
-/// Edge-aware Laplacian of level g (exposed for tests): rows L_ii = sum_j w_ij, L_ij = -w_ij.
-Eigen::SparseMatrix<double> edge_aware_laplacian(const SurfaceOperators& ops, const Eigen::VectorXd& g,
-                                                 const std::vector<char>& is_feature, const FpmdOptions& options);
-
-/// The envelope energy of the first FPMD level (Eq. 12): A = L^T L + λ² D_G and b = λ² D_G g,
-/// with L the edge-aware Laplacian of g and D_G the feature indicator.
-struct FpmdEnvelopeSystem {
-  Eigen::SparseMatrix<double> A;
-  Eigen::VectorXd b;
-};
-FpmdEnvelopeSystem fpmd_envelope_system(const SurfaceOperators& ops, const Eigen::VectorXd& g,
-                                        const std::vector<char>& is_feature, const FpmdOptions& options);
 
 /// k-ring extrema with threshold t (features not removed). Vertices flagged in `uncounted` are
 /// left out of every k-ring (they still connect it); a vertex whose k-ring is then empty is no

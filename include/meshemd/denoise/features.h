@@ -60,8 +60,4 @@ std::vector<int> voting_features(const Mesh& mesh, const MeshTopology& topology,
 std::vector<int> dihedral_features(const Mesh& mesh, const MeshTopology& topology, double degrees,
                                    const Eigen::MatrixXd* face_normals = nullptr);
 
-/// Reads / writes a vertex index list (one per line, '#' comments).
-std::vector<int> read_vertex_list(const std::string& path);
-void write_vertex_list(const std::string& path, const std::vector<int>& vertices);
-
 }  // namespace meshemd

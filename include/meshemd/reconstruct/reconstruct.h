@@ -28,7 +28,6 @@
 ///   paper: d'_i = s'_i n_i                       (Eq. 16 as printed)
 ///   delta: d'_i = Delta(v_i) + (s'_i - s_i) n_i  (changes only what the edited signal changes;
 ///                                                 s' = s gives back the mesh to round-off)
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Sparse>
 #include <cstdint>
@@ -42,8 +41,6 @@
 #include "meshemd/operators/surface_operators.h"
 
 namespace meshemd {
-
-class SparseCholesky;  // src/linalg/sparse_cholesky.h
 
 enum class ReconstructionTarget { Paper, Delta };
 
@@ -71,10 +68,8 @@ struct ReconstructionOptions {
   int max_woodbury_directions = 4000;  ///< capacitance matrix up to this size (0: never)
   /// CG steps with M^{-1} alone, after a first direct solve that has not converged, before the
   /// capacitance is built (0: at once). A first solve that converges (a flat disk: the
-  /// projection barely changes the system) never builds it. Measured (first reconstruction, one
-  /// reconstructor per mesh): CG to convergence took 1.25 s on lion-30k (410 directions) and
-  /// 2.35 s on mannequin-52k (128) against 0.12-0.24 s with the capacitance; lion-476k (1,640
-  /// directions, AMD ordering): the first reconstruction 1.30-1.36 s with 0, 1.73-1.83 s with 1.
+  /// projection barely changes the system) never builds it. CG alone to convergence is several
+  /// times slower than the capacitance on meshes with boundaries (docs/performance.md).
   int woodbury_after_cg_iterations = 0;
   int cg_max_iterations = 2000;
   /// Fill-reducing ordering of M. AMD: cheapest analysis, for one or a few solves. METIS:
@@ -97,11 +92,10 @@ struct ReconstructionStats {
 /// signals with solves only. Not thread-safe: the Woodbury capacitance is built lazily.
 class SurfaceReconstructor {
  public:
-  /// AMD ordering: most reconstructors serve one or a few solves, and AMD's analysis is cheap.
-  /// Measured with bench_core (BM_ReconstructPrecompute, BM_ReconstructSolve): precompute
-  /// 3.5 s (AMD) vs 4.1 s (METIS) at 164k vertices and 41-77 ms vs 70-140 ms at 6-10k; the
-  /// 3-column solve is slower with AMD (0.31 vs 0.22 s at 164k), which matters for many
-  /// filters on one large mesh (ReconstructionOptions::ordering = Metis). Given a
+  /// AMD ordering: most reconstructors serve one or a few solves, and AMD's analysis is cheap;
+  /// METIS's solves are faster, which matters for many filters on one large mesh
+  /// (ReconstructionOptions::ordering = Metis; bench_core's BM_ReconstructPrecompute and
+  /// BM_ReconstructSolve, docs/performance.md). Given a
   /// DecompositionContext the reconstructor copies the decomposition's analysis instead.
   /// \throw InvalidInput for bad options, SolverError if the factorisation fails.
   /// `context`: a decomposition's of the same mesh (emd(), fpmd()), whose symbolic analysis
@@ -113,7 +107,7 @@ class SurfaceReconstructor {
   SurfaceReconstructor& operator=(SurfaceReconstructor&&) noexcept;
 
   /// The signal s of the mesh, as the reconstruction sees it (same boundary rows).
-  const Eigen::VectorXd& signal() const { return signal_; }
+  const Eigen::VectorXd& signal() const;
 
   /// New positions for the edited signal s_new (#V values).
   Eigen::MatrixXd reconstruct(const Eigen::VectorXd& s_new, ReconstructionTarget target) const;
@@ -121,36 +115,17 @@ class SurfaceReconstructor {
   /// New positions for explicit per-vertex Laplacian targets d' (#V by 3).
   Eigen::MatrixXd solve_targets(const Eigen::MatrixXd& targets) const;
 
-  const ReconstructionOptions& options() const { return options_; }
+  const ReconstructionOptions& options() const;
   /// Numeric factorisations, symbolic analyses and solves of M done so far (one
   /// factorisation and at most one analysis per reconstructor).
   std::int64_t factorizations() const;
   std::int64_t analyses() const;
   std::int64_t solves() const;
-  const ReconstructionStats& last_stats() const { return stats_; }
+  const ReconstructionStats& last_stats() const;
 
  private:
-  Eigen::MatrixXd apply_system(const Eigen::MatrixXd& X) const;
-  void project(Eigen::MatrixXd& rows) const;
-  Eigen::MatrixXd precondition(const Eigen::MatrixXd& R) const;  // A^{-1} (Woodbury) or M^{-1}
-
-  ReconstructionOptions options_;
-  Eigen::MatrixXd V_;          // original positions
-  Eigen::MatrixXd N_;          // original normals
-  Eigen::MatrixXd laplacian_;  // Delta(v_i) of the original mesh (projected rows if enabled)
-  Eigen::VectorXd signal_;
-  Eigen::SparseMatrix<double> L_, Lt_;
-  Eigen::VectorXd D_;                        // mu^2 / nu^2 per vertex
-  std::vector<int> boundary_;                // boundary vertices whose rows are projected
-  std::vector<Eigen::Matrix3d> projectors_;  // P_i of those vertices
-  void build_capacitance() const;
-  std::vector<int> dir_vertex_;                      // Woodbury: vertex of each removed direction
-  Eigen::MatrixXd dir_;                              // ... and the direction (rows)
-  mutable Eigen::LLT<Eigen::MatrixXd> capacitance_;  // C = I - U^T M^{-1} U, built lazily
-  mutable bool woodbury_ = false;
-  mutable bool capacitance_tried_ = false;
-  std::unique_ptr<SparseCholesky> solver_;
-  mutable ReconstructionStats stats_;
+  struct Impl;  // the system's factorisation, the boundary projection and its Woodbury update
+  std::unique_ptr<Impl> impl_;
 };
 
 /// Distances between corresponding vertices, for reports.

@@ -10,10 +10,9 @@ namespace meshemd::runtime {
 /// of fresh mmap regions, and the heap is not trimmed), one heap for all threads. Every
 /// envelope and reconstruction factorisation allocates and frees blocks of tens to hundreds of
 /// MB (CHOLMOD's factor, transposed copies and update workspace, Eigen's sparse products);
-/// served from mmap, each is faulted in and zeroed page by page by the kernel again. Measured
-/// (docs/performance.md): FPMD + reconstruction of armadillo Loop x1 (104k) 5.30-5.40 s ->
-/// 4.14-4.17 s, EMD of bunny00 Loop x1 (151k) 10.1-11.0 s -> 8.2-9.5 s, for 18-25 % more peak
-/// RSS. Returns false where the C library offers no such control (nothing changes then).
+/// served from mmap, each is faulted in and zeroed page by page by the kernel again (the gain
+/// and the peak memory it costs: docs/performance.md, "What bounds each stage"). Returns false where the C library
+/// offers no such control (nothing changes then).
 bool retain_freed_memory();
 
 /// retain_freed_memory(), and the heap's next half of the physical memory marked for

@@ -1,4 +1,4 @@
-#include "meshemd/util/progress.h"
+#include "stage_timer.h"
 
 #include <unistd.h>
 

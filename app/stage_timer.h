@@ -1,7 +1,7 @@
 #pragma once
-/// \file progress.h
-/// Progress and stage timing. Progress lines go to stderr only when it is a terminal and the
-/// user did not ask for quiet; timings are collected for the --json report either way.
+// The command-line tool's progress and stage timing (not the library's: it prints nothing).
+// Progress lines go to stderr only when it is a terminal and the user did not ask for quiet;
+// timings are collected for the --json report either way.
 #include <chrono>
 #include <functional>
 #include <string>
