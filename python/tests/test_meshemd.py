@@ -225,6 +225,10 @@ def test_write_and_read_back_fields(tmp_path):
     meshemd.write_mesh(path, V, F, fields={"signal": s})
     V2, F2, fields = meshemd.read_mesh(path, fields=True)
     assert np.array_equal(V2, V) and np.array_equal(F2, F) and np.array_equal(fields["signal"], s)
+    # Fields in a format that cannot carry them are refused, as the CLI refuses them; nothing written.
+    with pytest.raises(ValueError, match="only PLY files carry vertex fields"):
+        meshemd.write_mesh(str(tmp_path / "s.off"), V, F, fields={"signal": s})
+    assert not (tmp_path / "s.off").exists()
 
 
 def test_progress_is_reported_and_its_errors_propagate():

@@ -248,6 +248,9 @@ void write_mesh(const std::string& path, const Mesh& mesh, const WriteOptions& o
     if (f.values.size() != mesh.V.rows())
       throw InvalidInput("field '" + f.name + "' has " + std::to_string(f.values.size()) + " values for " +
                          std::to_string(mesh.V.rows()) + " vertices");
+  if (!options.fields.empty() && format != MeshFormat::PLY)
+    throw InvalidInput(path + ": only PLY files carry vertex fields ('" + options.fields.front().name +
+                       "' would be lost); write a .ply");
   write_file_atomically(path, [&](std::ostream& out) {
     switch (format) {
       case MeshFormat::OFF:

@@ -63,7 +63,7 @@ void require_regular_file(const std::string& path);
 MeshFile read_mesh(const std::string& path);
 
 struct WriteOptions {
-  std::vector<ScalarField> fields;  ///< written as PLY double vertex properties (PLY only)
+  std::vector<ScalarField> fields;  ///< written as PLY double vertex properties (another format refuses them)
   std::string color_field;          ///< PLY: colour vertices by this field (coolwarm, symmetric)
   /// PLY: also write this field as the float vertex property `quality`, the per-vertex scalar
   /// MeshLab shows (Render > Color > Per Vertex Quality), so that other programs see the field.
