@@ -1,6 +1,6 @@
 #pragma once
 // The BLAS's and CHOLMOD's OpenMP threads around the solver's calls, as the execution policy
-// allows (solver/execution_policy.h). Reading a setting is always allowed; changing one only
+// allows (meshemd/execution_policy.h). Reading a setting is always allowed; changing one only
 // where the policy says so.
 namespace meshemd {
 

@@ -6,7 +6,7 @@
 // read, and a record of what the runtime provides.
 namespace meshemd::detail {
 
-// Set by ScopedThreadRand (solver/ordering.h) on the calling thread: its METIS calls are to
+// Set by ScopedThreadRand (src/linalg/ordering.h) on the calling thread: its METIS calls are to
 // draw from a rand() state of the thread's own. Only the runtime's rand() reads it.
 bool thread_rand_requested();
 void set_thread_rand_requested(bool on);

@@ -110,7 +110,7 @@ class SparseCholesky {
   Eigen::MatrixXd solve_two_threads(const Eigen::MatrixXd& B) const;
   /// The same solve on two cores for any number of columns: the supernodal elimination tree's
   /// subtrees are split between two threads, each reading its part of the factor
-  /// (src/solver/supernodal_solve.h); a solve with a few right-hand sides is bound by what
+  /// (src/linalg/supernodal_solve.h); a solve with a few right-hand sides is bound by what
   /// one core can read of the factor. For callers not already running parallel work. Falls
   /// back to solve() for factors below kParallelSolveMinNonzeros (CHOLMOD's lnz), where the
   /// execution policy allows no two BLAS users at once (one thread, or a multi-threaded BLAS
@@ -123,7 +123,7 @@ class SparseCholesky {
   /// each column non-zero only on its elimination-tree reach. A supernodal factor (with the
   /// BLAS): blocks of 32 columns with neighbouring reaches solved on the union of their reaches
   /// by the BLAS, and Y^T Y as one symmetric rank-k update per set of supernodes that the same
-  /// blocks reach (src/solver/inverse_gram.h; lion Loop x3, 476k vertices, 1,640 columns: 0.36 s,
+  /// blocks reach (src/linalg/inverse_gram.h; lion Loop x3, 476k vertices, 1,640 columns: 0.36 s,
   /// where column by column took 3.5-4.6 s, the first reconstruction's difference). A simplicial factor: one sparse
   /// triangular solve per column that visits only its reach (on a simplicial copy of the factor), and Y^T Y from a
   /// sparse product plus, for Y's rows that are in a quarter of the columns or more (those near
