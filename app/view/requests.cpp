@@ -12,8 +12,22 @@ namespace {
 using nlohmann::json;
 
 json parse_object(const std::string& body) {
-  json j = json::parse(body, nullptr, false);
+  // A key given twice in one object is refused (JSON leaves it open; nlohmann keeps the last).
+  std::vector<std::vector<std::string>> keys;  // per open object
+  std::string duplicate;
+  const json::parser_callback_t watch = [&](int, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start) keys.emplace_back();
+    if (event == json::parse_event_t::object_end && !keys.empty()) keys.pop_back();
+    if (event == json::parse_event_t::key && !keys.empty()) {
+      const std::string k = parsed.get<std::string>();
+      if (std::find(keys.back().begin(), keys.back().end(), k) != keys.back().end() && duplicate.empty()) duplicate = k;
+      keys.back().push_back(k);
+    }
+    return true;
+  };
+  json j = json::parse(body, watch, false);
   if (j.is_discarded()) throw RequestError("the body is not JSON");
+  if (!duplicate.empty()) throw RequestError("the key '" + duplicate + "' is given twice");
   if (!j.is_object()) throw RequestError("the body must be a JSON object");
   return j;
 }

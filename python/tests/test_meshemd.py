@@ -292,3 +292,31 @@ def test_feature_filter_and_denoise_methods_equal_the_command_line_tools(tmp_pat
         subprocess.run([CLI, "denoise", noisy, "-o", res, "--method", method, "-q"], check=True)
         Vd, _ = meshemd.read_mesh(res)
         assert np.max(np.abs(Vd - meshemd.denoise(N, F0, method=method))) <= 1e-9 * np.ptp(V0), method
+
+
+def test_paths_and_fields_are_as_strict_as_the_cli(tmp_path):
+    V, F = meshemd.generate("icosphere", 1)
+    s = meshemd.signal(V, F)
+    # A NUL byte would truncate the name: the file written would be one the caller never named.
+    with pytest.raises(ValueError, match="NUL byte"):
+        meshemd.write_mesh(str(tmp_path / "a.ply") + "\0.off", V, F)
+    assert list(tmp_path.iterdir()) == []
+    with pytest.raises(ValueError, match="NUL byte"):
+        meshemd.read_mesh(str(tmp_path / "a.ply") + "\0")
+    # A field may not take a name the PLY vertex has already (coordinates, colours), in any case.
+    for name in ("x", "Z", "red", "alpha"):
+        with pytest.raises(ValueError, match="is taken"):
+            meshemd.write_mesh(str(tmp_path / "f.ply"), V, F, fields={name: s})
+    with pytest.raises(ValueError, match="is taken"):
+        meshemd.write_mesh(str(tmp_path / "f.ply"), V, F, fields={"k": s, "K": s})
+    assert not (tmp_path / "f.ply").exists()
+    # A file with a property given twice is refused, not read with the last one's values.
+    path = tmp_path / "dup.ply"
+    path.write_text("ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+                    "property double z\nproperty double x\nelement face 1\nproperty list uchar int vertex_indices\n"
+                    "end_header\n0 0 0 5\n1 0 0 5\n0 1 0 5\n3 0 1 2\n")
+    with pytest.raises(OSError, match="two properties named 'x'"):
+        meshemd.read_mesh(str(path))
+    # Sizes are bounded before anything is allocated.
+    with pytest.raises(ValueError, match="levels must be from 1 to 20"):
+        meshemd.preset_gains("low-pass", 10 ** 9)

@@ -12,7 +12,9 @@ namespace meshemd {
 std::vector<std::string> preset_names() { return {"low-pass", "high-enhancement", "band-stop", "band-enhancement"}; }
 
 std::vector<double> preset_gains(const std::string& name, int K) {
-  if (K < 1) throw InvalidInput("preset: need at least one level");
+  if (K < 1 || K > EmdOptions::kMaxLevels)
+    throw InvalidInput("preset: levels must be from 1 to " + std::to_string(EmdOptions::kMaxLevels) + ", not " +
+                       std::to_string(K));
   std::vector<double> g(static_cast<size_t>(K));
   const double mid = 0.5 * (K + 1);  // middle IMF index (1-based)
   for (int i = 1; i <= K; ++i) {

@@ -14,6 +14,7 @@
 namespace meshemd {
 
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& writer) {
+  if (path.find('\0') != std::string::npos) throw InvalidInput("a file name contains a NUL byte");
   static std::atomic<int> counter{0};
   // A short name in the same folder (so that the rename stays on one file system and a legal
   // output name never makes an overlong temporary one): .meshemd-PID-N.tmp.

@@ -239,6 +239,9 @@ PolygonSoup read_ply(const std::string& path) {
         }
         if (!type_from_name(t, p.type)) sc.fail("unknown property type '" + std::string(t) + "'");
         p.name = std::string(next_token(line));
+        for (const Property& q : elements.back().props)
+          if (q.name == p.name)
+            sc.fail("element '" + elements.back().name + "' has two properties named '" + p.name + "'");
         elements.back().props.push_back(p);
       } else {
         sc.fail("unknown header keyword '" + std::string(kw.substr(0, 32)) + "'");
@@ -380,11 +383,25 @@ void write_ply(std::ostream& out, const Mesh& mesh, const WriteOptions& options)
            "', symmetric around 0, saturated at the 98th percentile of |value|\n";
   buf += "element vertex " + std::to_string(n) + "\n";
   buf += "property double x\nproperty double y\nproperty double z\n";
+  // Every property name once: a field may not take a name the file's own properties have
+  // (x, y, z, the colours, the quality copy), nor another field's, in any case (readers differ).
+  std::vector<std::string> taken{"x", "y", "z", "red", "green", "blue", "alpha", "vertex_indices"};
+  if (quality) taken.push_back("quality");
+  auto lower = [](std::string t) {
+    for (char& c : t) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return t;
+  };
   for (const auto& f : options.fields) {
-    if (f.name.empty() || f.name.find_first_of(" \t\r\n") != std::string::npos)
+    if (f.name.empty() || f.name.find_first_of(" \t\r\n") != std::string::npos ||
+        f.name.find('\0') != std::string::npos)
       throw InvalidInput("field name '" + f.name + "' is not a valid PLY property name");
-    buf += "property double " + f.name + "\n";
+    for (const std::string& t : taken)
+      if (lower(f.name) == lower(t))
+        throw InvalidInput("field name '" + f.name + "' is taken: a PLY vertex has '" + t +
+                           "' already (x, y, z, colours, quality and every field once, in any case)");
+    taken.push_back(f.name);
   }
+  for (const auto& f : options.fields) buf += "property double " + f.name + "\n";
   if (quality) {
     buf += "comment quality: '" + options.quality_field + "' as float (MeshLab's vertex quality)\n";
     buf += "property float quality\n";

@@ -213,8 +213,10 @@ void require_regular_file(const std::string& path) {
   // Links resolved: a folder, a FIFO (which would block) or a device such as /dev/zero (which
   // never ends) is refused before it is opened.
   namespace fs = std::filesystem;
+  if (path.find('\0') != std::string::npos) throw InvalidInput("a file name contains a NUL byte");
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) throw IOError(path + ": " + ec.message());
   if (!fs::exists(st)) throw IOError(path + ": no such file");
   if (fs::is_directory(st)) throw IOError(path + ": is a folder, not a file to read");
   if (!fs::is_regular_file(st)) throw IOError(path + ": is not a regular file (a FIFO, socket or device)");

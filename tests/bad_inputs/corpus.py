@@ -424,6 +424,12 @@ def build_corpus(base):
     read_entry(E, 'values/stl-ascii/upper-case-no-endsolid', 'reject', 'v.stl',
                stl_ascii_bytes(facets_of(OCTA_V, OCTA_F), upper=True, endsolid=False))
 
+    # A vertex property given twice (x again, or a field twice): refused, not the last one read.
+    for props in (('x', 'y', 'z', 'x'), ('x', 'y', 'z', 'q', 'q')):
+        V = [list(v) + [5] * (len(props) - 3) for v in OCTA_V]
+        read_entry(E, 'values/ply-ascii/duplicate-property/' + '-'.join(props), 'reject', 'd.ply',
+                   ply_mesh('ascii', V, OCTA_F, vprops=props))
+
     # 4. Indices ------------------------------------------------------------------------------
     nv = len(OCTA_V)
     for label, value in (('-1', -1), ('=nV', nv), ('2^31', 2 ** 31), ('2^63', 2 ** 63), ('1.5', '1.5'),
