@@ -168,10 +168,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "meshemd: error: %s\n", meshemd::cli::cli_message(e).c_str());
     return 1;
   } catch (const std::exception& e) {
-    // A solver's or a memory limit's error arises inside a computation: say where.
+    // A solver's or a memory limit's error arises inside a computation: say where. The library's
+    // complaints about a mesh ("the mesh lies ...") name no file: the input's name goes first.
     const bool inside =
         dynamic_cast<const meshemd::SolverError*>(&e) || dynamic_cast<const meshemd::ResourceError*>(&e);
-    std::fprintf(stderr, "meshemd: error: %s%s\n", inside ? where().c_str() : "", e.what());
+    const std::string what = e.what();
+    const bool unnamed = dynamic_cast<const meshemd::InvalidInput*>(&e) && !dynamic_cast<const meshemd::IOError*>(&e) &&
+                         !run.input.empty() && what.find(run.input) == std::string::npos && what.rfind("--", 0) != 0;
+    std::fprintf(stderr, "meshemd: error: %s%s\n",
+                 inside    ? where().c_str()
+                 : unnamed ? (run.input + ": ").c_str()
+                           : "",
+                 what.c_str());
     return 1;
   }
   return 1;

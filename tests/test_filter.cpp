@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <limits>
 
+#include "meshemd/operations/filter.h"
 #include "test_helpers.h"
 
 using namespace meshemd;
@@ -116,4 +118,44 @@ TEST(Transfer, AddsTheSourceDetailToTheTarget) {
               after / ops1.mean_edge_length);
   EXPECT_LT(after, before);
   EXPECT_LT((detail_signal(d, 3) - (s1 - d.residue)).norm(), 1e-12 * s1.norm());
+}
+
+// Far from the origin a mesh keeps only the digits its offset leaves; the operations centre it
+// first, so a filter of the mesh moved by 1e3..1e12 (unit size) is the filter of the mesh as
+// read, moved, to a few units in the last place of the offset. The same for scales 1e-40..1e40.
+TEST(Operations, FiltersAreTranslationAndScaleInvariantOverTheAcceptedRange) {
+  Mesh m = test::load("fandisk.off");
+  const Eigen::RowVector3d lo = m.V.colwise().minCoeff(), hi = m.V.colwise().maxCoeff();
+  m.V = (m.V.rowwise() - 0.5 * (lo + hi)) / (hi - lo).norm();  // unit diagonal, centred
+  const Arguments gains{{"gains", std::vector<double>{1, 2.5, 1}}};
+  for (const double offset : {1e3, 1e6, 1e9, 1e12}) {
+    Mesh moved = m;
+    moved.V.array() += offset;
+    Mesh read = m;  // the coordinates the moved file holds, moved back
+    read.V = moved.V.array() - offset;
+    const Eigen::MatrixXd far = DecomposedSurface(moved, {}).filter(gains).front().V.array() - offset;
+    const Eigen::MatrixXd near = DecomposedSurface(read, {}).filter(gains).front().V;
+    const double ulp = offset * std::numeric_limits<double>::epsilon();
+    EXPECT_LE((far - near).cwiseAbs().maxCoeff(), 8 * ulp + 1e-12) << "offset " << offset;
+  }
+  const Eigen::MatrixXd unit = DecomposedSurface(m, {}).filter(gains).front().V;
+  for (const double scale : {1e-40, 1e-20, 1e20, 1e40}) {
+    Mesh scaled = m;
+    scaled.V *= scale;
+    const Eigen::MatrixXd back = DecomposedSurface(scaled, {}).filter(gains).front().V / scale;
+    EXPECT_LE((back - unit).cwiseAbs().maxCoeff(), 1e-9) << "scale " << scale;
+  }
+}
+
+TEST(Operations, AMeshWhoseCoordinatesLostItsShapeIsRefused) {
+  Mesh m = test::load("fandisk.off");
+  const Eigen::RowVector3d lo = m.V.colwise().minCoeff(), hi = m.V.colwise().maxCoeff();
+  m.V = (m.V.rowwise() - 0.5 * (lo + hi)) / (hi - lo).norm();
+  m.V.array() += 1e15;  // unit size: coordinates on a grid of 0.125
+  try {
+    DecomposedSurface(m, {});
+    ADD_FAILURE() << "accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("times its size from the origin"), std::string::npos) << e.what();
+  }
 }

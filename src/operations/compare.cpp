@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "centred.h"
+
 namespace meshemd {
 
 const std::vector<Parameter>& compare_parameters() {
@@ -41,8 +43,12 @@ CompareOutcome compare(const Mesh& result, const Mesh& reference, const Argument
         if (i < 0 || i >= n)
           throw InvalidArgument(
               name, "vertex " + std::to_string(i) + " is out of range for " + std::to_string(n) + " vertices");
-  out.quality = compare_meshes(result, reference);
-  out.sharp = compare_sharp_features(result, reference, out.sharp_angle);
+  // Both moved by the reference's centre: distances between far-off coordinates lose digits.
+  const detail::Centred ref = detail::centred(reference);
+  Mesh res = result;
+  res.V.rowwise() -= ref.offset;
+  out.quality = compare_meshes(res, ref.mesh);
+  out.sharp = compare_sharp_features(res, ref.mesh, out.sharp_angle);
   if (detected) out.features = compare_features(*detected, *truth);
   return out;
 }

@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "centred.h"
 #include "meshemd/operations/filter.h"
 #include "meshemd/operators/topology.h"
 
@@ -371,9 +372,11 @@ const std::vector<Parameter>& denoise_parameters() {
   return p;
 }
 
-DenoiseOutcome denoise(const Mesh& noisy, const Arguments& args) {
+DenoiseOutcome denoise(const Mesh& input, const Arguments& args) {
   check_arguments(denoise_parameters(), args);
-  validate_mesh(noisy);
+  validate_mesh(input);
+  const detail::Centred centred = detail::centred(input);  // every step on the centred mesh
+  const Mesh& noisy = centred.mesh;
   auto given = [&](const char* name) { return find_argument(args, name); };
   DenoiseOutcome out;
   out.method = given("method") ? choice_value(param("method"), *given("method")) : "hybrid";
@@ -493,6 +496,10 @@ DenoiseOutcome denoise(const Mesh& noisy, const Arguments& args) {
     if (presets && e.read) out.settings.push_back({e.p.name, e.read(out.options)});
     if (!presets && e.read_baseline && e.method == out.method) out.settings.push_back({e.p.name, e.read_baseline(c)});
   }
+  auto back = [&](Eigen::MatrixXd& V) { V = detail::moved_back(std::move(V), input.V, centred.offset); };
+  back(out.mesh.V);
+  if (fpmd_method(out.method)) back(out.pipeline.mesh.V);
+  if (out.l0_result) back(out.l0_result->mesh.V);
   return out;
 }
 

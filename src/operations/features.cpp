@@ -1,5 +1,6 @@
 #include "meshemd/operations/features.h"
 
+#include "centred.h"
 #include "meshemd/operators/topology.h"
 
 namespace meshemd {
@@ -40,7 +41,8 @@ FeaturesOutcome features(const Mesh& mesh, const Arguments& args) {
   }
   if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);  // (checked above)
   validate_mesh(mesh);
-  out.vertices = detect_features(mesh, build_topology(mesh), o);
+  const detail::Centred c = detail::centred(mesh);
+  out.vertices = detect_features(c.mesh, build_topology(c.mesh), o);
   out.settings = {{"method", o.method == FeatureMethod::Voting ? "voting" : "dihedral"},
                   {"angle", number_text(o.dihedral_degrees)},
                   {"normal_iterations", std::to_string(o.normal_iterations)},

@@ -4,6 +4,7 @@
 #include <limits>
 #include <sstream>
 
+#include "centred.h"
 #include "meshemd/decompose/emd.h"
 #include "meshemd/decompose/fpmd.h"
 #include "meshemd/denoise/features.h"
@@ -138,7 +139,10 @@ const std::vector<Parameter>& filter_parameters() {
 }
 
 struct DecomposedSurface::Impl {
-  Mesh mesh;
+  Mesh input;  // as given
+  Mesh mesh;   // centred (centred.h): what every step works on
+  Eigen::RowVector3d offset{};
+  Eigen::MatrixXd back(Eigen::MatrixXd V) const { return detail::moved_back(std::move(V), input.V, offset); }
   Settings s;
   std::unique_ptr<SurfaceOperators> ops;
   Eigen::VectorXd signal;
@@ -164,7 +168,12 @@ DecomposedSurface::DecomposedSurface(Mesh mesh, const Arguments& args, const Dec
   check_arguments(params, args);
   validate_mesh(mesh);
   Impl& m = *impl_;
-  m.mesh = std::move(mesh);
+  {
+    detail::Centred c = detail::centred(mesh);
+    m.mesh = std::move(c.mesh);
+    m.offset = c.offset;
+    m.input = std::move(mesh);
+  }
   Settings& s = m.s;
   FpmdOptions& fp = s.fpmd_filter.fpmd;
   ReconstructionOptions& ro = s.fpmd_filter.reconstruction;
@@ -266,7 +275,7 @@ DecomposedSurface::~DecomposedSurface() = default;
 DecomposedSurface::DecomposedSurface(DecomposedSurface&&) noexcept = default;
 DecomposedSurface& DecomposedSurface::operator=(DecomposedSurface&&) noexcept = default;
 
-const Mesh& DecomposedSurface::mesh() const { return impl_->mesh; }
+const Mesh& DecomposedSurface::mesh() const { return impl_->input; }
 const std::string& DecomposedSurface::method() const { return impl_->s.method; }
 int DecomposedSurface::levels() const { return impl_->s.emd.levels; }
 const Eigen::VectorXd& DecomposedSurface::signal() const {
@@ -290,6 +299,7 @@ const std::vector<int>& DecomposedSurface::held_vertices() const {
 double DecomposedSurface::mean_edge_length() const { return impl_->ops->mean_edge_length; }
 const std::vector<std::pair<std::string, std::string>>& DecomposedSurface::settings() const { return impl_->settings; }
 const SurfaceReconstructor& DecomposedSurface::reconstructor() const { return impl_->reconstructor(); }
+const Eigen::RowVector3d& DecomposedSurface::offset() const { return impl_->offset; }
 std::int64_t DecomposedSurface::factorizations() const {
   if (impl_->held) return impl_->held->reconstructor().factorizations();
   return impl_->plain ? impl_->plain->factorizations() : 0;
@@ -301,7 +311,7 @@ Eigen::MatrixXd DecomposedSurface::reconstruct(const Eigen::VectorXd& signal,
   if (signal.size() != m.mesh.num_vertices())
     throw InvalidInput("the signal needs one value per vertex (" + std::to_string(m.mesh.num_vertices()) + ")");
   if (!signal.allFinite()) throw InvalidInput("the signal contains NaN or Inf");
-  return m.reconstructor().reconstruct(signal, target.value_or(m.s.target));
+  return m.back(m.reconstructor().reconstruct(signal, target.value_or(m.s.target)));
 }
 
 std::vector<std::pair<std::string, std::pair<Eigen::MatrixXd, Eigen::VectorXd>>> DecomposedSurface::level_meshes()
@@ -315,9 +325,9 @@ std::vector<std::pair<std::string, std::pair<Eigen::MatrixXd, Eigen::VectorXd>>>
       Eigen::MatrixXd V = R;
       for (int c = 0; c < 3; ++c)
         V.col(c) += m.coordinates.axis[static_cast<size_t>(c)].imfs[static_cast<size_t>(k - 1)];
-      out.push_back({"imf" + std::to_string(k), {V, Eigen::VectorXd()}});
+      out.push_back({"imf" + std::to_string(k), {m.back(V), Eigen::VectorXd()}});
     }
-    out.push_back({"residue", {R, Eigen::VectorXd()}});
+    out.push_back({"residue", {m.back(R), Eigen::VectorXd()}});
     return out;
   }
   const Decomposition& d = m.decomposition;
@@ -395,7 +405,7 @@ std::vector<FilterResult> DecomposedSurface::filter(const Arguments& args) const
       const std::vector<double> b = reals_value(find_parameter(params, "region_sphere"), sphere->value);
       if (b.size() != 4 || !(b[3] > 0))
         throw InvalidArgument("region_sphere", "takes cx,cy,cz,r: four finite numbers with a radius r > 0");
-      const Eigen::RowVector3d c(b[0], b[1], b[2]);
+      const Eigen::RowVector3d c = Eigen::RowVector3d(b[0], b[1], b[2]) - m.offset;  // (centred)
       if (!((m.mesh.V.rowwise() - c).rowwise().norm().array() <= b[3]).any())
         throw InvalidArgument("region_sphere", "holds no vertex of the mesh");
       w = region_weights_sphere(m.mesh, c.transpose(), b[3], width);
@@ -426,10 +436,11 @@ std::vector<FilterResult> DecomposedSurface::filter(const Arguments& args) const
     } else {
       r.signal =
           regions ? apply_local_gains(m.decomposition, blend_gains(w, g, outside)) : apply_gains(m.decomposition, g);
-      r.V = reconstruct(r.signal, target);
+      r.V = m.reconstructor().reconstruct(r.signal, target.value_or(m.s.target));
       r.cg_iterations = m.reconstructor().last_stats().cg_iterations;
     }
     r.mean_displacement = (r.V - m.mesh.V).rowwise().norm().mean() / m.ops->mean_edge_length;
+    r.V = m.back(std::move(r.V));
     results.push_back(std::move(r));
   }
   return results;

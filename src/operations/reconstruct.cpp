@@ -1,5 +1,6 @@
 #include "meshemd/operations/reconstruct.h"
 
+#include "centred.h"
 #include "meshemd/errors.h"
 #include "meshemd/operators/surface_operators.h"
 #include "shared_parameters.h"
@@ -23,10 +24,11 @@ ReconstructOutcome reconstruct(const Mesh& mesh, const Eigen::VectorXd& signal, 
     throw InvalidInput("the signal has " + std::to_string(signal.size()) + " values for " +
                        std::to_string(mesh.num_vertices()) + " vertices");
   if (!signal.allFinite()) throw InvalidInput("the signal contains NaN or Inf");
-  const SurfaceOperators ops = build_surface_operators(mesh);
-  const SurfaceReconstructor rec(mesh, ops, o);
+  const detail::Centred c = detail::centred(mesh);
+  const SurfaceOperators ops = build_surface_operators(c.mesh);
+  const SurfaceReconstructor rec(c.mesh, ops, o);
   ReconstructOutcome out;
-  out.mesh = Mesh{rec.reconstruct(signal, target), mesh.F};
+  out.mesh = Mesh{detail::moved_back(rec.reconstruct(signal, target), mesh.V, c.offset), mesh.F};
   out.stats = rec.last_stats();
   out.displacement = displacement_stats(mesh.V, out.mesh.V, ops.boundary_vertices);
   out.mean_edge_length = ops.mean_edge_length;

@@ -1,5 +1,6 @@
 #include "meshemd/operations/transfer.h"
 
+#include "centred.h"
 #include "shared_parameters.h"
 
 namespace meshemd {
@@ -51,8 +52,12 @@ TransferOutcome transfer(const Mesh& source, const Mesh& target, const Arguments
   }
   o.mapping = mapping == "auto" ? TransferMapping::Auto : TransferMapping::ClosestPoint;
   if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);  // (checked above)
+  // Both meshes moved by the source's centre (the correspondence compares their positions).
+  const detail::Centred src = detail::centred(source);
+  Mesh dst = target;
+  dst.V.rowwise() -= src.offset;
   try {
-    out.result = transfer_detail(source, target, o, progress);
+    out.result = transfer_detail(src.mesh, dst, o, progress);
   } catch (const MisfitError& e) {
     const bool far = e.report().quantile_distance > o.misfit.max_distance;
     throw TargetNotAligned(far ? "max_misfit" : "max_opposed",

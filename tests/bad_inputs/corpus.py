@@ -570,6 +570,14 @@ def build_corpus(base):
         E.append(Entry('topology/%s/signal' % name, 'ok-or-reject', ['signal', 't.off', '-o', 's.ply', '--json'],
                        files={'t.off': off_bytes(V, F)}, outputs=['s.ply'], names=['t.off']))
 
+    # Far from the origin: a unit octahedron 1e15 away keeps no digits of its shape (refused by the
+    # operations, naming the reason); 1e9 away it is filtered as near the origin.
+    for offset, expect in (('1e15', 'reject'), ('1e9', 'ok')):
+        V = [[float(x) + float(offset) for x in v] for v in OCTA_V]
+        E.append(Entry('values/far-from-origin/%s/filter' % offset, expect,
+                       ['filter', 'f.off', '-o', 'out.off', '--gains', '1,2,1', '--json'],
+                       files={'f.off': off_bytes(V, OCTA_F)}, outputs=['out.off'], names=['f.off']))
+
     # 7. Empty and special files ----------------------------------------------------------------
     for ext in MESH_EXTS:
         read_entry(E, 'special/empty%s' % ext, 'reject', 'e' + ext, b'')

@@ -57,11 +57,12 @@ class DecomposedSurface {
   const std::string& method() const;
   /// The levels requested: every gain tuple has this many gains.
   int levels() const;
-  const Eigen::VectorXd& signal() const;               ///< emd, fpmd
-  const Decomposition& decomposition() const;          ///< emd, fpmd (\throw InvalidInput for coords)
-  const CoordinateDecomposition& coordinates() const;  ///< coords (\throw InvalidInput otherwise)
-  const std::vector<int>& features() const;            ///< fpmd: the feature vertices
-  const std::vector<int>& held_vertices() const;       ///< fpmd: the vertices held in place
+  const Eigen::VectorXd& signal() const;       ///< emd, fpmd
+  const Decomposition& decomposition() const;  ///< emd, fpmd (\throw InvalidInput for coords)
+  /// coords (\throw InvalidInput otherwise): of the coordinates minus offset().
+  const CoordinateDecomposition& coordinates() const;
+  const std::vector<int>& features() const;       ///< fpmd: the feature vertices
+  const std::vector<int>& held_vertices() const;  ///< fpmd: the vertices held in place
   double mean_edge_length() const;
   /// The value of every decomposition parameter as it ran, by name.
   const std::vector<std::pair<std::string, std::string>>& settings() const;
@@ -76,8 +77,12 @@ class DecomposedSurface {
   /// The meshes of Fig. 3: IMF k + the residue for each k, and the residue (emd, fpmd: rebuilt;
   /// coords: summed), with their signals (empty for coords).
   std::vector<std::pair<std::string, std::pair<Eigen::MatrixXd, Eigen::VectorXd>>> level_meshes() const;
-  /// The reconstruction (its factorisation made on first use).
+  /// The reconstruction (its factorisation made on first use), of the mesh centred at its
+  /// bounding box's centre: its positions are those of the results minus offset().
   const SurfaceReconstructor& reconstructor() const;
+  /// What every result adds back: the input's bounding-box centre, which the decomposition and
+  /// the reconstruction work without (translation invariance far from the origin).
+  const Eigen::RowVector3d& offset() const;
   /// Numeric factorisations of the reconstruction so far (0 before the first filter of emd).
   std::int64_t factorizations() const;
 
