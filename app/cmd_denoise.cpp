@@ -208,6 +208,7 @@ nlohmann::json denoise_report(const DenoiseOutcome& out) {
     const DenoiseResult& res = out.pipeline;
     const NoiseBoundOptions& nb = out.options.noise_bound;
     const char* source = nb.source == NoiseBound::None    ? "none"
+                         : res.noise_unmeasurable         ? "unmeasurable (the input is returned as it is)"
                          : !res.noise_bound_applied       ? "none (no vertex has the neighbours a measurement needs)"
                          : nb.source == NoiseBound::Given ? "given"
                                                           : "estimated";
@@ -217,7 +218,8 @@ nlohmann::json denoise_report(const DenoiseOutcome& out) {
                         {"vertex_factor", nb.vertex_factor},
                         {"moved", res.moved},
                         {"kept", res.kept},
-                        {"held_vertices", res.held_vertices}};
+                        {"held_vertices", res.held_vertices},
+                        {"measured_vertices", res.noise_measured}};
     r["detail_gate"] = {{"enabled", out.options.detail_gate.enabled},
                         {"rings", out.options.detail_gate.rings},
                         {"taken_back", res.detail_taken_back},

@@ -572,9 +572,21 @@ TEST(Denoise, TheNoiseBoundLeavesNoisyMeshesToThePipeline) {
   DenoiseOptions to;
   to.features = FeatureSource::None;
   const DenoiseResult t = denoise_fpmd(tet, to);
-  EXPECT_DOUBLE_EQ(t.kept, 1.0);
-  EXPECT_GT(t.moved, 0.0);
-  EXPECT_FALSE(t.noise_bound_applied);
+  EXPECT_GT(t.moved, 0.0);  // the pipeline moved it, and nothing of that is kept:
+  EXPECT_TRUE(t.noise_unmeasurable);
+  EXPECT_DOUBLE_EQ(t.kept, 0.0);
+  EXPECT_EQ(t.mesh.V, tet.V);
+  // A coarse clean mesh whose every fit spans its corners (the 12-triangle cube measures 1.1
+  // mean edges of "noise") stays as it is: fewer than min_measured vertices measured.
+  const Mesh box = cube();
+  const DenoiseResult b = denoise_fpmd(box, DenoiseOptions{});
+  EXPECT_TRUE(b.noise_unmeasurable);
+  EXPECT_EQ(b.mesh.V, box.V);
+  // With the noise given the pipeline runs on it as asked.
+  DenoiseOptions given = to;
+  given.noise_bound.source = NoiseBound::Given;
+  given.noise_bound.sigma = 0.1;
+  EXPECT_FALSE(denoise_fpmd(box, given).noise_unmeasurable);
   // Half the measured move allowed: exactly half of the move kept, along the same directions
   // (without the tangential relaxation, which comes after the bound).
   o.tangential.iterations = 0;
@@ -733,4 +745,16 @@ TEST(Metrics, CompareOfAMeshWithItselfIsZeroAndNoiseIsMeasured) {
   const double expected = 0.1 * mean_edge_length(m) * std::sqrt(2.0 / 3.14159265358979) / q.diagonal;
   EXPECT_NEAR(qn.ev, expected, 0.1 * expected);
   EXPECT_THROW(compare_meshes(n, icosphere(1)), InvalidInput);
+  // Degenerate parts change nothing: an unreferenced vertex far away, a zero-area face.
+  Mesh d = m;
+  d.V.conservativeResize(d.V.rows() + 3, 3);
+  d.V.bottomRows(3) << 50, 50, 50, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2;  // the first alone; the others twice
+  d.F.conservativeResize(d.F.rows() + 1, 3);
+  const int n0 = static_cast<int>(m.V.rows());
+  d.F.bottomRows(1) << n0 + 1, n0 + 2, 0;  // a sliver of zero area: two of its corners coincide
+  ASSERT_EQ(face_normals(d).bottomRows(1).squaredNorm(), 0.0);
+  const QualityMetrics qd = compare_meshes(d, d);
+  EXPECT_EQ(qd.ea_degrees, 0.0);
+  EXPECT_EQ(qd.ev, 0.0);
+  EXPECT_EQ(qd.max_distance, 0.0);
 }

@@ -181,7 +181,13 @@ void apply_noise_bound(const Mesh& noisy, const std::function<const NoiseLevel&(
     res.noise_sigma = nb.sigma;
   } else {
     const NoiseLevel& level = measured();
-    if (level.measured == 0) return;  // no vertex with the neighbours a fit needs: nothing to bound by
+    res.noise_measured = level.measured;
+    if (level.measured < nb.min_measured) {  // an estimate not to trust: nothing moves
+      res.noise_unmeasurable = true;
+      res.mesh.V = noisy.V;
+      res.kept = 0;
+      return;
+    }
     res.noise_sigma = level.sigma;
   }
   res.noise_bound_applied = true;

@@ -78,18 +78,33 @@ QualityMetrics compare_meshes(const Mesh& result, const Mesh& reference) {
   QualityMetrics q;
   q.diagonal = bounding_box_diagonal(reference.V);
   const Eigen::MatrixXd Na = face_normals(result), Nb = face_normals(reference);
+  // Over the faces whose reference normal is defined (a zero-area reference face has none to
+  // compare with), and over the vertices of those faces (an unreferenced vertex, or one of
+  // zero-area faces only, is no point of the surface): a mesh against itself is 0 whatever its
+  // degenerate parts.
   double sum = 0;
-  int flipped = 0;
+  int flipped = 0, counted = 0;
   for (Eigen::Index f = 0; f < Na.rows(); ++f) {
+    if (Nb.row(f).squaredNorm() == 0) continue;
     const double c = std::clamp(Na.row(f).dot(Nb.row(f)), -1.0, 1.0);
     sum += std::acos(c) * 180.0 / std::numbers::pi;
     if (c < 0) ++flipped;
+    ++counted;
   }
-  q.ea_degrees = Na.rows() ? sum / static_cast<double>(Na.rows()) : 0.0;
-  q.flipped_faces = Na.rows() ? static_cast<double>(flipped) / static_cast<double>(Na.rows()) : 0.0;
-  const Eigen::VectorXd d = SurfaceDistance(reference).distances(result.V);
-  q.ev = d.mean() / q.diagonal;
-  q.max_distance = d.maxCoeff() / q.diagonal;
+  q.ea_degrees = counted ? sum / counted : 0.0;
+  q.flipped_faces = counted ? static_cast<double>(flipped) / counted : 0.0;
+  std::vector<char> on_surface(static_cast<size_t>(result.num_vertices()), 0);
+  for (Eigen::Index f = 0; f < result.F.rows(); ++f)
+    if (Nb.row(f).squaredNorm() > 0)
+      for (int k = 0; k < 3; ++k) on_surface[static_cast<size_t>(result.F(f, k))] = 1;
+  std::vector<int> used;
+  for (int i = 0; i < result.num_vertices(); ++i)
+    if (on_surface[static_cast<size_t>(i)]) used.push_back(i);
+  Eigen::MatrixXd P(static_cast<Eigen::Index>(used.size()), 3);
+  for (size_t k = 0; k < used.size(); ++k) P.row(static_cast<Eigen::Index>(k)) = result.V.row(used[k]);
+  const Eigen::VectorXd d = used.empty() ? Eigen::VectorXd() : SurfaceDistance(reference).distances(P);
+  q.ev = d.size() ? d.mean() / q.diagonal : 0.0;
+  q.max_distance = d.size() ? d.maxCoeff() / q.diagonal : 0.0;
   return q;
 }
 

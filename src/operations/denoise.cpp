@@ -465,7 +465,12 @@ DenoiseOutcome denoise(const Mesh& input, const Arguments& args) {
     out.mesh = out.pipeline.mesh;
     out.feature_vertices = static_cast<int>(out.pipeline.features.size());
     out.vertex_update_sigma = out.pipeline.vertex_update_sigma;
-    if (out.pipeline.kept < 1) out.notes.push_back(bound_note(out));
+    if (out.pipeline.noise_unmeasurable)
+      out.notes.push_back("the noise was measured at only " + std::to_string(out.pipeline.noise_measured) +
+                          " vertices, fewer than the " + std::to_string(d.noise_bound.min_measured) +
+                          " an estimate needs: the mesh is returned as it is");
+    else if (out.pipeline.kept < 1)
+      out.notes.push_back(bound_note(out));
   } else if (out.method == "bilateral-normal") {
     const BilateralNormalResult r = denoise_bilateral_normal(noisy, vertex_update_alone(c.d), given_features);
     out.mesh = r.mesh;

@@ -85,6 +85,10 @@ struct NoiseBoundOptions {
   double factor = 1.5;
   double vertex_factor = 6.0;
   NoiseLevelOptions level;  ///< how the input's noise is measured
+  /// Estimated: fewer measured vertices than this and the estimate is not trusted (on a coarse
+  /// clean mesh every fit spans its corners: a 12-triangle cube measures 1.1 mean edges); the
+  /// input is then returned as it is, and DenoiseResult::noise_unmeasurable says why.
+  int min_measured = 100;
   std::string validate() const;
 };
 
@@ -186,6 +190,9 @@ struct DenoiseResult {
   double kept = 1;
   int held_vertices = 0;
   bool noise_bound_applied = false;  ///< the bound was checked (false: None, or nothing measurable)
+  /// Estimated: fewer than min_measured vertices could be measured, and nothing moved (kept 0).
+  bool noise_unmeasurable = false;
+  int noise_measured = 0;  ///< the vertices the estimate measured (Estimated)
   /// The detail gate: the mean share of the move taken back, and the vertices that took back
   /// more than half of theirs (0 when the gate is off).
   double detail_taken_back = 0;

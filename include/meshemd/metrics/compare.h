@@ -35,9 +35,13 @@ class SurfaceDistance {
 };
 
 struct QualityMetrics {
-  double ea_degrees = 0;     ///< Ea: mean angle between corresponding face normals
-  double ev = 0;             ///< Ev: mean distance of result vertices to the reference / diag
-  double max_distance = 0;   ///< max distance of result vertices to the reference / diag
+  /// Ea: mean angle between corresponding face normals, over the faces whose reference normal
+  /// is defined (not of zero area).
+  double ea_degrees = 0;
+  /// Ev: mean distance of the result's surface vertices (those of a face whose reference has a
+  /// normal) to the reference surface, over its bounding-box diagonal.
+  double ev = 0;
+  double max_distance = 0;   ///< the largest of those distances / diag
   double flipped_faces = 0;  ///< share of faces whose normal turned by more than 90 degrees
   double diagonal = 0;       ///< bounding-box diagonal of the reference
 };
