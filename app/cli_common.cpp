@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <regex>
 
 #include "meshemd/denoise/features.h"
 #include "meshemd/errors.h"
@@ -42,7 +43,7 @@ RunContext& run_context() {
 }
 
 std::size_t parse_memory_size(const std::string& option, const std::string& text) {
-  if (text == "none" || text == "0") return 0;
+  if (text == "none") return 0;
   size_t used = 0;
   double v = -1;
   try {
@@ -62,8 +63,12 @@ std::size_t parse_memory_size(const std::string& option, const std::string& text
     unit = 1e12;
   else if (!suffix.empty())
     used = 0;
-  if (used == 0 || !(v > 0) || !(v * unit < 1e18))
+  if (used == 0 || !(v >= 0) || !(v * unit < 1e18))
     throw InvalidInput(option + " " + text + ": expected a size such as 8G, 500M or 2000000 (bytes), or none");
+  // A limit below a megabyte would refuse every factorisation ("0 MB above the 0 MB allowed");
+  // 0 is not "no limit" either: that is none.
+  if (v * unit < 1e6)
+    throw InvalidInput(option + " " + text + ": a limit must be at least 1M (1,000,000 bytes); none for no limit");
   return static_cast<std::size_t>(v * unit);
 }
 
@@ -162,14 +167,14 @@ void remove_stale_staged_files(const fs::path& folder) {
   std::error_code ec;
   for (const fs::directory_entry& e : fs::directory_iterator(folder.empty() ? fs::path(".") : folder, ec)) {
     const std::string name = e.path().filename().string();
-    if (name.rfind(kStagedPrefix, 0) != 0 || !e.is_regular_file(ec)) continue;
-    const std::string rest = name.substr(std::string(kStagedPrefix).size());
-    const size_t dash = rest.find('-');
-    if (dash == std::string::npos || dash == 0) continue;
-    const std::string digits = rest.substr(0, dash);  // alive while `end` points into it
-    char* end = nullptr;
-    const long pid = std::strtol(digits.c_str(), &end, 10);
-    if (*end != '\0' || pid <= 0) continue;
+    // Exactly the names meshemd stages under: .meshemd-PID-N.ext (StagedOutputs) and
+    // .meshemd-PID-tN.tmp (write_file_atomically). Not .meshemd-PID-oN.old: a file set aside
+    // while its replacement was being moved in holds the user's data.
+    static const std::regex staged(R"(\.meshemd-([0-9]{1,10})-([0-9]+(\.[A-Za-z]{1,8})?|t[0-9]+\.tmp))");
+    std::smatch match;
+    if (!std::regex_match(name, match, staged) || !e.is_regular_file(ec)) continue;
+    const long pid = std::strtol(match[1].str().c_str(), nullptr, 10);
+    if (pid <= 0) continue;
     if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) fs::remove(e.path(), ec);
   }
 }
@@ -246,11 +251,48 @@ void StagedOutputs::write_mesh(const std::string& final, const Mesh& mesh, const
 }
 
 void StagedOutputs::commit() {
+  // All or none at the rename too: the files being replaced are moved aside first (each keeps
+  // its name's permissions on the new file), and put back if any rename fails.
+  struct Moved {
+    std::string final, aside;  // aside empty: there was no file
+    bool placed = false;
+  };
+  std::vector<Moved> moved;
+  auto undo = [&]() {
+    for (auto it = moved.rbegin(); it != moved.rend(); ++it) {
+      std::error_code ec;
+      if (it->placed) fs::remove(it->final, ec);
+      if (!it->aside.empty()) fs::rename(it->aside, it->final, ec);
+    }
+  };
   for (const auto& [staged, final] : files_) {
+    Moved m{final, "", false};
     std::error_code ec;
+    const fs::file_status old = fs::symlink_status(final, ec);
+    if (!ec && fs::is_regular_file(old)) {
+      fs::permissions(staged, old.permissions(), fs::perm_options::replace, ec);
+      m.aside = (fs::path(final).parent_path() / (std::string(kStagedPrefix) + std::to_string(::getpid()) + "-o" +
+                                                  std::to_string(moved.size()) + ".old"))
+                    .string();
+      fs::rename(final, m.aside, ec);
+      if (ec) {
+        undo();
+        throw IOError(final + ": cannot replace the existing file (" + ec.message() + "); no output was changed");
+      }
+    }
+    moved.push_back(m);
     fs::rename(staged, final, ec);
-    if (ec) throw IOError(final + ": cannot move the written file into place (" + ec.message() + ")");
+    if (ec) {
+      undo();
+      throw IOError(final + ": cannot move the written file into place (" + ec.message() + "); no output was changed");
+    }
+    moved.back().placed = true;
   }
+  for (const Moved& m : moved)
+    if (!m.aside.empty()) {
+      std::error_code ec;
+      fs::remove(m.aside, ec);
+    }
   files_.clear();
 }
 

@@ -35,7 +35,7 @@ struct RunContext {
 };
 RunContext& run_context();
 
-// "8G", "500M", "1.5g", "123456" (bytes) -> bytes; 0 (no limit) for "0" or "none".
+// "8G", "500M", "1.5g", "1234567" (bytes) -> bytes, at least 1M; 0 (no limit) for "none".
 // \throw InvalidInput naming `option` for anything else.
 std::size_t parse_memory_size(const std::string& option, const std::string& text);
 // 80 % of the physical memory, as parse_memory_size() reads it ("19.2G"), or "none" if unknown.

@@ -115,7 +115,34 @@ printf 'OFF\n3 1 0\n0 0 0\n1e99 0 0\n0 1e99 0\n3 0 1 2\n' > "$out/huge.off"
 printf 'OFF\n3 1 0\n0 0 0\n1e-150 0 0\n0 1e-150 0\n3 0 1 2\n' > "$out/tiny.off"
 check huge_scale "huge.off: vertex 1 has a coordinate beyond 1e50" -- "$MESHEMD" compare "$out/huge.off" "$out/huge.off"
 check tiny_scale "tiny.off: the bounding-box diagonal is below 1e-50" -- "$MESHEMD" info "$out/tiny.off"
-for x in x19.ply x20.off x21.ply x22.ply x23.off x24.off x25.off x26.off x27.off; do
+# --max-memory: none is no limit; 0 or a size below a megabyte is refused, not taken as none.
+check max_memory_zero "--max-memory 0: a limit must be at least 1M" -- "$MESHEMD" --max-memory 0 signal "$out/ok.off" -o "$out/x28.ply"
+check max_memory_tiny "--max-memory 0.0001K: a limit must be at least 1M" -- "$MESHEMD" signal "$out/ok.off" -o "$out/x28.ply" --max-memory 0.0001K
+if "$MESHEMD" --max-memory none signal "$out/ok.off" -o "$out/x29.ply" -q; then passed=$((passed + 1)); else
+  failed=$((failed + 1)); echo "FAIL: --max-memory none refused"; fi
+# Overwriting keeps the file's permissions; a rename that fails half-way puts every output back.
+"$MESHEMD" generate icosphere -o "$out/ico.off" --subdivide 2 -q
+printf 'old 1\n' > "$out/two_1.off"; printf 'old 2\n' > "$out/two_2.off"; chmod 640 "$out/two_1.off"
+if "$MESHEMD" filter "$out/ico.off" -o "$out/two.off" --gains 1,1,1 --gains 1,2,1 -q &&
+   [ "$(stat -c %a "$out/two_1.off")" = 640 ] && ! grep -q old "$out/two_1.off"; then passed=$((passed + 1)); else
+  failed=$((failed + 1)); echo "FAIL: an overwritten output lost its permissions ($(stat -c %a "$out/two_1.off"))"; fi
+printf 'old 1\n' > "$out/two_1.off"; printf 'old 2\n' > "$out/two_2.off"
+if chattr +i "$out/two_2.off" 2> /dev/null; then
+  check rename_fails "two_2.off: cannot replace the existing file" -- \
+    "$MESHEMD" filter "$out/ico.off" -o "$out/two.off" --gains 1,1,1 --gains 1,2,1
+  chattr -i "$out/two_2.off"
+  if grep -q 'old 1' "$out/two_1.off" && grep -q 'old 2' "$out/two_2.off" && ! ls -A "$out" | grep -q '^\.meshemd-'; then
+    passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: a failed rename left an output replaced"; fi
+else
+  echo "cli_errors: skipped the failed-rename check (chattr +i is not permitted here)"
+fi
+# A signal beyond float's range: the float 'quality' copy is clamped (and says so), so that the
+# file reads back; the double field keeps the values.
+printf 'OFF\n4 4 0\n0 0 0\n1e45 0 0\n0 1e45 0\n0 0 1e45\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n' > "$out/big.off"
+if "$MESHEMD" signal "$out/big.off" -o "$out/big_s.ply" -q && grep -aq "clamped to the float range" "$out/big_s.ply" &&
+   "$MESHEMD" info "$out/big_s.ply" -q > /dev/null; then passed=$((passed + 1)); else
+  failed=$((failed + 1)); echo "FAIL: a signal beyond float's range makes a file that does not read back"; fi
+for x in x28.ply x19.ply x20.off x21.ply x22.ply x23.off x24.off x25.off x26.off x27.off; do
   if [ -e "$out/$x" ]; then failed=$((failed + 1)); echo "FAIL: $x was written"; else passed=$((passed + 1)); fi
 done
 for x in x1.ply x2.ply x3.off x5.off x6.off x7.xyz x8.off x9.off x10.off x11.off x12.off x13.ply x14.off x15.off x16.off x17.off x18.off x18b.off x18c.off x18d.ply; do

@@ -34,6 +34,11 @@ void write_file_atomically(const std::string& path, const std::function<void(std
       throw;
     }
   }
+  // An existing file keeps its permissions (the new one is created with the umask's).
+  std::error_code ec;
+  const auto old = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::is_regular_file(old))
+    std::filesystem::permissions(tmp, old.permissions(), std::filesystem::perm_options::replace, ec);
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string why = std::strerror(errno);
     std::remove(tmp.c_str());

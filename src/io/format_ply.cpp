@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 
 #include "formats.h"
 #include "meshemd/errors.h"
@@ -402,8 +403,19 @@ void write_ply(std::ostream& out, const Mesh& mesh, const WriteOptions& options)
     taken.push_back(f.name);
   }
   for (const auto& f : options.fields) buf += "property double " + f.name + "\n";
+  // The float copy holds what a float can: values beyond its range are clamped to it (said in
+  // the header), so that the file reads back (an Inf would not).
+  auto as_float = [](double v) {
+    constexpr double top = std::numeric_limits<float>::max();
+    return static_cast<float>(std::clamp(v, -top, top));
+  };
+  bool clamped = false;
+  if (quality)
+    for (Eigen::Index i = 0; i < quality->values.size(); ++i)
+      clamped = clamped || std::abs(quality->values[i]) > std::numeric_limits<float>::max();
   if (quality) {
-    buf += "comment quality: '" + options.quality_field + "' as float (MeshLab's vertex quality)\n";
+    buf += "comment quality: '" + options.quality_field + "' as float (MeshLab's vertex quality)" +
+           (clamped ? ", clamped to the float range" : "") + "\n";
     buf += "property float quality\n";
   }
   if (!colours.empty()) buf += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
@@ -421,7 +433,7 @@ void write_ply(std::ostream& out, const Mesh& mesh, const WriteOptions& options)
         put_raw(&v, 8);
       }
       if (quality) {
-        const auto q = static_cast<float>(quality->values[i]);
+        const float q = as_float(quality->values[i]);
         put_raw(&q, 4);
       }
       if (!colours.empty()) put_raw(colours[static_cast<size_t>(i)].data(), 3);
@@ -431,7 +443,7 @@ void write_ply(std::ostream& out, const Mesh& mesh, const WriteOptions& options)
         put_double(buf, mesh.V(i, k));
       }
       for (const auto& f : options.fields) buf += ' ', put_double(buf, f.values[i]);
-      if (quality) buf += ' ', put_double(buf, static_cast<double>(static_cast<float>(quality->values[i])));
+      if (quality) buf += ' ', put_double(buf, static_cast<double>(as_float(quality->values[i])));
       if (!colours.empty())
         for (int k = 0; k < 3; ++k) buf += ' ' + std::to_string(colours[static_cast<size_t>(i)][k]);
       buf += '\n';
