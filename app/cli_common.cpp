@@ -1,14 +1,17 @@
 #include "cli_common.h"
 
+#include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <regex>
@@ -18,6 +21,49 @@
 #include "meshemd/operators/surface_operators.h"
 
 namespace meshemd::cli {
+
+// ---- SIGINT and SIGTERM: the files being written are removed, exit status 128 + signal --------
+namespace {
+// Fixed storage, written before the files exist and read by the handler (no allocation there).
+constexpr int kMaxCleanup = 256;
+constexpr std::size_t kMaxPath = 4096;
+char cleanup_paths[kMaxCleanup][kMaxPath];
+std::atomic<int> cleanup_count{0};
+
+}  // namespace
+
+int register_cleanup_path(const std::string& path) {
+  if (path.size() >= kMaxPath) return -1;
+  const int k = cleanup_count.load();
+  if (k >= kMaxCleanup) return -1;
+  std::memcpy(cleanup_paths[k], path.c_str(), path.size() + 1);
+  cleanup_count.store(k + 1);
+  return k;
+}
+void unregister_cleanup_path(int k) {
+  if (k >= 0 && k < kMaxCleanup) cleanup_paths[k][0] = '\0';
+}
+
+namespace {
+
+extern "C" void remove_files_and_exit(int sig) {
+  const int n = cleanup_count.load();
+  for (int k = 0; k < n; ++k)
+    if (cleanup_paths[k][0]) ::unlink(cleanup_paths[k]);
+  for (int k = n - 1; k >= 0; --k)  // folders (made for the outputs), innermost first, if empty
+    if (cleanup_paths[k][0]) ::rmdir(cleanup_paths[k]);
+  ::signal(sig, SIG_DFL);
+  ::_exit(128 + sig);
+}
+}  // namespace
+
+void remove_outputs_on_signal() {
+  struct sigaction sa {};
+  sa.sa_handler = remove_files_and_exit;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
 
 void add_common_options(CLI::App* cmd, CommonOptions& common, bool writes_mesh) {
   cmd->add_flag("--json", common.json, "Print a machine-readable JSON report on stdout");
@@ -159,7 +205,11 @@ constexpr const char* kStagedPrefix = ".meshemd-";
 bool same_file(const fs::path& a, const fs::path& b) {
   std::error_code ec;
   if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
-  return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
+  // Not both there yet: compare the full paths, absolute, links of the existing part resolved,
+  // "." and ".." taken out (weakly_canonical leaves a relative path relative when no part of it
+  // exists, so that "x.ply" and "./x.ply" compared different).
+  auto full = [&ec](const fs::path& p) { return fs::weakly_canonical(fs::absolute(p, ec), ec).lexically_normal(); };
+  return full(a) == full(b);
 }
 
 // Removes ".meshemd-PID-..." files of processes that no longer run from `folder`.
@@ -202,7 +252,13 @@ void check_output_paths(const std::vector<std::string>& outputs, const std::vect
     if (std::none_of(folders.begin(), folders.end(), [&](const fs::path& f) { return same_file(f, parent); }))
       folders.push_back(parent);
   }
-  for (const fs::path& f : folders) remove_stale_staged_files(f);
+  for (const fs::path& f : folders) {
+    remove_stale_staged_files(f);
+    // The names write_file_atomically gives its temporary files here (a command writes a few).
+    for (int k = 0; k < 16; ++k)
+      register_cleanup_path(
+          (f / (std::string(kStagedPrefix) + std::to_string(::getpid()) + "-t" + std::to_string(k) + ".tmp")).string());
+  }
 }
 
 void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs, bool require_ply) {
@@ -227,6 +283,7 @@ void check_output(const std::string& output, const std::vector<std::string>& inp
 StagedOutputs::~StagedOutputs() {
   std::error_code ec;
   for (const auto& [staged, final] : files_) fs::remove(staged, ec);
+  for (int k : slots_) unregister_cleanup_path(k);
 }
 
 std::string StagedOutputs::stage(const std::string& final) {
@@ -235,6 +292,7 @@ std::string StagedOutputs::stage(const std::string& final) {
                            std::to_string(files_.size()) + p.extension().string();
   const std::string staged = (p.parent_path() / name).string();
   files_.emplace_back(staged, final);
+  slots_.push_back(register_cleanup_path(staged));
   return staged;
 }
 
@@ -258,6 +316,16 @@ void StagedOutputs::commit() {
     bool placed = false;
   };
   std::vector<Moved> moved;
+  // No signal between setting a file aside and putting its replacement in place.
+  sigset_t block, previous;
+  sigemptyset(&block);
+  sigaddset(&block, SIGINT);
+  sigaddset(&block, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &block, &previous);
+  struct Restore {
+    sigset_t mask;
+    ~Restore() { pthread_sigmask(SIG_SETMASK, &mask, nullptr); }
+  } restore{previous};
   auto undo = [&]() {
     for (auto it = moved.rbegin(); it != moved.rend(); ++it) {
       std::error_code ec;

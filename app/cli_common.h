@@ -87,7 +87,16 @@ class StagedOutputs {
  private:
   std::string stage(const std::string& final);              // the staged path to write `final` to
   std::vector<std::pair<std::string, std::string>> files_;  // staged, final
+  std::vector<int> slots_;                                  // their places in the signal handler's list
 };
+
+// SIGINT and SIGTERM remove the staged and temporary files of the outputs checked so far
+// (check_output_paths registers their folders, StagedOutputs its files) and exit with status
+// 128 + the signal. main() installs it for every command but view, which stops cleanly instead.
+void remove_outputs_on_signal();
+// A file (or an empty folder) the handler removes, until unregistered; -1 if the list is full.
+int register_cleanup_path(const std::string& path);
+void unregister_cleanup_path(int slot);
 
 StageTimer make_timer(const CommonOptions& common);
 

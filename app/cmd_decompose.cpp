@@ -82,12 +82,34 @@ Runner register_decompose(CLI::App& app) {
       levels = static_cast<int>(integer_value(find_parameter(decomposition_parameters(), "levels"), *v));
     const std::string prefix = method == "coords" ? "coords_" : "";
     std::vector<std::string> outputs{o->output};
+    // The --meshes folder is made as mkdir -p would, and taken away again (the folders this
+    // made, if still empty) when the command does not succeed: a refused command leaves nothing.
+    struct MadeFolders {
+      std::vector<std::filesystem::path> made;  // outermost first
+      std::vector<int> slots;                   // the signal handler's too
+      bool keep = false;
+      ~MadeFolders() {
+        std::error_code ec;
+        if (!keep)
+          for (auto it = made.rbegin(); it != made.rend(); ++it) std::filesystem::remove(*it, ec);  // only if empty
+        for (int k : slots) unregister_cleanup_path(k);
+      }
+    };
+    MadeFolders made;
     if (!o->meshes.empty()) {
       std::error_code ec;
       if (std::filesystem::exists(o->meshes, ec) && !std::filesystem::is_directory(o->meshes, ec))
         throw IOError(o->meshes + ": is a file, not a folder (--meshes)");
+      std::vector<std::filesystem::path> missing;
+      for (std::filesystem::path p = std::filesystem::absolute(o->meshes, ec).lexically_normal();
+           !p.empty() && !std::filesystem::exists(p, ec); p = p.parent_path()) {
+        missing.insert(missing.begin(), p);
+        if (p == p.parent_path()) break;
+      }
       std::filesystem::create_directories(o->meshes, ec);  // as mkdir -p
       if (ec) throw IOError(o->meshes + ": cannot create the folder (" + ec.message() + ")");
+      made.made = missing;
+      for (const auto& p : missing) made.slots.push_back(register_cleanup_path(p.string()));
       for (int k = 1; k <= levels; ++k) outputs.push_back(level_mesh(prefix + "imf" + std::to_string(k)));
       outputs.push_back(level_mesh(prefix + "residue"));
     }
@@ -142,6 +164,7 @@ Runner register_decompose(CLI::App& app) {
       }
     }
     staged.commit();  // every output written: now into place
+    made.keep = true;
     timer.stop();
     add_timings(r, timer);
     if (o->common.json) emit(r);

@@ -2,7 +2,9 @@
 // Decomposition of the mean-curvature signal (Hu, Wang, Qin 2014).
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <map>
 #include <new>
@@ -156,8 +158,21 @@ int main(int argc, char** argv) {
     if (!run.step.empty()) w += "during '" + run.step + "': ";
     return w;
   };
+  for (auto* sub : app.get_subcommands())
+    if (sub->get_name() != "view") meshemd::cli::remove_outputs_on_signal();
+  // What a command printed must have reached its reader: a full device or a closed pipe is an
+  // error, not a silent success.
+  auto flushed = [](int status) {
+    errno = 0;
+    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+      std::fprintf(stderr, "meshemd: error: cannot write to standard output (%s)\n",
+                   errno ? std::strerror(errno) : "write error");
+      return 1;
+    }
+    return status;
+  };
   try {
-    for (auto* sub : app.get_subcommands()) return runners.at(sub->get_name())();
+    for (auto* sub : app.get_subcommands()) return flushed(runners.at(sub->get_name())());
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr,
                  "meshemd: error: %sout of memory (the mesh is too large for this machine; a smaller mesh, fewer "

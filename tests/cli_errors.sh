@@ -136,13 +136,41 @@ if chattr +i "$out/two_2.off" 2> /dev/null; then
 else
   echo "cli_errors: skipped the failed-rename check (chattr +i is not permitted here)"
 fi
+# An output that is also one of the --meshes level files is refused; a refused decompose takes
+# away the --meshes folder it made.
+cp "$out/ok.off" "$out/m.off"
+check level_collision "given twice as an output" -- \
+  bash -c "cd '$out' && '$MESHEMD' decompose m.off -o m_imf1.ply --meshes ."
+printf 'garbage\n' > "$out/garbage.off"
+check meshes_folder "garbage.off" -- "$MESHEMD" decompose "$out/garbage.off" -o "$out/x30.ply" --meshes "$out/made/levels"
+if [ -e "$out/made" ]; then failed=$((failed + 1)); echo "FAIL: a refused decompose left its --meshes folder"; else
+  passed=$((passed + 1)); fi
+# SIGTERM at any moment: exit status 143 (or 0 if it had finished), no staged file, no --meshes
+# folder it made, and either every output or none.
+"$MESHEMD" generate torus -o "$out/torus.off" --subdivide 3 -q
+for delay in 0.05 0.3 0.6; do
+  rm -rf "$out/sig_levels" "$out/sig.ply"
+  "$MESHEMD" decompose "$out/torus.off" -o "$out/sig.ply" --meshes "$out/sig_levels" --ascii -q & pid=$!
+  sleep "$delay"; kill -TERM "$pid" 2> /dev/null; wait "$pid"; rc=$?
+  staged=$(ls -A "$out" "$out/sig_levels" 2> /dev/null | grep -c '^\.meshemd-')
+  if { [ $rc -eq 143 ] && [ ! -e "$out/sig.ply" ] && [ ! -e "$out/sig_levels" ]; } ||
+     { [ $rc -eq 0 ] && [ -e "$out/sig.ply" ] && [ "$(ls "$out/sig_levels" | wc -l)" -eq 4 ]; }; then
+    [ "$staged" -eq 0 ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: SIGTERM at $delay s left staged files"; }
+  else
+    failed=$((failed + 1)); echo "FAIL: SIGTERM at $delay s: exit $rc, outputs $(ls "$out" | grep -c '^sig') (all or none expected)"
+  fi
+done
+# A report that cannot be written (a full device) is an error, not a silent success.
+if [ -w /dev/full ]; then
+  check full_stdout "cannot write to standard output" -- bash -c "'$MESHEMD' info '$out/ok.off' --json > /dev/full"
+fi
 # A signal beyond float's range: the float 'quality' copy is clamped (and says so), so that the
 # file reads back; the double field keeps the values.
 printf 'OFF\n4 4 0\n0 0 0\n1e45 0 0\n0 1e45 0\n0 0 1e45\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n' > "$out/big.off"
 if "$MESHEMD" signal "$out/big.off" -o "$out/big_s.ply" -q && grep -aq "clamped to the float range" "$out/big_s.ply" &&
    "$MESHEMD" info "$out/big_s.ply" -q > /dev/null; then passed=$((passed + 1)); else
   failed=$((failed + 1)); echo "FAIL: a signal beyond float's range makes a file that does not read back"; fi
-for x in x28.ply x19.ply x20.off x21.ply x22.ply x23.off x24.off x25.off x26.off x27.off; do
+for x in x28.ply x30.ply m_imf1.ply x19.ply x20.off x21.ply x22.ply x23.off x24.off x25.off x26.off x27.off; do
   if [ -e "$out/$x" ]; then failed=$((failed + 1)); echo "FAIL: $x was written"; else passed=$((passed + 1)); fi
 done
 for x in x1.ply x2.ply x3.off x5.off x6.off x7.xyz x8.off x9.off x10.off x11.off x12.off x13.ply x14.off x15.off x16.off x17.off x18.off x18b.off x18c.off x18d.ply; do
