@@ -19,6 +19,7 @@
 #include "meshemd/denoise/features.h"
 #include "meshemd/errors.h"
 #include "meshemd/operators/surface_operators.h"
+#include "meshemd/runtime/process_runtime.h"
 
 namespace meshemd::cli {
 
@@ -63,6 +64,7 @@ void remove_outputs_on_signal() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  runtime::keep_signal_handlers({SIGINT, SIGTERM});  // GKlib's may not take their place
 }
 
 void add_common_options(CLI::App* cmd, CommonOptions& common, bool writes_mesh) {

@@ -45,7 +45,8 @@ Runner register_generate(CLI::App& app) {
     if (o->subdivisions < 0 || o->subdivisions > 10) throw InvalidInput("--subdivide must be from 0 to 10");
     if (o->rings < 3 || o->segments < 3 || o->rings > 4096 || o->segments > 4096)
       throw InvalidInput("--rings and --segments must be from 3 to 4096");
-    if (!(o->radius > 0) || !std::isfinite(o->radius)) throw InvalidInput("--radius must be a finite number > 0");
+    // Up to 1e40: the mesh's coordinates must stay far within the 1e50 every command accepts.
+    if (!(o->radius > 0 && o->radius <= 1e40)) throw InvalidInput("--radius must be a number > 0 and at most 1e40");
     const std::string& shape = o->shape;
     const int base_faces = shape == "octahedron"  ? 8
                            : shape == "cube"      ? 12

@@ -553,7 +553,6 @@ PYBIND11_MODULE(meshemd, m) {
       "add_noise",
       [](const py::handle& V, const py::handle& F, double sigma, std::uint64_t seed, bool along_normal) {
         const Mesh mesh = mesh_of(V, F);
-        if (!(sigma >= 0) || !std::isfinite(sigma)) throw InvalidInput("sigma must be a finite number >= 0");
         NoiseOptions o;
         o.sigma = sigma;
         o.seed = seed;

@@ -99,6 +99,7 @@ add_library(meshemd_runtime STATIC
   runtime/process_runtime.cpp
   runtime/inline_openmp.cpp
   runtime/thread_rand.cpp
+  runtime/kept_signals.cpp
   runtime/memory.cpp
 )
 add_library(meshemd::runtime ALIAS meshemd_runtime)
@@ -106,7 +107,7 @@ set_target_properties(meshemd_runtime PROPERTIES EXPORT_NAME runtime POSITION_IN
 target_include_directories(meshemd_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshemd_runtime PUBLIC meshemd PRIVATE ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:meshemd_warnings>)
 target_link_options(meshemd_runtime INTERFACE
-  "LINKER:--export-dynamic-symbol=rand,--export-dynamic-symbol=srand,--export-dynamic-symbol=GOMP_parallel")
+  "LINKER:--export-dynamic-symbol=rand,--export-dynamic-symbol=srand,--export-dynamic-symbol=GOMP_parallel,--export-dynamic-symbol=signal,--export-dynamic-symbol=__sysv_signal")
 
 # The renderer (meshemd::render): OSMesa, libpng, FreeType, apart from the core library.
 add_subdirectory(render)

@@ -47,7 +47,7 @@ check no_filter "--gains is missing: give gains or a preset" -- "$MESHEMD" filte
 check bad_levels "levels must be" -- "$MESHEMD" decompose "$out/ok.off" -o "$out/x13.ply" --levels 0
 printf '0 1\n99\n' > "$out/region.txt"
 check bad_region "out of range" -- "$MESHEMD" filter "$out/ok.off" -o "$out/x14.off" --gains 1,2,1 --region-vertices "$out/region.txt"
-check bad_sigma "noise sigma" -- "$MESHEMD" noise "$out/ok.off" -o "$out/x15.off" --sigma -1
+check bad_sigma "--sigma must be from 0 to 1000" -- "$MESHEMD" noise "$out/ok.off" -o "$out/x15.off" --sigma -1
 check bad_tau "tau must be" -- "$MESHEMD" denoise "$out/ok.off" -o "$out/x16.off" --tau 0
 check bad_features "nolist.txt: no such file" -- "$MESHEMD" denoise "$out/ok.off" -o "$out/x17.off" --features "$out/nolist.txt"
 check bad_vertex_update "--vertex-update must be a whole number from 0 to 1000" -- "$MESHEMD" denoise "$out/ok.off" -o "$out/x18.off" --vertex-update -1
@@ -148,7 +148,7 @@ if [ -e "$out/made" ]; then failed=$((failed + 1)); echo "FAIL: a refused decomp
 # SIGTERM at any moment: exit status 143 (or 0 if it had finished), no staged file, no --meshes
 # folder it made, and either every output or none.
 "$MESHEMD" generate torus -o "$out/torus.off" --subdivide 3 -q
-for delay in 0.05 0.3 0.6; do
+for delay in 0.05 0.3 0.5 0.8; do
   rm -rf "$out/sig_levels" "$out/sig.ply"
   "$MESHEMD" decompose "$out/torus.off" -o "$out/sig.ply" --meshes "$out/sig_levels" --ascii -q & pid=$!
   sleep "$delay"; kill -TERM "$pid" 2> /dev/null; wait "$pid"; rc=$?
@@ -164,13 +164,16 @@ done
 if [ -w /dev/full ]; then
   check full_stdout "cannot write to standard output" -- bash -c "'$MESHEMD' info '$out/ok.off' --json > /dev/full"
 fi
+# An option's value that would put the coordinates out of range is blamed on the option.
+check noise_sigma "--sigma must be from 0 to 1000" -- "$MESHEMD" noise "$out/ok.off" -o "$out/x31.off" --sigma 1e60
+check generate_radius "--radius must be a number > 0 and at most 1e40" -- "$MESHEMD" generate torus -o "$out/x31.off" --radius 1e60
 # A signal beyond float's range: the float 'quality' copy is clamped (and says so), so that the
 # file reads back; the double field keeps the values.
 printf 'OFF\n4 4 0\n0 0 0\n1e45 0 0\n0 1e45 0\n0 0 1e45\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n' > "$out/big.off"
 if "$MESHEMD" signal "$out/big.off" -o "$out/big_s.ply" -q && grep -aq "clamped to the float range" "$out/big_s.ply" &&
    "$MESHEMD" info "$out/big_s.ply" -q > /dev/null; then passed=$((passed + 1)); else
   failed=$((failed + 1)); echo "FAIL: a signal beyond float's range makes a file that does not read back"; fi
-for x in x28.ply x30.ply m_imf1.ply x19.ply x20.off x21.ply x22.ply x23.off x24.off x25.off x26.off x27.off; do
+for x in x28.ply x30.ply x31.off m_imf1.ply x19.ply x20.off x21.ply x22.ply x23.off x24.off x25.off x26.off x27.off; do
   if [ -e "$out/$x" ]; then failed=$((failed + 1)); echo "FAIL: $x was written"; else passed=$((passed + 1)); fi
 done
 for x in x1.ply x2.ply x3.off x5.off x6.off x7.xyz x8.off x9.off x10.off x11.off x12.off x13.ply x14.off x15.off x16.off x17.off x18.off x18b.off x18c.off x18d.ply; do

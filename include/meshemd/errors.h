@@ -12,6 +12,25 @@ class InvalidInput : public std::invalid_argument {
   explicit InvalidInput(const std::string& what) : std::invalid_argument(what) {}
 };
 
+/// A bad argument: which parameter, and what is wrong with it ("must be a number > 0, not
+/// 'abc'"). what() is "name: problem"; front ends put their own spelling of the name first.
+class InvalidArgument : public InvalidInput {
+ public:
+  InvalidArgument(std::string parameter, std::string problem)
+      : InvalidInput(parameter + ": " + problem), parameter_(std::move(parameter)), problem_(std::move(problem)) {}
+  const std::string& parameter() const { return parameter_; }
+  const std::string& problem() const { return problem_; }
+  /// The message with the parameter spelled as a front end spells it ("--noise-factor must be
+  /// a number > 0, not 'x'").
+  std::string spelled(const std::string& spelling) const {
+    const bool sentence = problem_.rfind("must", 0) == 0 || problem_.rfind("is ", 0) == 0;
+    return spelling + (sentence ? " " : ": ") + problem_;
+  }
+
+ private:
+  std::string parameter_, problem_;
+};
+
 /// A file could not be read or written. The message names the file and the problem.
 class IOError : public std::runtime_error {
  public:

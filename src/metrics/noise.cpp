@@ -1,6 +1,7 @@
 #include "meshemd/metrics/noise.h"
 
 #include <random>
+#include <sstream>
 
 #include "meshemd/errors.h"
 #include "meshemd/operators/vertex_normals.h"
@@ -8,7 +9,13 @@
 namespace meshemd {
 
 Mesh add_gaussian_noise(const Mesh& mesh, const NoiseOptions& o) {
-  if (!(o.sigma >= 0) || !std::isfinite(o.sigma)) throw InvalidInput("noise sigma must be >= 0");
+  // K is in mean edge lengths: beyond 1000 the noise is no longer noise of this surface (and far
+  // beyond, coordinates overflow), so it is refused as the option's value, not the mesh's.
+  if (!(o.sigma >= 0 && o.sigma <= 1e3)) {
+    std::ostringstream text;
+    text << o.sigma;
+    throw InvalidArgument("sigma", "must be from 0 to 1000 (mean edge lengths), not " + text.str());
+  }
   validate_mesh(mesh);
   const double s = o.sigma * mean_edge_length(mesh);
   std::mt19937_64 rng(o.seed);

@@ -55,25 +55,6 @@ struct Argument {
 /// The arguments given, in the order given (repeatable parameters may occur more than once).
 using Arguments = std::vector<Argument>;
 
-/// A bad argument: which parameter, and what is wrong with it ("must be a number > 0, not
-/// 'abc'"). what() is "name: problem"; front ends put their own spelling of the name first.
-class InvalidArgument : public InvalidInput {
- public:
-  InvalidArgument(std::string parameter, std::string problem)
-      : InvalidInput(parameter + ": " + problem), parameter_(std::move(parameter)), problem_(std::move(problem)) {}
-  const std::string& parameter() const { return parameter_; }
-  const std::string& problem() const { return problem_; }
-  /// The message with the parameter spelled as a front end spells it ("--noise-factor must be
-  /// a number > 0, not 'x'").
-  std::string spelled(const std::string& spelling) const {
-    const bool sentence = problem_.rfind("must", 0) == 0 || problem_.rfind("is ", 0) == 0;
-    return spelling + (sentence ? " " : ": ") + problem_;
-  }
-
- private:
-  std::string parameter_, problem_;
-};
-
 /// The declared parameter named `name`. \throw InvalidArgument (with "did you mean") otherwise.
 const Parameter& find_parameter(const std::vector<Parameter>& parameters, const std::string& name);
 /// The declared name closest to `name` (edit distance at most 2, or a prefix), or "".

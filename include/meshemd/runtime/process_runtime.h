@@ -17,13 +17,18 @@
 ///   ExecutionPolicy::serial_solver_openmp) that is not itself in a team: its body runs
 ///   directly, without libgomp's team start and end (a system call each on virtual machines;
 ///   CHOLMOD opens one per large supernode).
-/// Caveats: a host that defines rand, srand or GOMP_parallel itself cannot link the runtime; a
+/// - `signal` and `__sysv_signal`: the C library's, except for the signals keep_signal_handlers() names, whose
+///   handlers a shared library then cannot replace (GKlib, inside METIS, sets a SIGTERM handler
+///   around each ordering that jumps to its own thread's stack: reached on another thread, it
+///   crashed the process).
+/// Caveats: a host that defines rand, srand, GOMP_parallel or signal itself cannot link the runtime; a
 /// shared module that links it does not get these definitions used unless the executable
 /// exports them (install() then reports them off and the library falls back).
 ///
 /// install() also sets the C library's allocator for long runs on large meshes (retained heap,
 /// huge pages; memory.h), if asked.
 #include <cstddef>
+#include <initializer_list>
 
 namespace meshemd::runtime {
 
@@ -48,6 +53,10 @@ struct ProcessRuntimeStatus {
 /// Tells the library what the runtime provides, and applies the allocator settings. Call once,
 /// first thing in main(), before any thread is started.
 ProcessRuntimeStatus install(const ProcessRuntimeOptions& options = {});
+
+/// The handlers installed now (with sigaction) for these signals stay: signal() calls for them
+/// from anywhere in the process are answered with the current handler and change nothing.
+void keep_signal_handlers(std::initializer_list<int> signals);
 
 /// Number of OpenMP regions the calling thread has run inline (for tests and diagnostics).
 long inline_openmp_regions_run();
