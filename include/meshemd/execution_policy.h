@@ -14,6 +14,7 @@
 /// (meshemd/runtime/process_runtime.h), which an executable opts into.
 #include <cstddef>
 #include <optional>
+#include <string>
 
 namespace meshemd {
 
@@ -90,13 +91,15 @@ struct ExecutionPolicy {
     p.serial_solver_openmp = true;
     return p;
   }
+  /// Empty if valid, else what is wrong (threads from 0 to 1024).
+  std::string validate() const;
 };
 
 /// Installs `policy` on the calling thread for its lifetime: every library call made inside
-/// it runs under this policy, whatever the `execution` member of its options says (the
-/// outermost policy governs; an entry point with options installs theirs only where none is in
-/// force). The library's own worker threads take the policy of the thread that starts them.
-/// The command-line tool installs one for its whole run.
+/// it runs under this policy (\throw InvalidInput if it is not valid), whatever the `execution` member of its options
+/// says (the outermost policy governs; an entry point with options installs theirs only where none is in force). The
+/// library's own worker threads take the policy of the thread that starts them. The command-line tool installs one for
+/// its whole run.
 class ScopedExecutionPolicy {
  public:
   explicit ScopedExecutionPolicy(const ExecutionPolicy& policy);

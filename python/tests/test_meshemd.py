@@ -320,3 +320,15 @@ def test_paths_and_fields_are_as_strict_as_the_cli(tmp_path):
     # Sizes are bounded before anything is allocated.
     with pytest.raises(ValueError, match="levels must be from 1 to 20"):
         meshemd.preset_gains("low-pass", 10 ** 9)
+
+
+def test_policies_and_gains_are_checked_as_values():
+    V, F = meshemd.generate("icosphere", 2)
+    p = meshemd.ExecutionPolicy()
+    p.threads = -1
+    with pytest.raises(ValueError, match="execution.threads must be from 0"):
+        meshemd.decompose(V, F, execution=p)
+    d = meshemd.decompose(V, F)
+    for bad in ([1 + 2j, 1, 1], ["a", 1, 1], np.array([1, 1, 1], dtype=complex)):
+        with pytest.raises(TypeError, match="gains must be a list of real numbers"):
+            d.filter(bad)

@@ -1,5 +1,6 @@
 #include "util/execution.h"
 
+#include "meshemd/errors.h"
 #include "meshemd/util/diagnostics.h"
 
 namespace meshemd::detail {
@@ -17,6 +18,7 @@ void warn(const std::string& message) {
 
 ExecutionScope::ExecutionScope(const ExecutionPolicy& policy, bool inherit) : previous_(current_policy) {
   if (current_policy && !inherit) return;
+  if (const std::string why = policy.validate(); !why.empty()) throw InvalidInput(why);
   policy_ = policy;
   current_policy = &policy_;
   installed_ = true;
@@ -48,7 +50,14 @@ std::vector<std::string> Diagnostics::warnings() const {
 
 ScopedExecutionPolicy::ScopedExecutionPolicy(const ExecutionPolicy& policy)
     : previous_(detail::current_policy), policy_(policy) {
+  if (const std::string why = policy.validate(); !why.empty()) throw InvalidInput(why);
   detail::current_policy = &policy_;
+}
+
+std::string ExecutionPolicy::validate() const {
+  if (threads < 0 || threads > 1024)
+    return "execution.threads must be from 0 (the hardware's) to 1024, not " + std::to_string(threads);
+  return {};
 }
 ScopedExecutionPolicy::~ScopedExecutionPolicy() { detail::current_policy = previous_; }
 }  // namespace meshemd
