@@ -308,6 +308,12 @@ void Server::add_routes() {
     res.set_header("X-Meshemd-Seconds", std::to_string(session_.last_stats().seconds));
     res.set_header("X-Meshemd-CG-Iterations", std::to_string(session_.last_stats().cg_iterations));
     res.set_header("X-Meshemd-Noise-Kept", std::to_string(session_.last_stats().noise_kept));
+    if (!session_.last_stats().note.empty()) {
+      std::string note = session_.last_stats().note;  // a header value: printable ASCII only
+      for (char& c : note)
+        if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = ' ';
+      res.set_header("X-Meshemd-Note", note);
+    }
     res.set_content(float32_bytes(V), "application/octet-stream");
   };
   h.Post("/api/filter", [this, positions_reply](const httplib::Request& req, httplib::Response& res) {

@@ -71,7 +71,7 @@ const Eigen::MatrixXd& Session::filter(const Arguments& arguments) {
   std::vector<FilterResult> results = surface_.filter(args);
   if (results.size() != 1) throw InvalidArgument("gains", "the viewer shows one filter at a time: give one");
   positions_ = std::move(results.front().V);
-  stats_ = {seconds_since(t0), results.front().cg_iterations};
+  stats_ = {seconds_since(t0), results.front().cg_iterations, 1.0, std::string()};
   return positions_;
 }
 
@@ -82,7 +82,7 @@ const Eigen::MatrixXd& Session::denoise(const Arguments& arguments) {
   if (out.mesh.V.rows() != input().V.rows() || out.mesh.F != input().F)
     throw SolverError("denoising changed the mesh's connectivity");  // the page keeps the faces
   positions_ = std::move(out.mesh.V);
-  stats_ = {seconds_since(t0), 0, out.pipeline.kept};
+  stats_ = {seconds_since(t0), 0, out.pipeline.kept, out.notes.empty() ? std::string() : out.notes.front()};
   return positions_;
 }
 

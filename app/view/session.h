@@ -26,6 +26,7 @@ struct SolveStats {
   double seconds = 0;     // inside the session (gains, reconstruction)
   int cg_iterations = 0;  // of the reconstruction (0 for denoising)
   double noise_kept = 1;  // denoising: the share of its move the noise bound kept (DenoiseResult::kept)
+  std::string note;       // denoising: the library's note where the result is not the method's own
 };
 
 class Session {

@@ -335,7 +335,7 @@ try {
   // meshemd denoise does.
   run(['denoise', mesh, '--preset', 'scan', '-o', tmp('cli_denoise.off'), '-q']);
   const dn = maxRelativeDifference(denoised, readOff(tmp('cli_denoise.off')).V, input.V);
-  check(/the input measures little noise: \d+ % of the move kept/.test(status) && dn < 1e-5,
+  check(/is held to [\d.e+-]+ \(\d+ % of its move/.test(status) && dn < 1e-5,
         `denoised positions = meshemd denoise --preset scan (${dn.toExponential(2)}), the bound said on the page`);
   // The one error expected: the browser's note of the deliberate 400 above.
   const unexpected = pageErrors.filter((e) => !/status of 4(00|13)/.test(e));

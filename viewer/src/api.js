@@ -39,6 +39,7 @@ async function postForPositions(path, body) {
     serverSeconds: Number(r.headers.get('X-Meshemd-Seconds')),
     cgIterations: Number(r.headers.get('X-Meshemd-CG-Iterations')),
     noiseKept: Number(r.headers.get('X-Meshemd-Noise-Kept') ?? 1),
+    note: r.headers.get('X-Meshemd-Note') ?? '',
   };
 }
 

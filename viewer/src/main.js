@@ -152,8 +152,9 @@ async function positionsRequest(label, call) {
     const t1 = await scene.setPositions(reply.positions);
     resetControls();
     // The noise bound held the denoising back (a clean mesh: nearly all of it).
-    const held = reply.noiseKept < 1 ? ` (the input measures little noise: ${Math.round(100 * reply.noiseKept)} % of ` +
-                                       'the move kept, so that a clean surface stays as it is)' : '';
+    // The library's note where the result is not the method's own (the noise bound held it back,
+    // or the noise could not be measured).
+    const held = reply.note ? ` (${reply.note})` : '';
     showStatus(`${label}: ${((t1 - t0) / 1000).toFixed(2)} s${held}`);
     state.lastError = null;
   } catch (e) {
