@@ -33,23 +33,12 @@ struct Entry {
   std::string method;  ///< the baseline method it belongs to ("" for the pipeline's)
 };
 
-std::string text(double x) {
-  std::ostringstream o;
-  o << x;
-  return o.str();
-}
+std::string text(double x) { return number_text(x); }
 
+// A declaration whose default the presets give (filled in by make_entries()).
 Parameter spec(std::string name, ValueKind kind, std::string help, double min = -kInf, double max = kInf,
                bool min_open = false, bool max_open = false) {
-  Parameter p;
-  p.name = std::move(name);
-  p.kind = kind;
-  p.help = std::move(help);
-  p.min = min;
-  p.max = max;
-  p.min_open = min_open;
-  p.max_open = max_open;
-  return p;
+  return number_parameter(std::move(name), kind, std::move(help), "", min, max, min_open, max_open);
 }
 
 // A number of the pipeline's options (DenoiseOptions), set over the preset's.
