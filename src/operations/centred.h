@@ -5,8 +5,12 @@
 // are translation-invariant to the input's own precision. A mesh further from the origin than
 // 1e13 times its size keeps fewer than 3 digits of its shape in its coordinates: refused.
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "meshemd/errors.h"
 #include "meshemd/mesh.h"
@@ -48,6 +52,37 @@ inline Centred centred(const Mesh& mesh) {
     c.mesh.V.rowwise() -= c.offset;
   }
   return c;
+}
+
+/// The most neighbours a vertex may have for the methods that solve over k-rings (the
+/// envelopes, the reconstruction): their rows at a vertex are as dense as its 2-ring, so one
+/// vertex of valence v costs v^2 in the factor (valence 5,000: 0.5 GB and 4 s for a
+/// decomposition; 10,000: 2 GB and 12 s; measured on a cone, docs/robustness.md). 4,096 is the
+/// largest valence `generate` makes (a pole of --segments 4096).
+constexpr int kMaxValence = 4096;
+
+/// \throw InvalidInput naming the first vertex with more than kMaxValence neighbours.
+inline void require_bounded_valence(const Mesh& mesh) {
+  const Eigen::Index n = mesh.V.rows();
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(static_cast<size_t>(3 * mesh.F.rows()));
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = mesh.F(f, k), b = mesh.F(f, (k + 1) % 3);
+      edges.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  std::vector<int> valence(static_cast<size_t>(n), 0);
+  for (const auto& [a, b] : edges) {
+    ++valence[static_cast<size_t>(a)];
+    ++valence[static_cast<size_t>(b)];
+  }
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (valence[static_cast<size_t>(i)] > kMaxValence)
+      throw InvalidInput("vertex " + std::to_string(i) + " has " + std::to_string(valence[static_cast<size_t>(i)]) +
+                         " neighbours, more than the " + std::to_string(kMaxValence) +
+                         " the k-ring systems take (each row is as dense as its vertex's 2-ring): remesh around it");
 }
 
 }  // namespace meshemd::detail

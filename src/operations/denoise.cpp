@@ -364,6 +364,7 @@ const std::vector<Parameter>& denoise_parameters() {
 DenoiseOutcome denoise(const Mesh& input, const Arguments& args) {
   check_arguments(denoise_parameters(), args);
   validate_mesh(input);
+  detail::require_bounded_valence(input);
   const detail::Centred centred = detail::centred(input);  // every step on the centred mesh
   const Mesh& noisy = centred.mesh;
   auto given = [&](const char* name) { return find_argument(args, name); };

@@ -168,6 +168,7 @@ DecomposedSurface::DecomposedSurface(Mesh mesh, const Arguments& args, const Dec
   check_arguments(params, args);
   validate_mesh(mesh);
   Impl& m = *impl_;
+  detail::require_bounded_valence(mesh);
   {
     detail::Centred c = detail::centred(mesh);
     m.mesh = std::move(c.mesh);

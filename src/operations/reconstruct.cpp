@@ -24,6 +24,7 @@ ReconstructOutcome reconstruct(const Mesh& mesh, const Eigen::VectorXd& signal, 
     throw InvalidInput("the signal has " + std::to_string(signal.size()) + " values for " +
                        std::to_string(mesh.num_vertices()) + " vertices");
   if (!signal.allFinite()) throw InvalidInput("the signal contains NaN or Inf");
+  detail::require_bounded_valence(mesh);
   const detail::Centred c = detail::centred(mesh);
   const SurfaceOperators ops = build_surface_operators(c.mesh);
   const SurfaceReconstructor rec(c.mesh, ops, o);

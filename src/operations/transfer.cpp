@@ -53,6 +53,10 @@ TransferOutcome transfer(const Mesh& source, const Mesh& target, const Arguments
   o.mapping = mapping == "auto" ? TransferMapping::Auto : TransferMapping::ClosestPoint;
   if (const std::string why = o.validate(); !why.empty()) throw InvalidInput(why);  // (checked above)
   // Both meshes moved by the source's centre (the correspondence compares their positions).
+  validate_mesh(source);
+  validate_mesh(target);
+  detail::require_bounded_valence(source);
+  detail::require_bounded_valence(target);
   const detail::Centred src = detail::centred(source);
   Mesh dst = target;
   dst.V.rowwise() -= src.offset;

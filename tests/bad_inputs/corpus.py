@@ -578,6 +578,21 @@ def build_corpus(base):
                        ['filter', 'f.off', '-o', 'out.off', '--gains', '1,2,1', '--json'],
                        files={'f.off': off_bytes(V, OCTA_F)}, outputs=['out.off'], names=['f.off']))
 
+    # One vertex of valence 5,000 (a cone's apex): refused within moments by the commands that
+    # solve over k-rings (the limit is 4,096), read by the others.
+    n = 5000
+    V = [(0, 0, 1.0), (0, 0, 0.0)] + [(math.cos(2 * math.pi * i / n), math.sin(2 * math.pi * i / n), 0.0)
+                                       for i in range(n)]
+    F = [f for i in range(n) for f in ((0, 2 + i, 2 + (i + 1) % n), (1, 2 + (i + 1) % n, 2 + i))]
+    cone = off_bytes(V, F)
+    for name, args, expect in (('decompose', ['decompose', 'c.off', '-o', 'out.ply'], 'reject'),
+                               ('denoise', ['denoise', 'c.off', '-o', 'out.off'], 'reject'),
+                               ('filter-fpmd', ['filter', 'c.off', '-o', 'out.off', '--gains', '1,1,1',
+                                                '--method', 'fpmd'], 'reject'),
+                               ('signal', ['signal', 'c.off', '-o', 'out.ply'], 'ok')):
+        E.append(Entry('topology/valence-5000/' + name, expect, args + ['--json'], files={'c.off': cone},
+                       outputs=['out.ply' if args[3].endswith('ply') else 'out.off'], names=['c.off']))
+
     # 7. Empty and special files ----------------------------------------------------------------
     for ext in MESH_EXTS:
         read_entry(E, 'special/empty%s' % ext, 'reject', 'e' + ext, b'')
