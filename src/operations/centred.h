@@ -9,7 +9,6 @@
 #include <cmath>
 #include <sstream>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "meshemd/errors.h"
@@ -61,28 +60,37 @@ inline Centred centred(const Mesh& mesh) {
 /// largest valence `generate` makes (a pole of --segments 4096).
 constexpr int kMaxValence = 4096;
 
-/// \throw InvalidInput naming the first vertex with more than kMaxValence neighbours.
+/// \throw InvalidInput naming the first vertex with more than kMaxValence neighbours. Linear:
+/// a vertex has at most twice as many neighbours as faces, so only the vertices of more than
+/// kMaxValence / 2 faces have their neighbours counted, in one pass over the faces.
 inline void require_bounded_valence(const Mesh& mesh) {
   const Eigen::Index n = mesh.V.rows();
-  std::vector<std::pair<int, int>> edges;
-  edges.reserve(static_cast<size_t>(3 * mesh.F.rows()));
+  std::vector<int> slot(static_cast<size_t>(n), 0);  // faces per vertex, then -1 or a list's index
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int a = mesh.F(f, k), b = mesh.F(f, (k + 1) % 3);
-      edges.emplace_back(std::min(a, b), std::max(a, b));
-    }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  std::vector<int> valence(static_cast<size_t>(n), 0);
-  for (const auto& [a, b] : edges) {
-    ++valence[static_cast<size_t>(a)];
-    ++valence[static_cast<size_t>(b)];
+    for (int k = 0; k < 3; ++k) ++slot[static_cast<size_t>(mesh.F(f, k))];
+  std::vector<Eigen::Index> many;  // the vertices whose neighbours are counted
+  for (Eigen::Index i = 0; i < n; ++i) {
+    int& s = slot[static_cast<size_t>(i)];
+    s = 2 * s > kMaxValence ? static_cast<int>(many.size()) : -1;
+    if (s >= 0) many.push_back(i);
   }
-  for (Eigen::Index i = 0; i < n; ++i)
-    if (valence[static_cast<size_t>(i)] > kMaxValence)
-      throw InvalidInput("vertex " + std::to_string(i) + " has " + std::to_string(valence[static_cast<size_t>(i)]) +
+  if (many.empty()) return;
+  std::vector<std::vector<int>> around(many.size());  // one pass over the faces for all of them
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (const int s = slot[static_cast<size_t>(mesh.F(f, k))]; s >= 0) {
+        around[static_cast<size_t>(s)].push_back(mesh.F(f, (k + 1) % 3));
+        around[static_cast<size_t>(s)].push_back(mesh.F(f, (k + 2) % 3));
+      }
+  for (size_t s = 0; s < many.size(); ++s) {
+    std::vector<int>& a = around[s];
+    std::sort(a.begin(), a.end());
+    const auto valence = std::unique(a.begin(), a.end()) - a.begin();
+    if (valence > kMaxValence)
+      throw InvalidInput("vertex " + std::to_string(many[s]) + " has " + std::to_string(valence) +
                          " neighbours, more than the " + std::to_string(kMaxValence) +
                          " the k-ring systems take (each row is as dense as its vertex's 2-ring): remesh around it");
+  }
 }
 
 }  // namespace meshemd::detail
