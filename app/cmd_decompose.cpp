@@ -75,11 +75,15 @@ Runner register_decompose(CLI::App& app) {
     auto level_mesh = [&](const std::string& name) {
       return (std::filesystem::path(o->meshes) / (stem + "_" + name + ".ply")).string();
     };
-    std::string method = "emd";
-    int levels = 3;
-    if (const Value* v = find_argument(args, "method")) method = std::get<std::string>(*v);
-    if (const Value* v = find_argument(args, "levels"))
-      levels = static_cast<int>(integer_value(find_parameter(decomposition_parameters(), "levels"), *v));
+    // The level files' names need the method and the levels before the library runs: as given,
+    // or the library's declared defaults.
+    auto given_or_default = [&](const char* name) -> Value {
+      const Value* v = find_argument(args, name);
+      return v ? *v : Value(find_parameter(decomposition_parameters(), name).default_text);
+    };
+    const std::string method = std::get<std::string>(given_or_default("method"));
+    const int levels = static_cast<int>(
+        integer_value(find_parameter(decomposition_parameters(), "levels"), given_or_default("levels")));
     const std::string prefix = method == "coords" ? "coords_" : "";
     std::vector<std::string> outputs{o->output};
     // The --meshes folder is made as mkdir -p would, and taken away again (the folders this

@@ -271,7 +271,7 @@ void Server::add_routes() {
         {"denoise_presets", find_parameter(denoise_parameters(), "preset").choices},
         {"method", s.surface().method()},
         {"decomposition", settings},
-        {"laplacian_target", settings.value("laplacian_target", "delta")},
+        {"laplacian_target", settings.at("laplacian_target")},  // (emd, fpmd: always set)
         {"blend_width", s.blend_width()},
         {"mean_edge_length", s.mean_edge_length()},
         {"bbox_min", {lo[0], lo[1], lo[2]}},
